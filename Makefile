@@ -1,0 +1,59 @@
+# The two commands of the README:
+#   make report   set up if needed, then build results/report/index.html with Snakemake
+#   make test     set up if needed, then run the test suite
+# Everything else here is their plumbing.
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+VENV := .venv
+PYTHON := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+DEBIAN_PINS := $(shell sed -n 's/^\# debian: //p' environment.lock)
+CORES ?= 2
+# Extra Snakemake arguments, e.g. make report SNAKEMAKE_ARGS="--config fidelity=paper"
+SNAKEMAKE_ARGS ?=
+
+.PHONY: report test setup debian-packages lock clean
+
+report: setup
+	$(VENV)/bin/snakemake --cores $(CORES) $(SNAKEMAKE_ARGS)
+
+test: setup
+	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
+
+setup: debian-packages $(STAMP)
+
+# Installs the pinned Debian packages only when a pin is not already satisfied, so a
+# set-up that is already done costs one dpkg query per package.
+debian-packages:
+	@for pin in $(DEBIAN_PINS); do \
+	  name=$${pin%%=*}; version=$${pin#*=}; \
+	  have=$$(dpkg-query -W -f='$${Version}' "$$name" 2>/dev/null || true); \
+	  if [ "$$have" != "$$version" ]; then \
+	    echo "setup: installing Debian package $$pin (found '$${have:-none}')"; \
+	    apt-get update -qq; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "$$pin"; \
+	  fi; \
+	done
+
+# The stamp depends on the lock and the package metadata: a changed lock reinstalls.
+$(STAMP): environment.lock pyproject.toml
+	@test -x $(PYTHON) || python3 -m venv $(VENV)
+	@# pip warns about every configured local index that lacks a package: keep the log readable.
+	$(PYTHON) -m pip install --quiet --require-hashes --no-deps -r environment.lock 2>&1 \
+	  | { grep -v 'is neither a file nor a directory' || true; }
+	@# The package is used in place from src/ (a .pth file): no build step, nothing unpinned fetched.
+	$(PYTHON) -c 'import pathlib, sysconfig; pathlib.Path(sysconfig.get_paths()["purelib"], "narrowbackfill.pth").write_text(str(pathlib.Path("src").resolve()) + "\n")'
+	@touch $@
+
+# Regenerates environment.lock from pyproject.toml; keeps the Debian pins of the header.
+lock:
+	@python3 -m venv /tmp/narrowbackfill-lock && /tmp/narrowbackfill-lock/bin/pip install --quiet uv
+	@{ sed -n '/^#/p;/^$$/q' environment.lock; \
+	   /tmp/narrowbackfill-lock/bin/uv pip compile pyproject.toml --extra test --generate-hashes \
+	     --python-version 3.11 --no-header --quiet -o -; } > environment.lock.new
+	@mv environment.lock.new environment.lock
+	@echo "environment.lock regenerated; run make setup to install it"
+
+clean:
+	rm -rf results logs .snakemake

@@ -1,0 +1,21 @@
+# Active earth pressure on retaining walls with a narrow backfill (Yang & Deng 2019), reproduced.
+# The stages, their files and their conventions: README.md and config/README.md.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/analytic.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/checks.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    input:
+        "results/report/index.html",
+        "results/regression.ok",

@@ -1,0 +1,85 @@
+# Values published by Yang & Deng (2019) and the tolerances the workflow checks them to.
+# These are the only numbers typed in by hand; the checks rule recomputes each
+# "reproduced" value from the parameters given here, independent of config.yaml.
+#
+# A check: name, quantity (h0_over_H, E_h, K, min_width_rankine, min_width_coulomb), the
+# method and parameters it is computed with (a list broadcasts; reduce: mean averages),
+# the published value, the tolerance (absolute), strict (a failed strict check fails the
+# regression target), and where in the paper the value stands.
+
+table2:
+  widths: [2.0, 2.5, 3.0, 3.5, 4.0]
+  parameters: {H: 8.5, gamma: 18.0, phi: 30.0, delta: 20.0}
+  rows:
+    coulomb: [0.33, 0.33, 0.33, 0.33, 0.33]
+    experiment: [0.43, 0.42, 0.43, 0.41, 0.41]
+    presented_approach: [0.391, 0.380, 0.392, 0.371, 0.372]
+  averages:
+    coulomb: 0.33
+    experiment: 0.42
+    presented_approach: 0.381
+
+checks:
+  - name: "Table 2: h0/H, average over b = 2.0-4.0 m"
+    quantity: h0_over_H
+    method: paper
+    parameters: {H: 8.5, b: [2.0, 2.5, 3.0, 3.5, 4.0], gamma: 18.0, phi: 30.0, delta: 20.0}
+    reduce: mean
+    published: 0.381
+    tolerance: 0.001
+    strict: true
+    source: "Table 2, presented approach, average"
+  - {name: "Table 2: h0/H at b = 2.0 m", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 2.0, gamma: 18.0, phi: 30.0, delta: 20.0},
+     published: 0.391, tolerance: 0.012, strict: true, source: "Table 2, presented approach"}
+  - {name: "Table 2: h0/H at b = 2.5 m", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 2.5, gamma: 18.0, phi: 30.0, delta: 20.0},
+     published: 0.380, tolerance: 0.012, strict: true, source: "Table 2, presented approach"}
+  - {name: "Table 2: h0/H at b = 3.0 m", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 3.0, gamma: 18.0, phi: 30.0, delta: 20.0},
+     published: 0.392, tolerance: 0.012, strict: true, source: "Table 2, presented approach"}
+  - {name: "Table 2: h0/H at b = 3.5 m", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 3.5, gamma: 18.0, phi: 30.0, delta: 20.0},
+     published: 0.371, tolerance: 0.012, strict: true, source: "Table 2, presented approach"}
+  - {name: "Table 2: h0/H at b = 4.0 m", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 4.0, gamma: 18.0, phi: 30.0, delta: 20.0},
+     published: 0.372, tolerance: 0.012, strict: true, source: "Table 2, presented approach"}
+  - {name: "Table 2: Coulomb h0/H", quantity: h0_over_H, method: coulomb,
+     parameters: {H: 8.5, b: 3.0, gamma: 18.0, phi: 30.0, delta: 20.0},
+     published: 0.33, tolerance: 0.005, strict: false, source: "Table 2, Coulomb theory"}
+  - {name: "Figure 14: h0/H at phi = 22 deg", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 3.0, gamma: 18.0, phi: 22.0, delta: 20.0},
+     published: 0.408, tolerance: 0.001, strict: true, source: "Section 6, Figure 14"}
+  - {name: "Figure 14: h0/H at phi = 38 deg", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 3.0, gamma: 18.0, phi: 38.0, delta: 20.0},
+     published: 0.368, tolerance: 0.001, strict: true, source: "Section 6, Figure 14"}
+  - {name: "Figure 14: h0/H at delta = 6 deg", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 3.0, gamma: 18.0, phi: 30.0, delta: 6.0},
+     published: 0.344, tolerance: 0.001, strict: true, source: "Section 6, Figure 14"}
+  - {name: "Figure 14: h0/H at delta = 20 deg", quantity: h0_over_H, method: paper,
+     parameters: {H: 8.5, b: 3.0, gamma: 18.0, phi: 30.0, delta: 20.0},
+     published: 0.380, tolerance: 0.001, strict: true, source: "Section 6, Figure 14"}
+  - name: "Rankine limit: h0/H of the method at delta = 0"
+    quantity: h0_over_H
+    method: paper
+    parameters: {H: 8.5, b: [1.0, 3.0, 8.0], gamma: 18.0, phi: [20.0, 30.0, 40.0], delta: 0.0}
+    reduce: max_deviation
+    published: 0.3333333333333333
+    tolerance: 1.0e-12
+    strict: true
+    source: "Equation 5 reduces to Rankine at delta = 0 (paper/README.md)"
+  - name: "Rankine limit: E_h of the method at delta = 0 over Ka gamma H^2 / 2"
+    quantity: E_h_over_rankine
+    method: paper
+    parameters: {H: 8.5, b: [1.0, 3.0, 8.0], gamma: 18.0, phi: [20.0, 30.0, 40.0], delta: 0.0}
+    reduce: max_deviation
+    published: 1.0
+    tolerance: 1.0e-12
+    strict: true
+    source: "Equation 5 reduces to Rankine at delta = 0 (paper/README.md)"
+  - {name: "Section 3: minimum width for a full Rankine wedge (m)", quantity: min_width_rankine,
+     parameters: {H: 8.5, phi: 30.0}, published: 5.0, tolerance: 0.1, strict: false,
+     source: "Section 3 (the paper rounds H / tan 60 deg)"}
+  - {name: "Section 3: minimum width for a full Coulomb wedge (m)", quantity: min_width_coulomb,
+     parameters: {H: 8.5, phi: 30.0, delta: 20.0}, published: 5.889, tolerance: 0.02,
+     strict: false, source: "Section 3 (the wall friction behind this value is not stated)"}

@@ -1,0 +1,41 @@
+# Figure captions of the HTML report: Jinja templates rendered with the configuration
+# (config), the figure's case parameters (case) and the study parameters (study).
+fig09:
+  title: "Figure 9. Case 1: the method against the classic theories"
+  caption: >-
+    Lateral earth pressure on a translating rigid wall, {{ case.source }}: H = {{ case.H }} m,
+    b = {{ case.b }} m, gamma = {{ case.gamma }} kN/m3, phi = {{ case.phi }} deg,
+    delta = {{ case.delta }} deg, q = {{ case.q }} kPa. Analytical, no DEM involved.
+    {{ measured_note }}
+fig10:
+  title: "Figure 10. Case 2: the method against the classic theories"
+  caption: >-
+    Lateral earth pressure on a translating rigid wall, {{ case.source }}: H = {{ case.H }} m,
+    b = {{ case.b }} m, gamma = {{ case.gamma }} kN/m3, phi = {{ case.phi }} deg,
+    delta = {{ case.delta }} deg, q = {{ case.q }} kPa. Analytical, no DEM involved.
+    {{ measured_note }}
+fig11:
+  title: "Figure 11. Effect of the backfill width b"
+  caption: >-
+    Profiles of the presented approach for b = {{ config.analytic.sweeps.width | join(', ') }} m;
+    H = {{ study.H }} m, gamma = {{ study.gamma }} kN/m3, phi = {{ study.phi }} deg,
+    delta = {{ study.delta }} deg, q = {{ study.q }} kPa.
+fig12:
+  title: "Figure 12. Effect of the soil friction angle phi"
+  caption: >-
+    Profiles of the presented approach for phi = {{ config.analytic.sweeps.phi | join(', ') }} deg;
+    H = {{ study.H }} m, b = {{ study.b }} m, gamma = {{ study.gamma }} kN/m3,
+    delta = {{ study.delta }} deg, q = {{ study.q }} kPa.
+fig13:
+  title: "Figure 13. Effect of the wall friction angle delta"
+  caption: >-
+    Profiles of the presented approach for delta = {{ config.analytic.sweeps.delta | join(', ') }} deg;
+    H = {{ study.H }} m, b = {{ study.b }} m, gamma = {{ study.gamma }} kN/m3,
+    phi = {{ study.phi }} deg, q = {{ study.q }} kPa.
+fig14:
+  title: "Figure 14. Height of the resultant h0/H against phi and delta"
+  caption: >-
+    Left: phi from {{ config.analytic.location.phi.from }} to {{ config.analytic.location.phi.to }} deg
+    at delta = {{ study.delta }} deg; right: delta from {{ config.analytic.location.delta.from }} to
+    {{ config.analytic.location.delta.to }} deg at phi = {{ study.phi }} deg; H = {{ study.H }} m,
+    b = {{ study.b }} m, gamma = {{ study.gamma }} kN/m3. Squares: the end points the paper states.

@@ -1,0 +1,219 @@
+"""Pure computations of the DEM stages: packing measures, wall-force zones, plateau test,
+inertial number. numpy only. Discs are 1 m thick (out of plane); forces per disc contact are
+therefore forces per metre run (N/m), stresses N/m / m = Pa, reported in kPa.
+
+Heights y are measured upwards from the bottom wall (y = 0); depths z are measured
+downwards from the top of the fill (z = 0 at y = cushion + H, z = H at the cushion top).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+G_M_S2 = 9.81  # gravity used by the DEM stages (paper: 9.81 m/s2)
+
+
+# --- discs and packings ---------------------------------------------------------------
+
+def disc_mass_kg(density_kg_m3, radius_m):
+    """Mass of a disc of 1 m thickness: rho pi r^2 (kg)."""
+    return density_kg_m3 * math.pi * np.square(radius_m)
+
+
+def disc_inertia_kg_m2(mass_kg, radius_m):
+    """Polar moment of inertia of a uniform disc: m r^2 / 2 (kg m2)."""
+    return 0.5 * mass_kg * np.square(radius_m)
+
+
+def mean_square_radius_uniform(r_min_m: float, r_max_m: float) -> float:
+    """E[r^2] (m2) of radii uniform in [r_min, r_max]: (a^2 + a b + b^2) / 3."""
+    return (r_min_m ** 2 + r_min_m * r_max_m + r_max_m ** 2) / 3.0
+
+
+def layer_particle_count(width_m, height_m, porosity, r_min_m, r_max_m) -> int:
+    """Number of discs (uniform radii) that fill width x height at the given porosity."""
+    solid = width_m * height_m * (1.0 - porosity)
+    return max(1, int(round(solid / (math.pi * mean_square_radius_uniform(r_min_m, r_max_m)))))
+
+
+def disc_area_below(y_centre_m, radius_m, level_m):
+    """Area (m2 per m thickness) of each disc lying below the horizontal line y = level."""
+    y = np.asarray(y_centre_m, dtype=float)
+    r = np.asarray(radius_m, dtype=float)
+    h = np.clip(level_m - (y - r), 0.0, 2.0 * r)  # height of the part below the line
+    d = r - h
+    ratio = np.divide(d, r, out=np.zeros_like(d), where=r > 0)
+    return r * r * np.arccos(np.clip(ratio, -1.0, 1.0)) - d * np.sqrt(np.maximum(2.0 * r * h - h * h, 0.0))
+
+
+def disc_area_in_strip(y_centre_m, radius_m, y_low_m, y_high_m) -> float:
+    """Total disc area (m2 per m thickness) between the horizontal lines y_low < y_high."""
+    return float(np.sum(disc_area_below(y_centre_m, radius_m, y_high_m)
+                        - disc_area_below(y_centre_m, radius_m, y_low_m)))
+
+
+def porosity_in_strip(y_centre_m, radius_m, width_m, y_low_m, y_high_m) -> float:
+    """Area porosity of the full-width strip y_low < y < y_high of a box of width_m."""
+    if not y_high_m > y_low_m or not width_m > 0:
+        raise ValueError(f"empty strip: y from {y_low_m} to {y_high_m} m, width {width_m} m")
+    solid = disc_area_in_strip(y_centre_m, radius_m, y_low_m, y_high_m)
+    return 1.0 - solid / (width_m * (y_high_m - y_low_m))
+
+
+def unit_weight_kN_m3(density_kg_m3: float, porosity: float, g_m_s2: float = G_M_S2) -> float:
+    """Bulk unit weight rho g (1 - n) in kN/m3."""
+    return density_kg_m3 * g_m_s2 * (1.0 - porosity) / 1000.0
+
+
+def density_for_unit_weight(gamma_kN_m3: float, porosity: float, g_m_s2: float = G_M_S2) -> float:
+    """Particle density (kg/m3) giving a bulk unit weight gamma (kN/m3) at porosity n."""
+    if not 0.0 <= porosity < 1.0:
+        raise ValueError(f"porosity {porosity} outside [0, 1)")
+    return gamma_kN_m3 * 1000.0 / (g_m_s2 * (1.0 - porosity))
+
+
+# --- wall forces ----------------------------------------------------------------------
+
+def zone_edges_depth_m(H_m: float, n_zones: int) -> np.ndarray:
+    """Depths (m below the fill top) of the n_zones + 1 zone edges, zone 0 at the top."""
+    return np.linspace(0.0, H_m, n_zones + 1)
+
+
+def bin_wall_forces(contact_y_m, normal_N, shear_N, fill_base_m: float, H_m: float,
+                    n_zones: int) -> dict:
+    """Bin one wall's contact forces into n_zones equal zones over the fill height.
+
+    contact_y_m: contact point heights above the bottom (m); normal_N / shear_N: the force
+    each contact exerts on the wall normal to it (positive = pushing the wall away from
+    the fill) and along it (positive = dragging the wall downwards), N per m run.
+    Contacts above the fill top go to zone 0; contacts below the fill base (cushion) are
+    not in any zone and are summed separately. Stresses are zone force / (zone height x
+    1 m), in kPa.
+    """
+    y = np.asarray(contact_y_m, dtype=float).reshape(-1)
+    fn = np.asarray(normal_N, dtype=float).reshape(-1)
+    fs = np.asarray(shear_N, dtype=float).reshape(-1)
+    dz = H_m / n_zones
+    depth = fill_base_m + H_m - y
+    in_fill = depth <= H_m
+    zone = np.clip(np.floor(depth / dz).astype(int), 0, n_zones - 1)
+    zone_fill = zone[in_fill]
+    normal = np.bincount(zone_fill, weights=fn[in_fill], minlength=n_zones)
+    shear = np.bincount(zone_fill, weights=fs[in_fill], minlength=n_zones)
+    count = np.bincount(zone_fill, minlength=n_zones)
+    return {
+        "sigma_kPa": normal / dz / 1000.0,
+        "tau_kPa": shear / dz / 1000.0,
+        "contacts": count.astype(int),
+        "normal_N": float(np.sum(normal)),
+        "shear_N": float(np.sum(shear)),
+        "below_fill_normal_N": float(np.sum(fn[~in_fill])),
+        "below_fill_shear_N": float(np.sum(fs[~in_fill])),
+        "below_fill_contacts": int(np.count_nonzero(~in_fill)),
+    }
+
+
+def resultant_height_m(contact_y_m, normal_N, fill_base_m: float) -> float:
+    """Height above the fill base (m) of the resultant of the normal forces; nan if none."""
+    y = np.asarray(contact_y_m, dtype=float).reshape(-1)
+    fn = np.asarray(normal_N, dtype=float).reshape(-1)
+    keep = y >= fill_base_m
+    total = float(np.sum(fn[keep]))
+    if total == 0.0:
+        return float("nan")
+    return float(np.sum(fn[keep] * (y[keep] - fill_base_m)) / total)
+
+
+def earth_pressure_coefficient(force_kN_m: float, gamma_kN_m3: float, H_m: float) -> float:
+    """K = E / (0.5 gamma H^2): a wall's normal force (kN/m) over the hydrostatic one."""
+    return force_kN_m / (0.5 * gamma_kN_m3 * H_m * H_m)
+
+
+# --- loading --------------------------------------------------------------------------
+
+PLATEAU_CRITERION = (
+    "least-squares line of the retaining-wall normal force against wall displacement over "
+    "a trailing window of plateau_window_fraction x displacement_m; the force has levelled "
+    "off where |slope x window| / |mean force in the window| <= plateau_rel_change. "
+    "reached: the criterion holds for the window ending at the end of motion; "
+    "onset_displacement_m: the smallest window end from which it holds for every later "
+    "window end (null if not reached)"
+)
+
+
+def plateau_relative_change(displacement_m, force, window_m: float) -> np.ndarray:
+    """For each row, the relative force change |slope x window| / |mean| of the least
+    squares line over rows with displacement in [d - window, d]; nan where the window does
+    not fit (d < window) or holds fewer than 3 rows."""
+    d = np.asarray(displacement_m, dtype=float)
+    f = np.asarray(force, dtype=float)
+    out = np.full(d.shape, np.nan)
+    tiny = 1e-12 * max(window_m, 1e-300)
+    for j in range(d.size):
+        if d[j] < window_m - tiny:
+            continue
+        sel = (d >= d[j] - window_m - tiny) & (d <= d[j])
+        if np.count_nonzero(sel) < 3:
+            continue
+        x, y = d[sel], f[sel]
+        xm, ym = x.mean(), y.mean()
+        sxx = np.sum((x - xm) ** 2)
+        if sxx == 0.0 or ym == 0.0:
+            continue
+        slope = np.sum((x - xm) * (y - ym)) / sxx
+        out[j] = abs(slope * window_m) / abs(ym)
+    return out
+
+
+def detect_plateau(displacement_m, force, total_displacement_m: float,
+                   window_fraction: float, rel_change: float) -> dict:
+    """Active-plateau test of a force-displacement history (see PLATEAU_CRITERION)."""
+    d = np.asarray(displacement_m, dtype=float)
+    window = window_fraction * total_displacement_m
+    rel = plateau_relative_change(d, force, window)
+    ok = np.isfinite(rel) & (rel <= rel_change)
+    finite = np.flatnonzero(np.isfinite(rel))
+    final = float(rel[finite[-1]]) if finite.size else float("nan")
+    reached = bool(finite.size and ok[finite[-1]])
+    onset = None
+    if reached:
+        first = finite[-1]
+        for j in finite[::-1]:
+            if not ok[j]:
+                break
+            first = j
+        onset = float(d[first])
+    return {
+        "reached": reached,
+        "onset_displacement_m": onset,
+        "final_relative_change": final,
+        "window_m": float(window),
+        "window_fraction": float(window_fraction),
+        "threshold": float(rel_change),
+        "criterion": PLATEAU_CRITERION,
+    }
+
+
+INERTIAL_NUMBER_DEFINITION = (
+    "I = gamma_dot d sqrt(rho / p) with gamma_dot = v / b (wall speed over backfill width), "
+    "d = mean particle diameter r_min + r_max, rho = particle density, p = vertical stress "
+    "gamma H / 2 at mid-depth of the fill"
+)
+
+
+def inertial_number(speed_m_s, width_m, diameter_m, density_kg_m3, pressure_kPa):
+    """Inertial number I = (v / b) d sqrt(rho / p) (p in kPa, converted to Pa)."""
+    return (speed_m_s / width_m) * diameter_m * np.sqrt(density_kg_m3 / (pressure_kPa * 1000.0))
+
+
+def speed_for_inertial_number(inertial, width_m, diameter_m, density_kg_m3, pressure_kPa):
+    """Wall speed (m/s) at which the inertial number equals the given value."""
+    return inertial * width_m / (diameter_m * np.sqrt(density_kg_m3 / (pressure_kPa * 1000.0)))
+
+
+def motion_steps(displacement_m: float, speed_m_s: float, dt_max_s: float) -> tuple[int, float]:
+    """Whole number of steps n and time step dt <= dt_max with n v dt = displacement."""
+    n = max(1, int(math.ceil(displacement_m / (speed_m_s * dt_max_s) - 1e-9)))
+    return n, displacement_m / (speed_m_s * n)

@@ -1,0 +1,211 @@
+"""Validation of the spec JSON of the two DEM stages, before anything is built.
+
+Every failure is a SpecError whose one-line message names the key, the value and the
+allowed range. Unknown keys and missing required keys are errors too. Units are in the key
+names (m, m/s, N/m, kN/m3, s); friction values are coefficients (tan of the angle).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from typing import NamedTuple
+
+REQUIRED = object()
+
+
+class SpecError(ValueError):
+    """A spec value the DEM stage refuses; the message is one line."""
+
+
+class Param(NamedTuple):
+    kind: type  # float or int
+    lower: float
+    upper: float
+    lower_open: bool
+    upper_open: bool
+    default: object
+    doc: str
+
+
+def _p(kind, lower, upper, lower_open=False, upper_open=False, default=REQUIRED, doc=""):
+    return Param(kind, lower, upper, lower_open, upper_open, default, doc)
+
+
+_SHARED = {
+    "damping": _p(float, 0.0, 1.0, upper_open=True,
+                  doc="local (non-viscous) damping of NewtonIntegrator, dimensionless"),
+    "dt_safety": _p(float, 0.0, 100.0, lower_open=True,
+                    doc="GlobalStiffnessTimeStepper safety factor; > 1 is unstable "
+                        "(kept allowed so the blow-up detector can be tested)"),
+    "tolerance": _p(float, 0.0, 1.0, lower_open=True, upper_open=True,
+                    doc="equilibrium criterion: YADE unbalancedForce() (mean residual force "
+                        "over mean contact force) at or below this value"),
+    "checkpoint_every_s": _p(float, 0.0, 1e6, lower_open=True,
+                             doc="wall-clock seconds between checkpoints"),
+    "max_steps": _p(int, 1, 1e10,
+                    doc="safety cap on the total number of time steps of the run; "
+                        "reaching it is an error"),
+    "check_every_steps": _p(int, 1, 1e6, default=200,
+                            doc="steps between equilibrium / blow-up checks"),
+}
+
+DEPOSIT = {
+    "b_m": _p(float, 0.0, 100.0, lower_open=True, doc="backfill width between the walls, m"),
+    "H_m": _p(float, 0.0, 100.0, lower_open=True, doc="fill height above the cushion, m"),
+    "cushion_m": _p(float, 0.0, 10.0, lower_open=True,
+                    doc="height of the fixed cushion layer under the fill, m"),
+    "radius_min_m": _p(float, 0.0, 1.0, lower_open=True, doc="smallest disc radius, m"),
+    "radius_max_m": _p(float, 0.0, 1.0, lower_open=True, doc="largest disc radius, m"),
+    "seed": _p(int, 0, 20_000_000, doc="random seed; layer k uses seed*100 + k + 1"),
+    "n_layers": _p(int, 1, 99, doc="number of horizontal layers deposited one after another"),
+    "gamma_target_kN_m3": _p(float, 1.0, 30.0,
+                             doc="unit weight the particle density is scaled to, kN/m3"),
+    "mu_deposit": _p(float, 0.0, 10.0,
+                     doc="grain-grain friction coefficient during deposition "
+                         "(walls are frictionless during deposition)"),
+    "kn_particle_N_m": _p(float, 0.0, 1e12, lower_open=True,
+                          doc="particle normal stiffness (material value), N/m"),
+    "ks_particle_N_m": _p(float, 0.0, 1e12, lower_open=True,
+                          doc="particle shear stiffness (material value), N/m"),
+    "kn_wall_N_m": _p(float, 0.0, 1e13, lower_open=True,
+                      doc="wall normal stiffness (material value), N/m"),
+    "ks_wall_N_m": _p(float, 0.0, 1e13, lower_open=True,
+                      doc="wall shear stiffness (material value), N/m"),
+    **_SHARED,
+    "density_nominal_kg_m3": _p(float, 100.0, 20000.0, default=1900.0,
+                                doc="particle density during deposition before the "
+                                    "rescaling to gamma_target, kg/m3"),
+    "porosity_guess": _p(float, 0.05, 0.6, default=0.18,
+                         doc="first guess of the settled porosity, used to size layer 1 "
+                             "(later layers use the porosity measured so far)"),
+    "cloud_solid_fraction": _p(float, 0.05, 0.5, default=0.35,
+                               doc="solid area fraction of each generated (loose) layer cloud"),
+}
+
+TRANSLATE = {
+    "mu_s": _p(float, 0.0, 10.0, doc="grain-grain friction coefficient during loading"),
+    "mu_w": _p(float, 0.0, 10.0, doc="grain-wall friction coefficient (both walls)"),
+    "wall_speed_m_s": _p(float, 0.0, 10.0, lower_open=True,
+                         doc="speed of the retaining wall moving away from the fill, m/s"),
+    "displacement_m": _p(float, 0.0, 1.0, lower_open=True,
+                         doc="total wall displacement, m (paper: 0.001 H)"),
+    "n_zones": _p(int, 1, 1000, doc="number of equal measurement zones over the fill height"),
+    "history_every_m": _p(float, 0.0, 1.0, lower_open=True,
+                          doc="wall displacement between history rows while moving, m"),
+    **_SHARED,
+    "plateau_window_fraction": _p(float, 0.0, 1.0, lower_open=True, default=0.25,
+                                  doc="trailing window of the plateau test, as a fraction "
+                                      "of the total displacement"),
+    "plateau_rel_change": _p(float, 0.0, 1.0, lower_open=True, default=0.02,
+                             doc="plateau reached when the least-squares change of the "
+                                 "retaining-wall force over the window is at most this "
+                                 "fraction of its mean"),
+}
+
+
+def describe_range(param: Param) -> str:
+    """Allowed range as text, e.g. '(0, 100] (float)'."""
+    def fmt(value):
+        return f"{value:g}" if isinstance(value, float) else str(value)
+    left = "(" if param.lower_open else "["
+    right = ")" if param.upper_open else "]"
+    return f"{left}{fmt(param.lower)}, {fmt(param.upper)}{right} ({param.kind.__name__})"
+
+
+def _coerce(name: str, key: str, value, param: Param):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SpecError(f"{name} spec: key '{key}' = {value!r} is not a number; "
+                        f"allowed {describe_range(param)}")
+    if param.kind is int:
+        if isinstance(value, float) and not value.is_integer():
+            raise SpecError(f"{name} spec: key '{key}' = {value!r} is not an integer; "
+                            f"allowed {describe_range(param)}")
+        value = int(value)
+    else:
+        value = float(value)
+        if not math.isfinite(value):
+            raise SpecError(f"{name} spec: key '{key}' = {value!r} is not finite; "
+                            f"allowed {describe_range(param)}")
+    below = value <= param.lower if param.lower_open else value < param.lower
+    above = value >= param.upper if param.upper_open else value > param.upper
+    if below or above:
+        raise SpecError(f"{name} spec: key '{key}' = {value!r} is outside the allowed range "
+                        f"{describe_range(param)}")
+    return value
+
+
+def validate(spec, params: dict, name: str) -> dict:
+    """Return a copy of spec with defaults filled and numbers coerced, or raise SpecError."""
+    if not isinstance(spec, dict):
+        raise SpecError(f"{name} spec: expected a JSON object, got {type(spec).__name__}")
+    unknown = sorted(set(spec) - set(params))
+    if unknown:
+        raise SpecError(f"{name} spec: unknown key '{unknown[0]}' = {spec[unknown[0]]!r}; "
+                        f"allowed keys: {', '.join(sorted(params))}")
+    out = {}
+    for key, param in params.items():
+        if key not in spec:
+            if param.default is REQUIRED:
+                raise SpecError(f"{name} spec: missing required key '{key}' "
+                                f"(allowed {describe_range(param)})")
+            out[key] = param.default
+        else:
+            out[key] = _coerce(name, key, spec[key], param)
+    return out
+
+
+def validate_deposit(spec) -> dict:
+    """Validated deposit spec (see DEPOSIT), including the cross-key checks."""
+    out = validate(spec, DEPOSIT, "deposit")
+    r_min, r_max = out["radius_min_m"], out["radius_max_m"]
+    if r_min > r_max:
+        raise SpecError(f"deposit spec: key 'radius_min_m' = {r_min!r} exceeds "
+                        f"radius_max_m = {r_max!r}; allowed (0, radius_max_m]")
+    if out["b_m"] < 4.0 * r_max:
+        raise SpecError(f"deposit spec: key 'b_m' = {out['b_m']!r} is narrower than "
+                        f"4 radius_max_m = {4 * r_max!r}; allowed [4 radius_max_m, 100]")
+    if out["cushion_m"] < 2.0 * r_max:
+        raise SpecError(f"deposit spec: key 'cushion_m' = {out['cushion_m']!r} is below "
+                        f"2 radius_max_m = {2 * r_max!r}; allowed [2 radius_max_m, 10]")
+    layer = (out["H_m"] + out["cushion_m"]) / out["n_layers"]
+    if layer < 4.0 * r_max:
+        raise SpecError(f"deposit spec: key 'n_layers' = {out['n_layers']!r} gives layers of "
+                        f"{layer:g} m, thinner than 4 radius_max_m = {4 * r_max:g} m; allowed "
+                        f"[1, (H_m + cushion_m) / (4 radius_max_m)]")
+    if out["H_m"] < 4.0 * r_max:
+        raise SpecError(f"deposit spec: key 'H_m' = {out['H_m']!r} is below 4 radius_max_m "
+                        f"= {4 * r_max!r}; allowed [4 radius_max_m, 100]")
+    return out
+
+
+def validate_translate(spec, b_m: float | None = None) -> dict:
+    """Validated translate spec (see TRANSLATE). b_m (m), when given, bounds the wall
+    displacement from above (the wall may not move further than the backfill width)."""
+    out = validate(spec, TRANSLATE, "translate")
+    if out["history_every_m"] > out["displacement_m"]:
+        raise SpecError(f"translate spec: key 'history_every_m' = {out['history_every_m']!r} "
+                        f"exceeds displacement_m = {out['displacement_m']!r}; allowed "
+                        f"(0, displacement_m]")
+    if b_m is not None and out["displacement_m"] > b_m:
+        raise SpecError(f"translate spec: key 'displacement_m' = {out['displacement_m']!r} "
+                        f"exceeds the deposit width b_m = {b_m!r}; allowed (0, b_m]")
+    return out
+
+
+def load_json(path) -> object:
+    """Parse a JSON file; a syntax error becomes a SpecError naming the file."""
+    try:
+        with open(path, encoding="utf-8") as handle:
+            return json.load(handle)
+    except json.JSONDecodeError as error:
+        raise SpecError(f"spec file {path}: invalid JSON ({error})") from None
+    except OSError as error:
+        raise SpecError(f"spec file {path}: cannot read ({error.strerror})") from None
+
+
+def spec_hash(spec: dict) -> str:
+    """sha256 of the canonical JSON of a spec (sorted keys): identifies a run's inputs."""
+    text = json.dumps(spec, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()

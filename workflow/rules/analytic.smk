@@ -1,0 +1,67 @@
+# Stage 5 of DESIGN.md: the analytical method and the classic theories -> CSV tables.
+
+
+rule analytic_case:
+    input:
+        solver=SOLVER_SOURCES,
+    output:
+        profiles="results/analytic/cases/{case}_profiles.csv",
+        resultants="results/analytic/cases/{case}_resultants.csv",
+    log:
+        "logs/analytic/case_{case}.log",
+    benchmark:
+        "results/benchmarks/analytic_case/{case}.tsv"
+    params:
+        parameters=case_parameters,
+        points=ANALYTIC["profile_points"],
+    script:
+        "../scripts/analytic_case.py"
+
+
+rule analytic_sweep:
+    input:
+        solver=SOLVER_SOURCES,
+    output:
+        "results/analytic/sweeps/{sweep}.csv",
+    log:
+        "logs/analytic/sweep_{sweep}.log",
+    benchmark:
+        "results/benchmarks/analytic_sweep/{sweep}.tsv"
+    params:
+        study=ANALYTIC["study"],
+        values=sweep_values,
+        points=ANALYTIC["profile_points"],
+    script:
+        "../scripts/analytic_sweep.py"
+
+
+rule analytic_location:
+    input:
+        solver=SOLVER_SOURCES,
+    output:
+        "results/analytic/location/{parameter}.csv",
+    log:
+        "logs/analytic/location_{parameter}.log",
+    benchmark:
+        "results/benchmarks/analytic_location/{parameter}.tsv"
+    params:
+        study=ANALYTIC["study"],
+        span=location_range,
+    script:
+        "../scripts/analytic_location.py"
+
+
+rule analytic_table2:
+    input:
+        solver=SOLVER_SOURCES,
+    output:
+        "results/analytic/table2.csv",
+    log:
+        "logs/analytic/table2.log",
+    benchmark:
+        "results/benchmarks/analytic_table2.tsv"
+    params:
+        study=ANALYTIC["study"],
+        widths=ANALYTIC["table2_widths"],
+    script:
+        "../scripts/analytic_table2.py"

@@ -1,0 +1,105 @@
+# Helpers shared by the rules: config validation, the figure registry, input functions.
+import json
+import os
+import shlex
+import sys
+from pathlib import Path
+
+from narrowbackfill.config import ConfigError, validate_config
+
+try:
+    validate_config(config, workflow.source_path("../schemas/config.schema.yaml"))
+except ConfigError as error:
+    raise ValueError(f"config error: {error}") from None
+
+# Shell jobs (papermill) use the tools of the environment Snakemake runs in, activated or not.
+os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"
+
+ANALYTIC = config["analytic"]
+# Source files of the solver: a change to them reruns the analytical jobs.
+SOLVER_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill").glob("*.py"))
+SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
+CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cases"].items()}
+FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, "fig14"])
+
+
+wildcard_constraints:
+    case="|".join(ANALYTIC["cases"]),
+    sweep="|".join(SWEEP_FIGURES.values()),
+    parameter="phi|delta",
+    figure="fig[0-9][0-9]",
+
+
+def case_parameters(wildcards):
+    case = ANALYTIC["cases"][wildcards.case]
+    return {key: case[key] for key in ("H", "b", "gamma", "phi", "delta", "q")}
+
+
+def sweep_values(wildcards):
+    return ANALYTIC["sweeps"][wildcards.sweep]
+
+
+def location_range(wildcards):
+    return ANALYTIC["location"][wildcards.parameter]
+
+
+def measured_points(case):
+    """A user-supplied CSV of measured points for a case, or nothing (config/measured/README.md)."""
+    path = Path("config/measured") / f"{case}.csv"
+    return [str(path)] if path.exists() else []
+
+
+def figure_inputs(wildcards):
+    figure = wildcards.figure
+    if figure in CASE_FIGURES:
+        case = CASE_FIGURES[figure]
+        return {"notebook": "notebooks/fig_case.ipynb",
+                "profiles": f"results/analytic/cases/{case}_profiles.csv",
+                "resultants": f"results/analytic/cases/{case}_resultants.csv",
+                "measured": measured_points(case)}
+    if figure in SWEEP_FIGURES:
+        return {"notebook": "notebooks/fig_sweep.ipynb",
+                "sweep": f"results/analytic/sweeps/{SWEEP_FIGURES[figure]}.csv"}
+    if figure == "fig14":
+        return {"notebook": "notebooks/fig_location.ipynb",
+                "phi": "results/analytic/location/phi.csv",
+                "delta": "results/analytic/location/delta.csv",
+                "paper": "config/paper.yaml"}
+    raise ValueError(f"figure = {figure!r} is not one of {', '.join(FIGURES)}")
+
+
+def figure_parameters(wildcards, input, output):
+    """Papermill parameters of a figure notebook, as one shell-quoted YAML (JSON) document."""
+    parameters = {name: str(path) for name, path in input.items() if name != "notebook"}
+    parameters.update(figure=wildcards.figure, png=output.png, pdf=output.pdf, csv=output.csv)
+    if wildcards.figure in CASE_FIGURES:
+        case = CASE_FIGURES[wildcards.figure]
+        parameters.update(case=case, source=ANALYTIC["cases"][case]["source"],
+                          measured=str(input.measured) if input.measured else "")
+    return shlex.quote(json.dumps(parameters, sort_keys=True))
+
+
+def report_inputs(wildcards):
+    return {
+        "figures": expand("results/figures/{figure}.png", figure=FIGURES),
+        "figure_data": expand("results/figures/{figure}.csv", figure=FIGURES),
+        "table2": "results/analytic/table2.csv",
+        "checks": "results/checks.csv",
+        "resultants": expand("results/analytic/cases/{case}_resultants.csv", case=ANALYTIC["cases"]),
+        "benchmarks": benchmark_files(),
+        "paper": "config/paper.yaml",
+        "captions": "report/captions.yaml",
+        "template": "report/template.html.j2",
+    }
+
+
+def benchmark_files():
+    """The benchmark TSV of every job upstream of the report (run time and memory per rule)."""
+    return [
+        *expand("results/benchmarks/analytic_case/{case}.tsv", case=ANALYTIC["cases"]),
+        *expand("results/benchmarks/analytic_sweep/{sweep}.tsv", sweep=SWEEP_FIGURES.values()),
+        *expand("results/benchmarks/analytic_location/{parameter}.tsv", parameter=["phi", "delta"]),
+        "results/benchmarks/analytic_table2.tsv",
+        *expand("results/benchmarks/figure/{figure}.tsv", figure=FIGURES),
+        "results/benchmarks/checks.tsv",
+    ]

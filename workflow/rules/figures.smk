@@ -1,0 +1,20 @@
+# Stage 6: one papermill-executed notebook per figure, reading the CSV a rule wrote.
+
+
+rule figure:
+    input:
+        unpack(figure_inputs),
+    output:
+        png="results/figures/{figure}.png",
+        pdf="results/figures/{figure}.pdf",
+        csv="results/figures/{figure}.csv",
+        notebook="results/notebooks/{figure}.ipynb",
+    log:
+        "logs/figures/{figure}.log",
+    benchmark:
+        "results/benchmarks/figure/{figure}.tsv"
+    params:
+        parameters=figure_parameters,
+    shell:
+        "papermill {input.notebook:q} {output.notebook:q} --kernel python3 --no-progress-bar "
+        "--parameters_yaml {params.parameters} > {log:q} 2>&1"

@@ -1,0 +1,56 @@
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+from pathlib import Path
+
+import jinja2
+import pandas as pd
+import yaml
+
+from narrowbackfill import report
+from narrowbackfill.io import write_text
+
+config = snakemake.params.config
+with open(snakemake.input.paper) as stream:
+    paper = yaml.safe_load(stream)
+with open(snakemake.input.captions) as stream:
+    captions = yaml.safe_load(stream)
+
+cases_by_figure = {f"fig{case['figure']:02d}": case for case in config["analytic"]["cases"].values()}
+figures = []
+for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
+    name = Path(png).stem
+    case = cases_by_figure.get(name, {})
+    measured = Path("config/measured") / f"{next((k for k, v in config['analytic']['cases'].items() if v is case), '')}.csv"
+    measured_note = (f"Measured points: {measured} (user supplied)." if case and measured.is_file() else
+                     "No measured points were supplied (config/measured/ is empty for this case); "
+                     "the paper's measurements are not available to this project." if case else "")
+    variables = {"config": config, "case": case, "study": config["analytic"]["study"],
+                 "measured_note": measured_note}
+    entry = captions[name]
+    figures.append({
+        "name": name, "title": entry["title"],
+        "caption": jinja2.Template(entry["caption"]).render(**variables),
+        "image": report.data_uri(png, "image/png"),
+        "csv": report.data_uri(csv, "text/csv"), "csv_name": Path(csv).name,
+    })
+
+checks = pd.read_csv(snakemake.input.checks)
+table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"])
+resultants = pd.concat([pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", ""))
+                        for path in snakemake.input.resultants], ignore_index=True)
+runtimes = report.runtime_rows(snakemake.input.benchmarks)
+
+environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(snakemake.input.template).parent),
+                                 autoescape=jinja2.select_autoescape(["html", "j2"]))
+html = environment.get_template(Path(snakemake.input.template).name).render(
+    config=config, config_yaml=yaml.safe_dump(config, sort_keys=False),
+    figures=figures, checks=checks.to_dict("records"),
+    strict_failed=int(((~checks["passed"]) & checks["strict"]).sum()),
+    table2=table2, resultants=resultants, runtimes=runtimes,
+    total_seconds=float(runtimes["seconds"].sum()),
+    packages=report.locked_packages("environment.lock"), debian=report.debian_pins("environment.lock"),
+    commit=report.git_commit(), environment=report.environment_summary(),
+)
+write_text(html, snakemake.output[0])

@@ -1,0 +1,316 @@
+"""YADE-side helpers shared by deposit.py and translate.py (run by Debian's /usr/bin/python3).
+
+Importing this module pins OpenMP to one thread (determinism) and puts the repository's
+src/ on sys.path; YADE itself is imported by import_yade(), after the spec was validated.
+Bodies 0, 1, 2 are the bottom wall (y = 0), the retaining wall (x = 0, moves to -x) and
+the stable wall (x = b); discs follow. The plane of the model is x (horizontal) - y
+(vertical, up); discs are 1 m thick in z.
+"""
+
+from __future__ import annotations
+
+import glob
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+os.environ["OMP_NUM_THREADS"] = "1"  # before YADE/OpenMP load: single thread, bit-repeatable
+
+REPO = Path(__file__).resolve().parents[2]
+if str(REPO / "src") not in sys.path:
+    sys.path.insert(0, str(REPO / "src"))
+
+from narrowbackfill.dem import analysis, runtime  # noqa: E402
+
+YADE_PY = "/usr/lib/x86_64-linux-gnu/yade-double/py"
+BOTTOM, RETAINING, STABLE = 0, 1, 2
+PARTICLE_MATERIAL, WALL_MATERIAL = "particles", "walls"
+
+yade = None
+O = None
+W = None  # yade.wrapper
+
+
+class RunError(RuntimeError):
+    """A run that cannot go on (blow-up, step cap, bad input files); exits non-zero."""
+
+
+def log(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def import_yade():
+    """Import YADE as a module (no launcher: no TCP servers). Returns (yade, O, wrapper)."""
+    global yade, O, W
+    if yade is None:
+        sys.path.insert(0, YADE_PY)
+        stdout = sys.stdout
+        sys.stdout = sys.stderr  # YADE prints its banner on import
+        try:
+            import yade as _yade
+            from yade import wrapper as _wrapper
+        finally:
+            sys.stdout = stdout
+        yade, O, W = _yade, _yade.O, _wrapper
+        if O.numThreads != 1:
+            raise RunError(f"YADE runs {O.numThreads} threads; expected 1 (OMP_NUM_THREADS=1)")
+    return yade, O, W
+
+
+def yade_version() -> str:
+    import yade.config as config
+    return str(config.version)
+
+
+# --- scene construction ---------------------------------------------------------------
+
+def add_materials(spec, density_kg_m3, mu_particles, mu_walls):
+    """Two ViscElMat materials (stiffness in N/m, no viscosity). Returns their ids."""
+    pmat = O.materials.append(W.ViscElMat(
+        kn=spec["kn_particle_N_m"], ks=spec["ks_particle_N_m"], cn=0.0, cs=0.0,
+        frictionAngle=math.atan(mu_particles), density=density_kg_m3, label=PARTICLE_MATERIAL))
+    wmat = O.materials.append(W.ViscElMat(
+        kn=spec["kn_wall_N_m"], ks=spec["ks_wall_N_m"], cn=0.0, cs=0.0,
+        frictionAngle=math.atan(mu_walls), density=density_kg_m3, label=WALL_MATERIAL))
+    return pmat, wmat
+
+
+def material_ids():
+    ids = {m.label: m.id for m in O.materials}
+    return ids[PARTICLE_MATERIAL], ids[WALL_MATERIAL]
+
+
+def friction_matchmaker(pmat, wmat, mu_particles, mu_walls):
+    """Friction angle (rad) of new contacts by material pair: grain-grain mu_particles,
+    grain-wall mu_walls (not the default min rule)."""
+    return W.MatchMaker(matches=[(pmat, pmat, math.atan(mu_particles)),
+                                 (pmat, wmat, math.atan(mu_walls)),
+                                 (wmat, wmat, 0.0)], algo="val", val=0.0)
+
+
+def build_engines(pmat, wmat, mu_particles, mu_walls, damping, dt_safety, dt_cap_s):
+    O.engines = [
+        W.ForceResetter(),
+        W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+        W.InteractionLoop(
+            [W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()],
+            [W.Ip2_ViscElMat_ViscElMat_ViscElPhys(
+                frictAngle=friction_matchmaker(pmat, wmat, mu_particles, mu_walls))],
+            [W.Law2_ScGeom_ViscElPhys_Basic()]),
+        W.GlobalStiffnessTimeStepper(timestepSafetyCoefficient=dt_safety,
+                                     timeStepUpdateInterval=50, defaultDt=0.5 * dt_cap_s,
+                                     maxDt=dt_cap_s),
+        W.NewtonIntegrator(damping=damping, gravity=(0.0, -analysis.G_M_S2, 0.0)),
+    ]
+
+
+def engine(kind):
+    for item in O.engines:
+        if isinstance(item, kind):
+            return item
+    raise RunError(f"engine {kind.__name__} not found in the saved scene")
+
+
+def interaction_law_ip2():
+    return engine(W.InteractionLoop).physDispatcher.functors[0]
+
+
+def set_friction(pmat, wmat, mu_particles, mu_walls):
+    """Set the friction of materials, of the Ip2 functor for new contacts and of every
+    existing contact (grain-grain: mu_particles, grain-wall: mu_walls)."""
+    O.materials[pmat].frictionAngle = math.atan(mu_particles)
+    O.materials[wmat].frictionAngle = math.atan(mu_walls)
+    interaction_law_ip2().frictAngle = friction_matchmaker(pmat, wmat, mu_particles, mu_walls)
+    walls = {BOTTOM, RETAINING, STABLE}
+    changed = 0
+    for inter in O.interactions:
+        if not inter.isReal:
+            continue
+        wall = inter.id1 in walls or inter.id2 in walls
+        inter.phys.tangensOfFrictionAngle = mu_walls if wall else mu_particles
+        changed += 1
+    return changed
+
+
+def contact_dt_cap_s(spec, density_kg_m3, r_min_m):
+    """Safety cap on dt (s): dt_safety x sqrt(m_min / k) of the stiffest single contact."""
+    kp, kw = spec["kn_particle_N_m"], spec["kn_wall_N_m"]
+    k = max(kp * kp / (kp + kp), kp * kw / (kp + kw))
+    m = float(analysis.disc_mass_kg(density_kg_m3, r_min_m))
+    return spec["dt_safety"] * math.sqrt(m / k)
+
+
+def add_walls(b_m, wmat):
+    ids = [O.bodies.append(W.utils.wall(0.0, axis=1, material=wmat)),
+           O.bodies.append(W.utils.wall(0.0, axis=0, material=wmat)),
+           O.bodies.append(W.utils.wall(b_m, axis=0, material=wmat))]
+    if ids != [BOTTOM, RETAINING, STABLE]:
+        raise RunError(f"walls got ids {ids}; expected {[BOTTOM, RETAINING, STABLE]}")
+
+
+def set_disc_mass(body, density_kg_m3):
+    r = body.shape.radius
+    m = float(analysis.disc_mass_kg(density_kg_m3, r))
+    i = float(analysis.disc_inertia_kg_m2(m, r))
+    body.state.mass = m
+    body.state.inertia = (i, i, i)
+
+
+def add_disc(x, y, r, pmat, density_kg_m3):
+    body = W.utils.sphere((x, y, 0.0), r, material=pmat)
+    set_disc_mass(body, density_kg_m3)
+    body.state.blockedDOFs = "zXY"
+    return O.bodies.append(body)
+
+
+def discs():
+    """All disc bodies in id order."""
+    return [b for b in O.bodies if b is not None and isinstance(b.shape, W.Sphere)]
+
+
+# --- wall forces ----------------------------------------------------------------------
+
+def wall_contacts(wall_id):
+    """Contact heights (m), normal push on the wall (N/m, positive away from the fill) and
+    downward drag (N/m) of every real contact of a side wall."""
+    ys, fn, fs = [], [], []
+    push_sign = -1.0 if wall_id == RETAINING else 1.0  # fill lies at +x of the retaining wall
+    for inter in O.bodies[wall_id].intrs():
+        if not inter.isReal:
+            continue
+        force = inter.phys.normalForce + inter.phys.shearForce  # acts on id2, -force on id1
+        if inter.id1 == wall_id:
+            force = -force
+        ys.append(inter.geom.contactPoint[1])
+        fn.append(push_sign * force[0])
+        fs.append(-force[1])
+    return ys, fn, fs
+
+
+def wall_force_from_engine(wall_id):
+    """(push, drag) on a side wall (N/m) from O.forces, same sign convention."""
+    force = O.forces.f(wall_id)
+    push_sign = -1.0 if wall_id == RETAINING else 1.0
+    return push_sign * force[0], -force[1]
+
+
+# --- reliability ----------------------------------------------------------------------
+
+class Guard:
+    """Blow-up detector: non-finite state, kinetic energy above the potential energy
+    available at the start of the phase (energy created from nothing), discs outside the
+    box."""
+
+    def __init__(self, b_m, r_max_m, y_max_m, x_min_m=0.0):
+        self.b = b_m
+        self.margin = 2.0 * r_max_m
+        self.y_max = y_max_m
+        self.x_min = x_min_m
+        self.energy_cap = float("inf")
+
+    def reset_energy(self):
+        g = analysis.G_M_S2
+        pe = sum(b.state.mass * g * (b.state.pos[1] + b.shape.radius) for b in discs())
+        self.energy_cap = max(pe, 1e-9)
+
+    def check(self, where: str):
+        ke = W.utils.kineticEnergy()
+        lo, hi = W.utils.aabbExtrema(centers=True)
+        values = [ke, lo[0], lo[1], hi[0], hi[1]]
+        step = O.iter
+        if not all(math.isfinite(v) for v in values):
+            raise RunError(f"blow-up at step {step} ({where}): non-finite positions or "
+                           f"velocities (kinetic energy {ke!r}, box {tuple(lo)}..{tuple(hi)})")
+        if ke > self.energy_cap:
+            raise RunError(f"blow-up at step {step} ({where}): kinetic energy {ke:.6g} J/m "
+                           f"exceeds the potential energy available {self.energy_cap:.6g} J/m")
+        x_left = min(self.x_min, O.bodies[RETAINING].state.pos[0])
+        if (lo[0] < x_left - self.margin or hi[0] > self.b + self.margin
+                or lo[1] < -self.margin or hi[1] > self.y_max):
+            raise RunError(f"blow-up at step {step} ({where}): particles left the box "
+                           f"(centres span x {lo[0]:.4g}..{hi[0]:.4g} m, y {lo[1]:.4g}.."
+                           f"{hi[1]:.4g} m; box x {x_left:.4g}..{self.b:.4g} m, y 0.."
+                           f"{self.y_max:.4g} m)")
+
+
+# --- checkpoints ----------------------------------------------------------------------
+
+class Checkpointer:
+    """O.save into DIR/checkpoint-<iter>.yade.gz plus DIR/checkpoint.json (written last,
+    atomically, naming the state file); older state files are removed afterwards, so the
+    JSON always names a complete file."""
+
+    def __init__(self, directory, every_s, spec_hash):
+        self.dir = Path(directory)
+        self.every = every_s
+        self.hash = spec_hash
+        self.last = time.monotonic()
+        self.json_path = self.dir / "checkpoint.json"
+
+    def due(self) -> bool:
+        return time.monotonic() - self.last >= self.every
+
+    def save(self, progress: dict):
+        state_name = f"checkpoint-{O.iter:012d}.yade.gz"
+        tmp = self.dir / f".tmp-{state_name}"
+        O.save(str(tmp))
+        os.replace(tmp, self.dir / state_name)
+        runtime.atomic_write_json(self.json_path, {"spec_hash": self.hash, "state": state_name,
+                                                   "iter": O.iter, "progress": progress})
+        for old in glob.glob(str(self.dir / "checkpoint-*.yade.gz")):
+            if Path(old).name != state_name:
+                os.unlink(old)
+        self.last = time.monotonic()
+        log(f"[checkpoint] saved {state_name} at step {O.iter}")
+
+    def load(self):
+        """Progress dict of a matching checkpoint after O.load, or None."""
+        if not self.json_path.exists():
+            return None
+        try:
+            import json
+            info = json.loads(self.json_path.read_text())
+        except (OSError, ValueError) as error:
+            log(f"[checkpoint] ignoring unreadable {self.json_path}: {error}")
+            return None
+        if info.get("spec_hash") != self.hash:
+            log("[checkpoint] ignoring a checkpoint of different inputs")
+            return None
+        state = self.dir / info["state"]
+        if not state.exists():
+            log(f"[checkpoint] ignoring {self.json_path}: {state.name} missing")
+            return None
+        O.load(str(state))
+        if O.iter != info["iter"]:
+            raise RunError(f"checkpoint {state.name} is at step {O.iter}, json says {info['iter']}")
+        log(f"[checkpoint] resumed from {state.name} at step {O.iter}")
+        return info["progress"]
+
+    def remove(self):
+        for old in glob.glob(str(self.dir / "checkpoint-*.yade.gz")) + glob.glob(
+                str(self.dir / ".tmp-checkpoint-*")):
+            os.unlink(old)
+        if self.json_path.exists():
+            self.json_path.unlink()
+
+
+def save_state_atomic(path):
+    path = Path(path)
+    tmp = path.with_name(".tmp-" + path.name)
+    O.save(str(tmp))
+    os.replace(tmp, path)
+
+
+def main_wrapper(main):
+    """Run main(argv); a SpecError or RunError becomes a one-line message and exit 2 / 3."""
+    from narrowbackfill.dem.spec import SpecError
+    try:
+        main(sys.argv[1:])
+    except SpecError as error:
+        log(f"error: {error}")
+        sys.exit(2)
+    except RunError as error:
+        log(f"error: {error}")
+        sys.exit(3)
