@@ -15,8 +15,10 @@ SNAKEMAKE_ARGS ?=
 
 .PHONY: report test setup debian-packages lock clean
 
+# The design keeps the profile in workflow/profiles/default; with the Snakefile at the top
+# level Snakemake only looks in ./profiles/default, so it is named here.
 report: setup
-	$(VENV)/bin/snakemake --cores $(CORES) $(SNAKEMAKE_ARGS)
+	$(VENV)/bin/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) $(SNAKEMAKE_ARGS)
 
 test: setup
 	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)

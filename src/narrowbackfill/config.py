@@ -79,11 +79,11 @@ def _parameter_sets(config: dict):
         for index, value in enumerate(values):
             yield f"analytic.sweeps.{name}[{index}]", {**study, key: value}
     for name, span in analytic["location"].items():
-        for end in ("from", "to"):
-            yield f"analytic.location.{name}.{end}", {**study, name: span[end]}
         if span["to"] <= span["from"]:
             raise ConfigError(f"analytic.location.{name}.to = {span['to']!r}: must exceed "
                               f"from = {span['from']!r}")
+        for end in ("from", "to"):
+            yield f"analytic.location.{name}.{end}", {**study, name: span[end]}
     for index, width in enumerate(analytic["table2_widths"]):
         yield f"analytic.table2_widths[{index}]", {**study, "b": width}
 

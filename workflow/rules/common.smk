@@ -15,9 +15,22 @@ except ConfigError as error:
 # Shell jobs (papermill) use the tools of the environment Snakemake runs in, activated or not.
 os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"
 
-ANALYTIC = config["analytic"]
+
+
+def canonical(value):
+    """The value with every mapping's keys sorted: reordering keys in a config file changes no
+    params and so reruns no job."""
+    if isinstance(value, dict):
+        return {key: canonical(value[key]) for key in sorted(value)}
+    if isinstance(value, list):
+        return [canonical(item) for item in value]
+    return value
+
+
+ANALYTIC = canonical(config["analytic"])
 # Source files of the solver: a change to them reruns the analytical jobs.
-SOLVER_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill").glob("*.py"))
+SOLVER_SOURCES = [f"src/narrowbackfill/{name}.py" for name in
+                  ("_special", "analytic", "classic", "checks", "methods", "parameters", "studies")]
 SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
 CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cases"].items()}
 FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, "fig14"])

@@ -9,6 +9,6 @@ rule report:
     log:
         "logs/report.log",
     params:
-        config=config,
+        config=canonical(config),
     script:
         "../scripts/report.py"

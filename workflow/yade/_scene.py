@@ -31,6 +31,7 @@ PARTICLE_MATERIAL, WALL_MATERIAL = "particles", "walls"
 yade = None
 O = None
 W = None  # yade.wrapper
+U = None  # yade.utils
 
 
 class RunError(RuntimeError):
@@ -43,7 +44,7 @@ def log(message: str) -> None:
 
 def import_yade():
     """Import YADE as a module (no launcher: no TCP servers). Returns (yade, O, wrapper)."""
-    global yade, O, W
+    global yade, O, W, U
     if yade is None:
         sys.path.insert(0, YADE_PY)
         stdout = sys.stdout
@@ -51,9 +52,10 @@ def import_yade():
         try:
             import yade as _yade
             from yade import wrapper as _wrapper
+            from yade import utils as _utils
         finally:
             sys.stdout = stdout
-        yade, O, W = _yade, _yade.O, _wrapper
+        yade, O, W, U = _yade, _yade.O, _wrapper, _utils
         if O.numThreads != 1:
             raise RunError(f"YADE runs {O.numThreads} threads; expected 1 (OMP_NUM_THREADS=1)")
     return yade, O, W
@@ -143,9 +145,9 @@ def contact_dt_cap_s(spec, density_kg_m3, r_min_m):
 
 
 def add_walls(b_m, wmat):
-    ids = [O.bodies.append(W.utils.wall(0.0, axis=1, material=wmat)),
-           O.bodies.append(W.utils.wall(0.0, axis=0, material=wmat)),
-           O.bodies.append(W.utils.wall(b_m, axis=0, material=wmat))]
+    ids = [O.bodies.append(U.wall(0.0, axis=1, material=wmat)),
+           O.bodies.append(U.wall(0.0, axis=0, material=wmat)),
+           O.bodies.append(U.wall(b_m, axis=0, material=wmat))]
     if ids != [BOTTOM, RETAINING, STABLE]:
         raise RunError(f"walls got ids {ids}; expected {[BOTTOM, RETAINING, STABLE]}")
 
@@ -159,10 +161,18 @@ def set_disc_mass(body, density_kg_m3):
 
 
 def add_disc(x, y, r, pmat, density_kg_m3):
-    body = W.utils.sphere((x, y, 0.0), r, material=pmat)
+    body = U.sphere((x, y, 0.0), r, material=pmat)
     set_disc_mass(body, density_kg_m3)
     body.state.blockedDOFs = "zXY"
     return O.bodies.append(body)
+
+
+def run_steps(n: int) -> None:
+    """Run n time steps synchronously. O.step() in a loop, not O.run(n, True): the latter
+    polls for completion with a ~40 ms latency per call here."""
+    step = O.step
+    for _ in range(int(n)):
+        step()
 
 
 def discs():
@@ -216,8 +226,8 @@ class Guard:
         self.energy_cap = max(pe, 1e-9)
 
     def check(self, where: str):
-        ke = W.utils.kineticEnergy()
-        lo, hi = W.utils.aabbExtrema(centers=True)
+        ke = U.kineticEnergy()
+        lo, hi = U.aabbExtrema(centers=True)
         values = [ke, lo[0], lo[1], hi[0], hi[1]]
         step = O.iter
         if not all(math.isfinite(v) for v in values):

@@ -1,0 +1,141 @@
+"""The Snakemake workflow driven through its command line, in a copy of the project."""
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+PROJECT_FILES = ("Snakefile", "config", "workflow", "notebooks", "report", "src", "environment.lock")
+
+pytestmark = pytest.mark.workflow
+
+
+def copy_project(destination: Path) -> Path:
+    for name in PROJECT_FILES:
+        source = ROOT / name
+        if source.is_dir():
+            shutil.copytree(source, destination / name,
+                            ignore=shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints"))
+        else:
+            shutil.copy2(source, destination / name)
+    return destination
+
+
+def snakemake(directory: Path, *arguments, check=True):
+    completed = subprocess.run([*SNAKEMAKE, "--workflow-profile", "workflow/profiles/default", "--cores", "2", *arguments], cwd=directory,
+                               capture_output=True, text=True)
+    if check and completed.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(arguments)} failed:\n{completed.stdout}\n{completed.stderr}")
+    return completed
+
+
+def planned_jobs(directory: Path, *arguments) -> dict:
+    """Rule -> job count of a dry run."""
+    output = snakemake(directory, "-n", "--quiet", "rules", *arguments).stdout
+    counts = {}
+    for line in output.splitlines():
+        match = re.match(r"^([A-Za-z_][A-Za-z0-9_]*)\s+(\d+)$", line.strip())
+        if match and match.group(1) != "total":
+            counts[match.group(1)] = int(match.group(2))
+    return counts
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    directory = copy_project(tmp_path_factory.mktemp("workflow"))
+    snakemake(directory)
+    return directory
+
+
+def test_dry_run_builds_the_whole_dag(tmp_path):
+    directory = copy_project(tmp_path)
+    jobs = planned_jobs(directory)
+    assert jobs["report"] == 1 and jobs["regression"] == 1 and jobs["checks"] == 1
+    assert jobs["figure"] == 6
+    assert jobs["analytic_case"] == 2 and jobs["analytic_sweep"] == 3 and jobs["analytic_location"] == 2
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"analytic": {"study": {"phi": 95}}}, "analytic.study.phi = 95: allowed range (0, 90) deg"),
+    ({"analytic": {"study": {"b": -2}}}, "analytic.study.b = -2: allowed range (0, 1000] m"),
+    ({"analytic": {"stduy": {}}}, "analytic.stduy: unknown key"),
+])
+def test_bad_config_fails_before_any_job(tmp_path, change, message):
+    directory = copy_project(tmp_path)
+    config = yaml.safe_load((directory / "config/config.yaml").read_text())
+    for section, values in change["analytic"].items():
+        if section in config["analytic"]:
+            config["analytic"][section].update(values)
+        else:
+            config["analytic"][section] = values
+    (directory / "bad.yaml").write_text(yaml.safe_dump(config))
+    completed = snakemake(directory, "--configfile", "bad.yaml", check=False)
+    assert completed.returncode != 0
+    assert message in completed.stdout + completed.stderr
+    assert not (directory / "results").exists()
+
+
+def test_end_to_end_build_of_the_analytical_slice(built):
+    for figure in ("fig09", "fig10", "fig11", "fig12", "fig13", "fig14"):
+        for suffix in ("png", "pdf", "csv"):
+            path = built / "results/figures" / f"{figure}.{suffix}"
+            assert path.stat().st_size > 0, path
+    checks = pd.read_csv(built / "results/checks.csv")
+    assert list(checks.columns[:3]) == ["check", "reproduced", "published"]
+    assert {"tolerance", "passed"} <= set(checks.columns)
+    assert checks.loc[checks["strict"], "passed"].all()
+    assert (built / "results/regression.ok").exists()
+    table2 = pd.read_csv(built / "results/analytic/table2.csv")
+    paper = table2[table2["method"] == "paper"]
+    assert paper["h0_over_H"].mean() == pytest.approx(0.381, abs=1e-3)
+
+
+def test_report_is_self_contained_with_every_figure_and_check(built):
+    html = (built / "results/report/index.html").read_text()
+    assert html.count('src="data:image/png;base64,') == 6
+    assert html.count('href="data:text/csv;base64,') == 6
+    assert "Table 2" in html and "Provenance" in html and "snakemake" in html
+    assert "No measured points were supplied" in html
+    assert not re.search(r'(src|href)="(?!data:|#)', html), "the report links a file outside itself"
+
+
+def test_rerun_without_changes_does_nothing(built):
+    assert planned_jobs(built) == {}
+
+
+def test_changing_a_notebook_reruns_only_its_figures(built, tmp_path):
+    notebook = built / "notebooks/fig_location.ipynb"
+    original = notebook.read_text()
+    try:
+        notebook.write_text(original.replace("Figure 14", "Figure 14 (edited)", 1))
+        assert planned_jobs(built) == {"figure": 1, "report": 1, "regression": 1, "all": 1}
+    finally:
+        notebook.write_text(original)
+
+
+def test_changing_one_parameter_reruns_exactly_what_depends_on_it(built):
+    config = yaml.safe_load((built / "config/config.yaml").read_text())
+    config["analytic"]["cases"]["case2"]["phi"] = 33.0
+    (built / "changed.yaml").write_text(yaml.safe_dump(config, sort_keys=True))
+    jobs = planned_jobs(built, "--configfile", "changed.yaml")
+    assert jobs == {"analytic_case": 1, "figure": 1, "report": 1, "regression": 1, "all": 1}
+
+
+def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path):
+    directory = copy_project(tmp_path)
+    paper = yaml.safe_load((directory / "config/paper.yaml").read_text())
+    paper["checks"][0]["published"] = 0.5
+    (directory / "config/paper.yaml").write_text(yaml.safe_dump(paper))
+    completed = snakemake(directory, check=False)
+    assert completed.returncode != 0
+    assert "strict regression check(s) failed" in completed.stdout + completed.stderr
+    assert "Table 2: h0/H, average over b = 2.0-4.0 m: reproduced 0.38" in completed.stdout + completed.stderr
+    assert (directory / "results/report/index.html").exists()
+    assert not (directory / "results/regression.ok").exists()

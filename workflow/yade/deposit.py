@@ -1,0 +1,267 @@
+"""Layered gravity deposition of a 2-D disc packing between a retaining and a stable wall.
+
+    /usr/bin/python3 workflow/yade/deposit.py --spec SPEC.json --out DIR
+
+Writes DIR/state.yade.gz, DIR/layers.npz and, last, DIR/sample.json (the completion
+marker). See workflow/yade/README.md for the procedure and every output key.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+import _scene
+from _scene import BOTTOM, RETAINING, STABLE, RunError, log
+from narrowbackfill.dem import analysis, runtime, spec as specmod
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--spec", required=True, help="deposit spec JSON")
+    parser.add_argument("--out", required=True, help="output directory")
+    return parser.parse_args(argv)
+
+
+def phases(spec):
+    """The deposition programme: one phase per layer, then trim, then cushion + rescale."""
+    return [("layer", k) for k in range(spec["n_layers"])] + [("trim", None), ("rescale", None)]
+
+
+def layer_targets(spec):
+    """Target top height (m) of each layer; the last one overshoots by 2 r_max (trimmed)."""
+    total = spec["cushion_m"] + spec["H_m"]
+    n = spec["n_layers"]
+    tops = [total * (k + 1) / n for k in range(n)]
+    tops[-1] += 2.0 * spec["radius_max_m"]
+    return tops
+
+
+def packing_arrays():
+    ids, ys, rs = [], [], []
+    for body in _scene.discs():
+        ids.append(body.id)
+        ys.append(body.state.pos[1])
+        rs.append(body.shape.radius)
+    return ids, ys, rs
+
+
+def generate_layer(spec, k, top_target_m, density, pmat, porosity_est, layer_of):
+    """Add the cloud of layer k (no overlaps, fixed seed). Returns the number of discs."""
+    from yade._packSpheres import SpherePack
+    r_min, r_max, b = spec["radius_min_m"], spec["radius_max_m"], spec["b_m"]
+    ids, ys, rs = packing_arrays()
+    existing_solid = sum(math.pi * r * r for r in rs)
+    surface = max((y + r for y, r in zip(ys, rs)), default=0.0)
+    need = b * top_target_m * (1.0 - porosity_est) - existing_solid
+    num = max(1, int(round(need / (math.pi * analysis.mean_square_radius_uniform(r_min, r_max)))))
+    height = num * math.pi * analysis.mean_square_radius_uniform(r_min, r_max) / (
+        spec["cloud_solid_fraction"] * b)
+    r_mean = 0.5 * (r_min + r_max)
+    fuzz = (r_max - r_min) / (r_max + r_min)
+    bottom = surface + 0.5 * r_max
+    for attempt in range(20):
+        pack = SpherePack()
+        placed = pack.makeCloud((1e-6 * b, bottom, 0.0), (b * (1 - 1e-6), bottom + height, 0.0),
+                                rMean=r_mean, rRelFuzz=fuzz, num=num,
+                                seed=spec["seed"] * 100 + k + 1)
+        if placed == num:
+            break
+        height *= 1.25
+    else:
+        raise RunError(f"layer {k}: makeCloud placed {placed} of {num} discs")
+    for centre, radius in pack:
+        body_id = _scene.add_disc(centre[0], centre[1], radius, pmat, density)
+        layer_of[body_id] = k
+    return num, bottom + height
+
+
+def measured_porosity(spec, low_m, high_m):
+    ids, ys, rs = packing_arrays()
+    return analysis.porosity_in_strip(ys, rs, spec["b_m"], low_m, high_m)
+
+
+def settle(spec, guard, checkpointer, progress, state, label, phase_fraction, elapsed):
+    """Run to unbalancedForce() <= tolerance; checks, checkpoints, progress lines."""
+    O = _scene.O
+    start = O.iter
+    every = spec["check_every_steps"]
+    while True:
+        _scene.run_steps(every)
+        guard.check(label)
+        if O.iter >= spec["max_steps"]:
+            raise RunError(f"{label}: reached max_steps = {spec['max_steps']} before "
+                           f"equilibrium (unbalanced force {_scene.U.unbalancedForce():.3g})")
+        unbalanced = _scene.U.unbalancedForce()
+        progress.update(phase_fraction, f"{label} step {O.iter} dt {O.dt:.3g}s "
+                                        f"unbalanced {unbalanced:.3g}")
+        if O.iter - start >= 2 * every and unbalanced <= spec["tolerance"]:
+            return O.iter - start, unbalanced
+        if checkpointer.due():
+            state["wall_clock_s"] = elapsed()
+            state["y_cap"] = guard.y_max
+            checkpointer.save(state)
+
+
+def main(argv):
+    args = parse(argv)
+    spec = specmod.validate_deposit(specmod.load_json(args.spec))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for name in ("sample.json", "state.yade.gz", "layers.npz"):
+        if (out / name).exists():
+            (out / name).unlink()  # an old complete marker must not survive a rerun
+    yade, O, W = _scene.import_yade()
+    import numpy as np
+
+    wall_start = time.time()
+    spec_hash = specmod.spec_hash(spec)
+    checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
+    r_min, r_max, b, H, cushion = (spec["radius_min_m"], spec["radius_max_m"], spec["b_m"],
+                                   spec["H_m"], spec["cushion_m"])
+    tops = layer_targets(spec)
+    programme = phases(spec)
+    y_cap = 3.0 * (H + cushion) + 10 * r_max  # clouds stand up to ~2.5 layer heights high
+
+    state = checkpointer.load()
+    resumed = state is not None
+    if state is None:
+        O.reset()
+        density = spec["density_nominal_kg_m3"]
+        pmat, wmat = _scene.add_materials(spec, density, spec["mu_deposit"], 0.0)
+        _scene.add_walls(b, wmat)
+        _scene.build_engines(pmat, wmat, spec["mu_deposit"], 0.0, spec["damping"],
+                             spec["dt_safety"], _scene.contact_dt_cap_s(spec, density, r_min))
+        O.dt = 0.5 * _scene.contact_dt_cap_s(spec, density, r_min)
+        state = {"phase": 0, "initialised": False, "layer_of": {}, "porosity_est":
+                 spec["porosity_guess"], "phase_steps": [], "layer_counts": [],
+                 "density_kg_m3": density, "wall_clock_s": 0.0, "resumed": 0}
+    else:
+        state["resumed"] += 1
+    pmat, wmat = _scene.material_ids()
+    layer_of = {int(k): v for k, v in state["layer_of"].items()}
+    guard = _scene.Guard(b, r_max, state.get("y_cap", y_cap))
+    guard.reset_energy()
+    progress = runtime.Progress("deposit", log, step_fraction=0.05, max_silence_s=30.0)
+    run_start, clock_base = time.time(), state["wall_clock_s"]
+
+    def elapsed():
+        return clock_base + (time.time() - run_start)
+
+    while state["phase"] < len(programme):
+        kind, k = programme[state["phase"]]
+        fraction = state["phase"] / len(programme)
+        label = f"layer {k + 1}/{spec['n_layers']}" if kind == "layer" else kind
+        if not state["initialised"]:
+            if kind == "layer":
+                if k > 0:  # porosity measured so far sizes the next layer
+                    ids, ys, rs = packing_arrays()
+                    surface = min(max(y for y in ys), tops[k - 1])
+                    state["porosity_est"] = measured_porosity(spec, 0.0, surface - 2 * r_max)
+                count, cloud_top = generate_layer(spec, k, tops[k], state["density_kg_m3"], pmat,
+                                                  state["porosity_est"], layer_of)
+                state["layer_counts"].append(count)
+                guard.y_max = max(guard.y_max, cloud_top + 4 * r_max)
+                log(f"[deposit] {label}: {count} discs, cloud up to {cloud_top:.3f} m, "
+                    f"porosity estimate {state['porosity_est']:.4f}")
+            elif kind == "trim":
+                top = cushion + H
+                doomed = [body.id for body in _scene.discs() if body.state.pos[1] > top]
+                for body_id in doomed:
+                    O.bodies.erase(body_id)
+                    layer_of.pop(body_id, None)
+                log(f"[deposit] trim: removed {len(doomed)} discs with centres above {top:g} m")
+            else:  # fix the cushion, rescale the density to the target unit weight
+                porosity = measured_porosity(spec, cushion, cushion + H)
+                density = analysis.density_for_unit_weight(spec["gamma_target_kN_m3"], porosity)
+                fixed = 0
+                for body in _scene.discs():
+                    _scene.set_disc_mass(body, density)
+                    if body.state.pos[1] < cushion:
+                        body.state.vel = (0.0, 0.0, 0.0)
+                        body.state.angVel = (0.0, 0.0, 0.0)
+                        body.dynamic = False
+                        fixed += 1
+                O.materials[pmat].density = density
+                O.materials[wmat].density = density
+                state["density_kg_m3"] = density
+                state["porosity_before_rescale"] = porosity
+                log(f"[deposit] cushion: fixed {fixed} discs below {cushion:g} m; porosity "
+                    f"{porosity:.4f} -> density {density:.1f} kg/m3")
+            state["initialised"] = True
+            state["layer_of"] = {str(key): value for key, value in layer_of.items()}
+            guard.reset_energy()
+        steps, unbalanced = settle(spec, guard, checkpointer, progress, state, label, fraction,
+                                   elapsed)
+        state["phase_steps"].append({"phase": label, "steps": steps, "dt_s": O.dt,
+                                     "unbalanced_force": unbalanced})
+        state["phase"] += 1
+        state["initialised"] = False
+        progress.update((state["phase"]) / len(programme),
+                        f"{label} settled in {steps} steps, unbalanced {unbalanced:.3g}")
+
+    # measurements of the final sample
+    ids, ys, rs = packing_arrays()
+    porosity = measured_porosity(spec, cushion, cushion + H)
+    interior_low, interior_high = cushion + 2 * r_max, cushion + H - 2 * r_max
+    porosity_interior = (measured_porosity(spec, interior_low, interior_high)
+                         if interior_high > interior_low else porosity)
+    density = state["density_kg_m3"]
+    gamma = analysis.unit_weight_kN_m3(density, porosity)
+    fixed = np.array([not O.bodies[i].dynamic for i in ids])
+    y = np.array(ys)
+    unbalanced = _scene.U.unbalancedForce()
+    wall_clock = elapsed()
+    steps_total = O.iter
+
+    _scene.save_state_atomic(out / "state.yade.gz")
+    runtime.atomic_save_npz(out / "layers.npz", id=np.array(ids, dtype=np.int64),
+                            layer=np.array([layer_of.get(i, -1) for i in ids], dtype=np.int64),
+                            radius=np.array(rs), fixed=fixed)
+    sample = {
+        "complete": True,
+        "stage": "deposit",
+        "spec": spec,
+        "spec_hash": spec_hash,
+        "seed": spec["seed"],
+        "yade_version": _scene.yade_version(),
+        "n_particles": len(ids),
+        "n_fill": int(np.count_nonzero(~fixed)),
+        "n_cushion": int(np.count_nonzero(fixed)),
+        "layer_counts": state["layer_counts"],
+        "gamma_kN_m3": gamma,
+        "gamma_target_kN_m3": spec["gamma_target_kN_m3"],
+        "gamma_definition": "particle density x g x (1 - porosity) of the full-width strip "
+                            "from the cushion top to the fill top (cushion_m .. cushion_m + H_m)",
+        "porosity": porosity,
+        "porosity_before_rescale": state["porosity_before_rescale"],
+        "porosity_interior": porosity_interior,
+        "porosity_interior_strip_m": [interior_low, interior_high],
+        "density_kg_m3": density,
+        "density_nominal_kg_m3": spec["density_nominal_kg_m3"],
+        "fill_top_m": cushion + H,
+        "highest_disc_top_m": float(np.max(y + np.array(rs))),
+        "b_m": b, "H_m": H, "cushion_m": cushion,
+        "radius_min_m": r_min, "radius_max_m": r_max,
+        "wall_ids": {"bottom": BOTTOM, "retaining": RETAINING, "stable": STABLE},
+        "steps": steps_total,
+        "phase_steps": state["phase_steps"],
+        "dt_s": O.dt,
+        "unbalanced_force": unbalanced,
+        "timing": {"wall_clock_s": wall_clock,
+                   "particle_steps_per_s": len(ids) * steps_total / max(wall_clock, 1e-9),
+                   "resumed": state["resumed"],
+                   "total_wall_clock_s_this_run": time.time() - wall_start},
+    }
+    runtime.atomic_write_json(out / "sample.json", sample)  # completion marker, last
+    checkpointer.remove()
+    log(f"[deposit] done: {len(ids)} discs ({sample['n_cushion']} cushion), porosity "
+        f"{porosity:.4f}, gamma {gamma:.3f} kN/m3, {steps_total} steps, "
+        f"{runtime.format_duration(wall_clock)}")
+
+
+if __name__ == "__main__":
+    _scene.main_wrapper(main)
