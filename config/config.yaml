@@ -44,3 +44,79 @@ analytic:
     delta: {from: 6.0, to: 20.0, points: 29}
   # Table 2: the widths, the other parameters as in study.
   table2_widths: [2.0, 2.5, 3.0, 3.5, 4.0]
+
+# The fidelity level of every DEM job (a key of dem.fidelities); switch it for the whole
+# workflow with --config fidelity=NAME.
+fidelity: default
+
+# Discrete-element model of section 2 (YADE, 2-D discs of 1 m thickness).
+dem:
+  # Section 2.2: fill height above the cushion and the fixed cushion, m.
+  geometry:
+    H: 8.5
+    cushion: 0.5
+  # Table 1. Stiffnesses in N/m (combined in series at a contact, as in PFC); friction
+  # as coefficients. mu_deposit is the grain friction while the layers settle (walls
+  # frictionless then): it sets the density and the at-rest stress.
+  material:
+    gamma: 15.2
+    radius_min: 0.03
+    radius_max: 0.05
+    kn_particle: 7.5e+7
+    ks_particle: 6.25e+7
+    kn_wall: 2.0e+9
+    ks_wall: 2.0e+9
+    mu_wall: 1.0
+    mu_deposit: 0.5
+  # Wall translation: zones of the wall stress profile, and where the wall stops, as a
+  # fraction of H (paper: 0.1 % of H; plateau: far enough for the active plateau).
+  loading:
+    zones: 20
+    stops:
+      paper: 0.001
+      plateau: 0.005
+  # Seeds of the deposits (one deposit per width, seed and fidelity).
+  seed: 1
+  # Wall scenes: width b (m) and grain friction mu_s.
+  scenes:
+    fig4_b1:
+      b: 1.0
+      mu_s: 1.5
+  # Named sets of numerical choices. geometry_scale scales H, the cushion and every b
+  # (smoke only); radius_scale scales the radii of Table 1, capped so that at least
+  # min_particles_across mean diameters fit across b; the wall moves at wall_speed (m/s)
+  # or, when inertial_number is given instead, at the speed that gives it.
+  fidelities:
+    paper:
+      geometry_scale: 1.0
+      radius_scale: 1.0
+      min_particles_across: 0
+      n_layers: 9
+      wall_speed: 1.0e-4
+      damping: 0.7
+      dt_safety: 0.8
+      tolerance: 1.0e-3
+      history_points: 200
+      max_steps: 200000000
+    default:
+      geometry_scale: 1.0
+      radius_scale: 1.5
+      min_particles_across: 8
+      n_layers: 9
+      inertial_number: 2.0e-4
+      damping: 0.7
+      dt_safety: 0.8
+      tolerance: 1.0e-3
+      history_points: 100
+      max_steps: 50000000
+    smoke:
+      geometry_scale: 0.25
+      radius_scale: 0.8
+      min_particles_across: 5
+      n_layers: 3
+      inertial_number: 1.0e-3
+      damping: 0.7
+      dt_safety: 0.8
+      tolerance: 1.0e-2
+      history_points: 50
+      max_steps: 5000000

@@ -47,6 +47,8 @@ def _describe(error: jsonschema.ValidationError) -> str:
             (f" (allowed here: {allowed})" if allowed else "")
     if error.validator == "required":
         return f"{key}: {error.message}"
+    if error.validator == "oneOf":
+        return f"{key}: give exactly one of wall_speed (m/s) or inertial_number"
     if error.validator == "type":
         return f"{key} = {error.instance!r}: must be of type {error.validator_value}"
     bounds = {name: error.schema[name] for name in
@@ -88,6 +90,32 @@ def _parameter_sets(config: dict):
         yield f"analytic.table2_widths[{index}]", {**study, "b": width}
 
 
+def _check_dem(config: dict) -> None:
+    """Every DEM job's spec, at the selected fidelity, as the YADE scripts will check it."""
+    from . import scenes
+    from .dem import spec
+
+    dem, fidelity_name = config["dem"], config["fidelity"]
+    if fidelity_name not in dem["fidelities"]:
+        raise ConfigError(f"fidelity = {fidelity_name!r}: not a level of dem.fidelities "
+                          f"(allowed: {', '.join(sorted(dem['fidelities']))})")
+    material = dem["material"]
+    if material["radius_min"] > material["radius_max"]:
+        raise ConfigError(f"dem.material.radius_min = {material['radius_min']!r}: must not exceed "
+                          f"radius_max = {material['radius_max']!r}")
+    stops = dem["loading"]["stops"]
+    if stops["plateau"] <= stops["paper"]:
+        raise ConfigError(f"dem.loading.stops.plateau = {stops['plateau']!r}: must exceed "
+                          f"stops.paper = {stops['paper']!r}")
+    fidelity = dem["fidelities"][fidelity_name]
+    for name, scene in dem["scenes"].items():
+        try:
+            spec.validate_deposit(scenes.deposit_spec(dem, fidelity, scene["b"], dem["seed"]))
+        except spec.SpecError as error:
+            raise ConfigError(f"dem.scenes.{name} (b = {scene['b']!r} m) at fidelity {fidelity_name!r}: "
+                              f"{error}") from None
+
+
 def validate_config(config: dict, schema_path) -> dict:
     """Validate config in place (defaults filled) and return it; raise ConfigError if invalid."""
     schema = yaml.safe_load(Path(schema_path).read_text())
@@ -101,4 +129,5 @@ def validate_config(config: dict, schema_path) -> dict:
                              parameters.get("q", 0.0))
         except ValueError as error:
             raise ConfigError(f"{key}: {error}") from None
+    _check_dem(config)
     return config

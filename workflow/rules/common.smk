@@ -5,6 +5,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from narrowbackfill import scenes
 from narrowbackfill.config import ConfigError, validate_config
 
 try:
@@ -31,6 +32,16 @@ ANALYTIC = canonical(config["analytic"])
 # Source files of the solver: a change to them reruns the analytical jobs.
 SOLVER_SOURCES = [f"src/narrowbackfill/{name}.py" for name in
                   ("_special", "analytic", "classic", "checks", "methods", "parameters", "studies")]
+# DEM: the interpreter that has YADE (Debian's python3), and the engine's sources (a change
+# reruns the DEM jobs).
+YADE_PYTHON = os.environ.get("NARROWBACKFILL_YADE_PYTHON", "/usr/bin/python3")
+DEM = canonical(config["dem"])
+FIDELITY = config["fidelity"]
+DEM_ENGINE_SOURCES = sorted(
+    [str(path) for path in Path("workflow/yade").glob("*.py")]
+    + [str(path) for path in Path("src/narrowbackfill/dem").glob("*.py")]
+)
+DEM_STOPS = sorted(DEM["loading"]["stops"])
 SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
 CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cases"].items()}
 FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, "fig14"])
@@ -41,6 +52,10 @@ wildcard_constraints:
     sweep="|".join(SWEEP_FIGURES.values()),
     parameter="phi|delta",
     figure="fig[0-9][0-9]",
+    fidelity="|".join(DEM["fidelities"]),
+    scene="|".join(DEM["scenes"]) or "(?!)",
+    stop="|".join(DEM_STOPS),
+    deposit=r"b[0-9.]+_seed[0-9]+",
 
 
 def case_parameters(wildcards):
@@ -116,3 +131,30 @@ def benchmark_files():
         *expand("results/benchmarks/figure/{figure}.tsv", figure=FIGURES),
         "results/benchmarks/checks.tsv",
     ]
+
+
+def deposit_of_scene(scene):
+    return scenes.deposit_name(DEM["scenes"][scene]["b"], DEM["seed"])
+
+
+def deposit_spec_of(wildcards):
+    """The deposit spec of a deposit name b{b}_seed{seed} at a fidelity."""
+    width, seed = wildcards.deposit[1:].split("_seed")
+    return scenes.deposit_spec(DEM, DEM["fidelities"][wildcards.fidelity], float(width), int(seed))
+
+
+def translate_inputs(wildcards):
+    deposit = f"results/dem/{wildcards.fidelity}/deposits/{deposit_of_scene(wildcards.scene)}"
+    return {"engine": DEM_ENGINE_SOURCES, "deposit_spec": f"{deposit}/spec.json",
+            "state": f"{deposit}/state.yade.gz", "sample": f"{deposit}/sample.json"}
+
+
+def translate_settings_of(wildcards):
+    return scenes.translate_settings(DEM, DEM["fidelities"][wildcards.fidelity],
+                                     DEM["scenes"][wildcards.scene], wildcards.stop)
+
+
+def dem_scene_outputs(fidelity=FIDELITY):
+    """meta.json of every scene at every stop: the DEM part of the default target."""
+    return expand("results/dem/{fidelity}/scenes/{scene}/{stop}/meta.json", fidelity=fidelity,
+                  scene=DEM["scenes"], stop=DEM_STOPS)

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Configuration of the narrow-backfill workflow (config/README.md documents every key).
 type: object
 additionalProperties: false
-required: [analytic]
+required: [analytic, fidelity, dem]
 
 $defs:
   height: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "m"}
@@ -22,6 +22,26 @@ $defs:
       phi: {$ref: "#/$defs/friction_angle"}
       delta: {$ref: "#/$defs/wall_friction_angle"}
       q: {$ref: "#/$defs/surcharge", default: 0.0}
+  fidelity_level:
+    type: object
+    additionalProperties: false
+    required: [geometry_scale, radius_scale, min_particles_across, n_layers, damping, dt_safety,
+               tolerance, history_points, max_steps]
+    oneOf:
+      - required: [wall_speed]
+      - required: [inertial_number]
+    properties:
+      geometry_scale: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
+      radius_scale: {type: number, minimum: 0.1, maximum: 10, description: "(-)"}
+      min_particles_across: {type: number, minimum: 0, maximum: 1000, description: "mean diameters"}
+      n_layers: {type: integer, minimum: 1, maximum: 99}
+      wall_speed: {type: number, exclusiveMinimum: 0, maximum: 10, description: "m/s"}
+      inertial_number: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "(-)"}
+      damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: "(-)"}
+      dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
+      tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+      history_points: {type: integer, minimum: 2, maximum: 100000}
+      max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
   range:
     type: object
     additionalProperties: false
@@ -72,3 +92,60 @@ properties:
           phi: {$ref: "#/$defs/range"}
           delta: {$ref: "#/$defs/range"}
       table2_widths: {type: array, minItems: 1, items: {$ref: "#/$defs/width"}}
+  fidelity: {type: string, pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
+  dem:
+    type: object
+    additionalProperties: false
+    required: [geometry, material, loading, seed, scenes, fidelities]
+    properties:
+      geometry:
+        type: object
+        additionalProperties: false
+        required: [H, cushion]
+        properties:
+          H: {type: number, exclusiveMinimum: 0, maximum: 50, description: "m"}
+          cushion: {type: number, exclusiveMinimum: 0, maximum: 10, description: "m"}
+      material:
+        type: object
+        additionalProperties: false
+        required: [gamma, radius_min, radius_max, kn_particle, ks_particle, kn_wall, ks_wall,
+                   mu_wall, mu_deposit]
+        properties:
+          gamma: {type: number, minimum: 1, maximum: 30, description: "kN/m3"}
+          radius_min: {type: number, exclusiveMinimum: 0, maximum: 1, description: "m"}
+          radius_max: {type: number, exclusiveMinimum: 0, maximum: 1, description: "m"}
+          kn_particle: {type: number, exclusiveMinimum: 0, maximum: 1.0e+12, description: "N/m"}
+          ks_particle: {type: number, exclusiveMinimum: 0, maximum: 1.0e+12, description: "N/m"}
+          kn_wall: {type: number, exclusiveMinimum: 0, maximum: 1.0e+13, description: "N/m"}
+          ks_wall: {type: number, exclusiveMinimum: 0, maximum: 1.0e+13, description: "N/m"}
+          mu_wall: {type: number, minimum: 0, maximum: 10, description: "(-)"}
+          mu_deposit: {type: number, minimum: 0, maximum: 10, description: "(-)"}
+      loading:
+        type: object
+        additionalProperties: false
+        required: [zones, stops]
+        properties:
+          zones: {type: integer, minimum: 1, maximum: 1000}
+          stops:
+            type: object
+            additionalProperties: false
+            required: [paper, plateau]
+            properties:
+              paper: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "fraction of H"}
+              plateau: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "fraction of H"}
+      seed: {type: integer, minimum: 0, maximum: 20000000}
+      scenes:
+        type: object
+        propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [b, mu_s]
+          properties:
+            b: {type: number, minimum: 0.1, maximum: 20, description: "m"}
+            mu_s: {type: number, minimum: 0, maximum: 10, description: "(-)"}
+      fidelities:
+        type: object
+        required: [smoke]
+        propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
+        additionalProperties: {$ref: "#/$defs/fidelity_level"}

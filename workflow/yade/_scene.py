@@ -306,6 +306,14 @@ class Checkpointer:
             self.json_path.unlink()
 
 
+def fix_tags(run_id: str) -> None:
+    """Replace the scene tags YADE fills with the time, user and host (saved with the
+    scene) by fixed values, so that saved states are bit-identical between runs."""
+    for key in list(O.tags.keys()):
+        O.tags[key] = run_id
+    O.tags["author"] = "narrowbackfill"
+
+
 def save_state_atomic(path):
     path = Path(path)
     tmp = path.with_name(".tmp-" + path.name)

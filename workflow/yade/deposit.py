@@ -130,6 +130,7 @@ def main(argv):
     resumed = state is not None
     if state is None:
         O.reset()
+        _scene.fix_tags(spec_hash[:16])
         density = spec["density_nominal_kg_m3"]
         pmat, wmat = _scene.add_materials(spec, density, spec["mu_deposit"], 0.0)
         _scene.add_walls(b, wmat)

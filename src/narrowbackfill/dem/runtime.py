@@ -137,7 +137,9 @@ def atomic_save_npz(path, **arrays) -> None:
 
 
 def format_cell(value) -> str:
-    """CSV cell: shortest round-trip repr for floats ('nan' for nan), str otherwise."""
+    """CSV cell: shortest round-trip repr for floats ('nan' for nan and None), str otherwise."""
+    if value is None:
+        return "nan"
     if isinstance(value, (float, np.floating)):
         return repr(float(value))
     if isinstance(value, (bool, np.bool_)):

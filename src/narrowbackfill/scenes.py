@@ -1,0 +1,102 @@
+"""From the workflow's configuration to the spec of each DEM job (workflow/yade/README.md).
+
+A scene declares its geometry and material; a fidelity level (config dem.fidelities) is a
+set of numerical choices. These functions combine the two into the JSON spec the YADE
+scripts validate again. Units: m, m/s, N/m, kN/m3; friction as coefficients.
+"""
+
+from __future__ import annotations
+
+from .dem import analysis
+
+CHECKPOINT_EVERY_S = 60.0
+
+
+def deposit_name(b_m: float, seed: int) -> str:
+    """Name of the deposit of a (configured, unscaled) width and seed, e.g. 'b2.5_seed1'."""
+    return f"b{b_m:g}_seed{seed}"
+
+
+def radius_scale(dem: dict, fidelity: dict, b_m: float) -> float:
+    """The fidelity's radius scale, reduced so that at least min_particles_across mean
+    diameters fit across the scaled width b (narrow fills keep enough particles across)."""
+    material = dem["material"]
+    mean_diameter = material["radius_min"] + material["radius_max"]
+    scale = fidelity["radius_scale"]
+    across = fidelity["min_particles_across"]
+    if across > 0:
+        scale = min(scale, b_m * fidelity["geometry_scale"] / (across * mean_diameter))
+    return scale
+
+
+def deposit_spec(dem: dict, fidelity: dict, b_m: float, seed: int) -> dict:
+    """Spec of the layered deposition of the configured width b_m (before geometry_scale)."""
+    material, geometry = dem["material"], dem["geometry"]
+    scale = fidelity["geometry_scale"]
+    radii = radius_scale(dem, fidelity, b_m)
+    return {
+        "b_m": b_m * scale,
+        "H_m": geometry["H"] * scale,
+        "cushion_m": geometry["cushion"] * scale,
+        "radius_min_m": material["radius_min"] * radii,
+        "radius_max_m": material["radius_max"] * radii,
+        "seed": seed,
+        "n_layers": fidelity["n_layers"],
+        "gamma_target_kN_m3": material["gamma"],
+        "mu_deposit": material["mu_deposit"],
+        "kn_particle_N_m": material["kn_particle"],
+        "ks_particle_N_m": material["ks_particle"],
+        "kn_wall_N_m": material["kn_wall"],
+        "ks_wall_N_m": material["ks_wall"],
+        "damping": fidelity["damping"],
+        "dt_safety": fidelity["dt_safety"],
+        "tolerance": fidelity["tolerance"],
+        "checkpoint_every_s": CHECKPOINT_EVERY_S,
+        "max_steps": fidelity["max_steps"],
+    }
+
+
+def translate_settings(dem: dict, fidelity: dict, scene: dict, stop: str) -> dict:
+    """Everything of the translate spec that the configuration fixes; the wall speed may
+    still depend on the deposit (see translate_spec)."""
+    H = dem["geometry"]["H"] * fidelity["geometry_scale"]
+    displacement = dem["loading"]["stops"][stop] * H
+    return {
+        "mu_s": scene["mu_s"],
+        "mu_w": dem["material"]["mu_wall"],
+        "displacement_m": displacement,
+        "n_zones": dem["loading"]["zones"],
+        "history_every_m": displacement / fidelity["history_points"],
+        "damping": fidelity["damping"],
+        "dt_safety": fidelity["dt_safety"],
+        "tolerance": fidelity["tolerance"],
+        "checkpoint_every_s": CHECKPOINT_EVERY_S,
+        "max_steps": fidelity["max_steps"],
+        "wall_speed": fidelity.get("wall_speed"),
+        "inertial_number": fidelity.get("inertial_number"),
+    }
+
+
+def translate_spec(settings: dict, deposit: dict, sample: dict) -> tuple[dict, dict]:
+    """The translate spec, and how its wall speed was chosen.
+
+    With an inertial number I the speed is I b / (d sqrt(rho / p)): shear rate v/b across the
+    fill, mean diameter d, particle density rho of the sample, and p the mean vertical stress
+    gamma H / 2 of the fill (kPa -> Pa).
+    """
+    spec = {key: value for key, value in settings.items() if key not in ("wall_speed", "inertial_number")}
+    diameter = deposit["radius_min_m"] + deposit["radius_max_m"]
+    density = sample["density_kg_m3"]
+    pressure_kPa = 0.5 * sample["gamma_kN_m3"] * deposit["H_m"]
+    if settings["wall_speed"] is not None:
+        speed = settings["wall_speed"]
+    else:
+        speed = analysis.speed_for_inertial_number(settings["inertial_number"], deposit["b_m"], diameter,
+                                                   density, pressure_kPa)
+    spec["wall_speed_m_s"] = float(speed)
+    choice = {"wall_speed_m_s": float(speed),
+              "inertial_number": float(analysis.inertial_number(speed, deposit["b_m"], diameter, density,
+                                                                pressure_kPa)),
+              "chosen_by": "wall_speed" if settings["wall_speed"] is not None else "inertial_number",
+              "definition": "I = (v / b) d sqrt(rho / p), p = gamma H / 2"}
+    return spec, choice

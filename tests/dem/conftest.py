@@ -1,0 +1,41 @@
+"""Fixtures of the DEM tests. YADE runs go through subprocess with Debian's /usr/bin/python3;
+one smoke deposit and one smoke translation are shared by the whole session."""
+
+from __future__ import annotations
+
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from dem_helpers import SMOKE_DEPOSIT, SMOKE_TRANSLATE, run_script, yade_available  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def smoke_deposit(tmp_path_factory):
+    if not yade_available():
+        pytest.skip("YADE (Debian package) not installed")
+    out = tmp_path_factory.mktemp("deposit")
+    start = time.monotonic()
+    proc = run_script("deposit.py", "--spec", SMOKE_DEPOSIT, "--out", out)
+    return {"dir": out, "seconds": time.monotonic() - start, "stderr": proc.stderr}
+
+
+@pytest.fixture(scope="session")
+def smoke_translate(smoke_deposit, tmp_path_factory):
+    out = tmp_path_factory.mktemp("translate")
+    start = time.monotonic()
+    proc = run_script("translate.py", "--spec", SMOKE_TRANSLATE, "--deposit",
+                      smoke_deposit["dir"], "--out", out)
+    return {"dir": out, "seconds": time.monotonic() - start, "stderr": proc.stderr}
+
+
+@pytest.fixture
+def deposit_copy(smoke_deposit, tmp_path):
+    """A private copy of the shared deposit (for tests that must not touch it)."""
+    target = tmp_path / "deposit"
+    shutil.copytree(smoke_deposit["dir"], target)
+    return target

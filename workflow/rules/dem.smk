@@ -1,0 +1,42 @@
+# Stages 2-3 of DESIGN.md: layered deposition and wall translation in YADE, one job each,
+# single-threaded, so that --cores 2 runs two side by side.
+
+
+rule dem_deposit:
+    input:
+        engine=DEM_ENGINE_SOURCES,
+    output:
+        spec="results/dem/{fidelity}/deposits/{deposit}/spec.json",
+        state="results/dem/{fidelity}/deposits/{deposit}/state.yade.gz",
+        sample="results/dem/{fidelity}/deposits/{deposit}/sample.json",
+    log:
+        "logs/dem/{fidelity}/deposit_{deposit}.log",
+    benchmark:
+        "results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv"
+    params:
+        spec=deposit_spec_of,
+        yade_python=YADE_PYTHON,
+    threads: 1
+    script:
+        "../scripts/dem_deposit.py"
+
+
+rule dem_translate:
+    input:
+        unpack(translate_inputs),
+    output:
+        spec="results/dem/{fidelity}/scenes/{scene}/{stop}/spec.json",
+        profile="results/dem/{fidelity}/scenes/{scene}/{stop}/profile.csv",
+        history="results/dem/{fidelity}/scenes/{scene}/{stop}/history.csv",
+        field="results/dem/{fidelity}/scenes/{scene}/{stop}/field.npz",
+        meta="results/dem/{fidelity}/scenes/{scene}/{stop}/meta.json",
+    log:
+        "logs/dem/{fidelity}/translate_{scene}_{stop}.log",
+    benchmark:
+        "results/benchmarks/dem_translate/{fidelity}_{scene}_{stop}.tsv"
+    params:
+        settings=translate_settings_of,
+        yade_python=YADE_PYTHON,
+    threads: 1
+    script:
+        "../scripts/dem_translate.py"
