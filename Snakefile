@@ -20,3 +20,4 @@ rule all:
     input:
         "results/report/index.html",
         "results/regression.ok",
+        dem_scene_outputs(),

@@ -103,7 +103,7 @@ dem:
       radius_scale: 1.5
       min_particles_across: 8
       n_layers: 9
-      inertial_number: 2.0e-4
+      inertial_number: 1.5e-5
       damping: 0.7
       dt_safety: 0.8
       tolerance: 1.0e-3
@@ -114,7 +114,7 @@ dem:
       radius_scale: 0.8
       min_particles_across: 5
       n_layers: 3
-      inertial_number: 1.0e-3
+      inertial_number: 1.0e-4
       damping: 0.7
       dt_safety: 0.8
       tolerance: 1.0e-2

@@ -39,3 +39,11 @@ fig14:
     at delta = {{ study.delta }} deg; right: delta from {{ config.analytic.location.delta.from }} to
     {{ config.analytic.location.delta.to }} deg at phi = {{ study.phi }} deg; H = {{ study.H }} m,
     b = {{ study.b }} m, gamma = {{ study.gamma }} kN/m3. Squares: the end points the paper states.
+figS1:
+  title: "Figure S1. DEM: retaining-wall force against wall displacement"
+  caption: >-
+    From at rest to the active state in every wall run at fidelity "{{ config.fidelity }}" (dashed: the run
+    that stops at {{ config.dem.loading.stops.paper * 100 }} % of H; solid: the run to
+    {{ config.dem.loading.stops.plateau * 100 }} % of H); circles: the force after the wall stopped and the fill
+    relaxed. Scenes: {% for name, scene in config.dem.scenes.items() %}{{ name }} (b = {{ scene.b }} m,
+    mu_s = {{ scene.mu_s }}){{ ", " if not loop.last }}{% endfor %}. Beyond the paper.

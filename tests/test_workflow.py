@@ -38,7 +38,7 @@ def snakemake(directory: Path, *arguments, check=True):
 
 def planned_jobs(directory: Path, *arguments) -> dict:
     """Rule -> job count of a dry run."""
-    output = snakemake(directory, "-n", "--quiet", "rules", *arguments).stdout
+    output = snakemake(directory, *arguments, "-n", "--quiet", "rules").stdout
     counts = {}
     for line in output.splitlines():
         match = re.match(r"^([A-Za-z_][A-Za-z0-9_]*)\s+(\d+)$", line.strip())
@@ -47,10 +47,14 @@ def planned_jobs(directory: Path, *arguments) -> dict:
     return counts
 
 
+SMOKE = ("--config", "fidelity=smoke")
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
+    """The whole report built at the smoke fidelity (the DEM scenes included)."""
     directory = copy_project(tmp_path_factory.mktemp("workflow"))
-    snakemake(directory)
+    snakemake(directory, *SMOKE)
     return directory
 
 
@@ -58,8 +62,9 @@ def test_dry_run_builds_the_whole_dag(tmp_path):
     directory = copy_project(tmp_path)
     jobs = planned_jobs(directory)
     assert jobs["report"] == 1 and jobs["regression"] == 1 and jobs["checks"] == 1
-    assert jobs["figure"] == 6
+    assert jobs["figure"] == 7
     assert jobs["analytic_case"] == 2 and jobs["analytic_sweep"] == 3 and jobs["analytic_location"] == 2
+    assert jobs["dem_deposit"] == 1 and jobs["dem_translate"] == 2 and jobs["dem_summary"] == 1
 
 
 @pytest.mark.parametrize("change, message", [
@@ -83,7 +88,7 @@ def test_bad_config_fails_before_any_job(tmp_path, change, message):
 
 
 def test_end_to_end_build_of_the_analytical_slice(built):
-    for figure in ("fig09", "fig10", "fig11", "fig12", "fig13", "fig14"):
+    for figure in ("fig09", "fig10", "fig11", "fig12", "fig13", "fig14", "figS1"):
         for suffix in ("png", "pdf", "csv"):
             path = built / "results/figures" / f"{figure}.{suffix}"
             assert path.stat().st_size > 0, path
@@ -99,15 +104,16 @@ def test_end_to_end_build_of_the_analytical_slice(built):
 
 def test_report_is_self_contained_with_every_figure_and_check(built):
     html = (built / "results/report/index.html").read_text()
-    assert html.count('src="data:image/png;base64,') == 6
-    assert html.count('href="data:text/csv;base64,') == 6
+    assert html.count('src="data:image/png;base64,') == 7
+    assert html.count('href="data:text/csv;base64,') == 7
+    assert 'DEM wall runs (YADE, fidelity "smoke")' in html
     assert "Table 2" in html and "Provenance" in html and "snakemake" in html
     assert "No measured points were supplied" in html
     assert not re.search(r'(src|href)="(?!data:|#)', html), "the report links a file outside itself"
 
 
 def test_rerun_without_changes_does_nothing(built):
-    assert planned_jobs(built) == {}
+    assert planned_jobs(built, *SMOKE) == {}
 
 
 def test_changing_a_notebook_reruns_only_its_figures(built, tmp_path):
@@ -115,7 +121,7 @@ def test_changing_a_notebook_reruns_only_its_figures(built, tmp_path):
     original = notebook.read_text()
     try:
         notebook.write_text(original.replace("Figure 14", "Figure 14 (edited)", 1))
-        assert planned_jobs(built) == {"figure": 1, "report": 1, "regression": 1, "all": 1}
+        assert planned_jobs(built, *SMOKE) == {"figure": 1, "report": 1, "regression": 1, "all": 1}
     finally:
         notebook.write_text(original)
 
@@ -124,16 +130,27 @@ def test_changing_one_parameter_reruns_exactly_what_depends_on_it(built):
     config = yaml.safe_load((built / "config/config.yaml").read_text())
     config["analytic"]["cases"]["case2"]["phi"] = 33.0
     (built / "changed.yaml").write_text(yaml.safe_dump(config, sort_keys=True))
-    jobs = planned_jobs(built, "--configfile", "changed.yaml")
+    jobs = planned_jobs(built, "--configfile", "changed.yaml", *SMOKE)
     assert jobs == {"analytic_case": 1, "figure": 1, "report": 1, "regression": 1, "all": 1}
 
 
+def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
+    config = yaml.safe_load((built / "config/config.yaml").read_text())
+    config["dem"]["scenes"]["fig4_b1"]["mu_s"] = 1.0
+    (built / "changed_scene.yaml").write_text(yaml.safe_dump(config))
+    jobs = planned_jobs(built, "--configfile", "changed_scene.yaml", *SMOKE)
+    # The friction changes the translation, not the deposit.
+    assert jobs == {"dem_translate": 2, "dem_summary": 1, "figure": 1, "report": 1, "regression": 1, "all": 1}
+
+
 def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path):
-    directory = copy_project(tmp_path)
+    # A copy of the built project (times kept), so only the checks and what follows rerun.
+    directory = tmp_path / "project"
+    shutil.copytree(built, directory, symlinks=True)
     paper = yaml.safe_load((directory / "config/paper.yaml").read_text())
     paper["checks"][0]["published"] = 0.5
     (directory / "config/paper.yaml").write_text(yaml.safe_dump(paper))
-    completed = snakemake(directory, check=False)
+    completed = snakemake(directory, *SMOKE, check=False)
     assert completed.returncode != 0
     assert "strict regression check(s) failed" in completed.stdout + completed.stderr
     assert "Table 2: h0/H, average over b = 2.0-4.0 m: reproduced 0.38" in completed.stdout + completed.stderr

@@ -220,3 +220,18 @@ def test_csv_text():
     assert text == "a,b,c\n1,0.1,x\n2,nan,nan\n"
     with pytest.raises(ValueError):
         runtime.csv_text(["a"], [[1, 2]])
+
+
+def test_readme_documents_every_key_and_column():
+    from pathlib import Path
+    readme = (Path(__file__).resolve().parents[2] / "workflow" / "yade" / "README.md").read_text()
+    for key in list(specmod.DEPOSIT) + list(specmod.TRANSLATE):
+        assert key in readme, key
+    for column in ("wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa",
+                   "tau_kPa", "contacts", "step", "time_s", "wall_displacement_m",
+                   "wall_force_kN_per_m", "resultant_height_m", "phase",
+                   "stable_wall_force_kN_per_m", "retaining_shear_kN_per_m",
+                   "stable_shear_kN_per_m", "unbalanced_force", "kinetic_energy_J_per_m",
+                   "sigma_x_kPa_zone00", "position0", "displacement", "radius", "fixed",
+                   "layer", "wall_displacement", "state_digest", "K0", "plateau"):
+        assert f"`{column}`" in readme, column

@@ -59,6 +59,7 @@ def test_deposit_outputs(smoke_deposit):
     assert sample["gamma_kN_m3"] == pytest.approx(spec["gamma_target_kN_m3"], rel=0.02)
     assert 0.1 < sample["porosity"] < 0.35
     assert sample["unbalanced_force"] <= spec["tolerance"]
+    assert sample["n_contacts"] > sample["n_particles"]  # the saved state keeps its contacts
     assert sample["n_cushion"] > 0 and sample["n_fill"] > 100
     layers = np.load(out / "layers.npz")
     assert layers["id"].size == sample["n_particles"]
@@ -108,6 +109,7 @@ def test_translate_outputs(smoke_translate, smoke_deposit):
     assert np.all(field["displacement"][field["fixed"]] == 0.0)
 
     assert meta["complete"] is True
+    assert meta["contacts_at_load"] == sample["n_contacts"]
     for key, value in spec.items():
         assert meta["spec"][key] == value
     for key in ("seed", "yade_version", "n_particles", "gamma_kN_m3", "porosity", "dt_s",
@@ -193,8 +195,9 @@ def test_determinism_two_runs_identical(smoke_deposit, smoke_translate, tmp_path
     run_script("translate.py", "--spec", SMOKE_TRANSLATE, "--deposit", deposit2, "--out",
                translate2)
     first, second = smoke_deposit["dir"], deposit2
-    for name in ("state.yade.gz", "layers.npz"):
-        assert (first / name).read_bytes() == (second / name).read_bytes(), name
+    # state.yade.gz holds YADE's wall-clock 'speed': compared through sample.json's
+    # state_digest (positions, velocities, contact forces) instead of its bytes
+    assert (first / "layers.npz").read_bytes() == (second / "layers.npz").read_bytes()
     assert strip_timing(load_json(first / "sample.json")) == strip_timing(
         load_json(second / "sample.json"))
     first = smoke_translate["dir"]

@@ -44,14 +44,14 @@ DEM_ENGINE_SOURCES = sorted(
 DEM_STOPS = sorted(DEM["loading"]["stops"])
 SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
 CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cases"].items()}
-FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, "fig14"])
+FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, "fig14", "figS1"])
 
 
 wildcard_constraints:
     case="|".join(ANALYTIC["cases"]),
     sweep="|".join(SWEEP_FIGURES.values()),
     parameter="phi|delta",
-    figure="fig[0-9][0-9]",
+    figure="fig[0-9][0-9]|figS[0-9]+",
     fidelity="|".join(DEM["fidelities"]),
     scene="|".join(DEM["scenes"]) or "(?!)",
     stop="|".join(DEM_STOPS),
@@ -93,12 +93,18 @@ def figure_inputs(wildcards):
                 "phi": "results/analytic/location/phi.csv",
                 "delta": "results/analytic/location/delta.csv",
                 "paper": "config/paper.yaml"}
+    if figure == "figS1":
+        return {"notebook": "notebooks/fig_dem_history.ipynb",
+                "summary": f"results/dem/{FIDELITY}/summary.csv",
+                "histories": [f"results/dem/{FIDELITY}/scenes/{scene}/{stop}/history.csv"
+                              for scene, stop in dem_runs()]}
     raise ValueError(f"figure = {figure!r} is not one of {', '.join(FIGURES)}")
 
 
 def figure_parameters(wildcards, input, output):
     """Papermill parameters of a figure notebook, as one shell-quoted YAML (JSON) document."""
-    parameters = {name: str(path) for name, path in input.items() if name != "notebook"}
+    parameters = {name: " ".join(map(str, path)) if isinstance(path, list) else str(path)
+                  for name, path in input.items() if name != "notebook"}
     parameters.update(figure=wildcards.figure, png=output.png, pdf=output.pdf, csv=output.csv)
     if wildcards.figure in CASE_FIGURES:
         case = CASE_FIGURES[wildcards.figure]
@@ -114,6 +120,7 @@ def report_inputs(wildcards):
         "table2": "results/analytic/table2.csv",
         "checks": "results/checks.csv",
         "resultants": expand("results/analytic/cases/{case}_resultants.csv", case=ANALYTIC["cases"]),
+        "dem_summary": f"results/dem/{FIDELITY}/summary.csv",
         "benchmarks": benchmark_files(),
         "paper": "config/paper.yaml",
         "captions": "report/captions.yaml",
@@ -130,6 +137,10 @@ def benchmark_files():
         "results/benchmarks/analytic_table2.tsv",
         *expand("results/benchmarks/figure/{figure}.tsv", figure=FIGURES),
         "results/benchmarks/checks.tsv",
+        *expand("results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv", fidelity=FIDELITY,
+                deposit=sorted({deposit_of_scene(scene) for scene in DEM["scenes"]})),
+        *[f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_{stop}.tsv" for scene, stop in dem_runs()],
+        f"results/benchmarks/dem_summary/{FIDELITY}.tsv",
     ]
 
 
@@ -158,3 +169,13 @@ def dem_scene_outputs(fidelity=FIDELITY):
     """meta.json of every scene at every stop: the DEM part of the default target."""
     return expand("results/dem/{fidelity}/scenes/{scene}/{stop}/meta.json", fidelity=fidelity,
                   scene=DEM["scenes"], stop=DEM_STOPS)
+
+
+def dem_runs(wildcards=None):
+    """(scene, stop) of every wall run, in the order of the summary table."""
+    return [[scene, stop] for scene in DEM["scenes"] for stop in DEM_STOPS]
+
+
+def dem_summary_inputs(wildcards):
+    return {"metas": [f"results/dem/{wildcards.fidelity}/scenes/{scene}/{stop}/meta.json"
+                      for scene, stop in dem_runs()]}

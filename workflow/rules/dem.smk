@@ -40,3 +40,18 @@ rule dem_translate:
     threads: 1
     script:
         "../scripts/dem_translate.py"
+
+
+rule dem_summary:
+    input:
+        unpack(dem_summary_inputs),
+    output:
+        "results/dem/{fidelity}/summary.csv",
+    log:
+        "logs/dem/{fidelity}/summary.log",
+    benchmark:
+        "results/benchmarks/dem_summary/{fidelity}.tsv"
+    params:
+        runs=dem_runs,
+    script:
+        "../scripts/dem_summary.py"

@@ -41,6 +41,8 @@ table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"
 resultants = pd.concat([pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", ""))
                         for path in snakemake.input.resultants], ignore_index=True)
 runtimes = report.runtime_rows(snakemake.input.benchmarks)
+dem_runs = pd.read_csv(snakemake.input.dem_summary)
+fidelity = {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]}
 
 environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(snakemake.input.template).parent),
                                  autoescape=jinja2.select_autoescape(["html", "j2"]))
@@ -48,7 +50,7 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     config=config, config_yaml=yaml.safe_dump(config, sort_keys=False),
     figures=figures, checks=checks.to_dict("records"),
     strict_failed=int(((~checks["passed"]) & checks["strict"]).sum()),
-    table2=table2, resultants=resultants, runtimes=runtimes,
+    table2=table2, resultants=resultants, runtimes=runtimes, dem_runs=dem_runs, fidelity=fidelity,
     total_seconds=float(runtimes["seconds"].sum()),
     packages=report.locked_packages("environment.lock"), debian=report.debian_pins("environment.lock"),
     commit=report.git_commit(), environment=report.environment_summary(),

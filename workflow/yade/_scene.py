@@ -145,9 +145,9 @@ def contact_dt_cap_s(spec, density_kg_m3, r_min_m):
 
 
 def add_walls(b_m, wmat):
-    ids = [O.bodies.append(U.wall(0.0, axis=1, material=wmat)),
-           O.bodies.append(U.wall(0.0, axis=0, material=wmat)),
-           O.bodies.append(U.wall(b_m, axis=0, material=wmat))]
+    ids = [O.bodies.append(U.wall(0.0, axis=1, material=wmat, color=(0.5, 0.5, 0.5))),
+           O.bodies.append(U.wall(0.0, axis=0, material=wmat, color=(0.8, 0.2, 0.2))),
+           O.bodies.append(U.wall(b_m, axis=0, material=wmat, color=(0.2, 0.2, 0.8)))]
     if ids != [BOTTOM, RETAINING, STABLE]:
         raise RunError(f"walls got ids {ids}; expected {[BOTTOM, RETAINING, STABLE]}")
 
@@ -161,7 +161,7 @@ def set_disc_mass(body, density_kg_m3):
 
 
 def add_disc(x, y, r, pmat, density_kg_m3):
-    body = U.sphere((x, y, 0.0), r, material=pmat)
+    body = U.sphere((x, y, 0.0), r, material=pmat, color=(0.9, 0.7, 0.3))
     set_disc_mass(body, density_kg_m3)
     body.state.blockedDOFs = "zXY"
     return O.bodies.append(body)
@@ -306,6 +306,26 @@ class Checkpointer:
             self.json_path.unlink()
 
 
+def state_digest() -> str:
+    """sha256 of the mechanical state: every body's id, dynamic flag, mass, radius,
+    position, orientation, velocities, and every real interaction's ids and forces."""
+    import hashlib
+    digest = hashlib.sha256()
+    for body in O.bodies:
+        if body is None:
+            continue
+        st = body.state
+        radius = getattr(body.shape, "radius", 0.0)
+        values = [body.id, int(body.dynamic), st.mass, radius, *st.pos, *st.ori, *st.vel,
+                  *st.angVel, *st.refPos]
+        digest.update(repr(values).encode())
+    for inter in O.interactions:
+        if inter.isReal:
+            digest.update(repr([inter.id1, inter.id2, *inter.phys.normalForce,
+                                *inter.phys.shearForce]).encode())
+    return digest.hexdigest()
+
+
 def fix_tags(run_id: str) -> None:
     """Replace the scene tags YADE fills with the time, user and host (saved with the
     scene) by fixed values, so that saved states are bit-identical between runs."""
@@ -315,6 +335,10 @@ def fix_tags(run_id: str) -> None:
 
 
 def save_state_atomic(path):
+    """O.save to a temporary name, then os.replace. The saved scene holds YADE's 'speed'
+    (iterations per wall-clock second), so its bytes differ between runs; compare
+    state_digest() instead. (Scene.updateAttrs could zero it but also drops every
+    interaction: do not.)"""
     path = Path(path)
     tmp = path.with_name(".tmp-" + path.name)
     O.save(str(tmp))

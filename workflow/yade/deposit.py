@@ -252,6 +252,8 @@ def main(argv):
         "phase_steps": state["phase_steps"],
         "dt_s": O.dt,
         "unbalanced_force": unbalanced,
+        "n_contacts": O.interactions.countReal(),
+        "state_digest": _scene.state_digest(),
         "timing": {"wall_clock_s": wall_clock,
                    "particle_steps_per_s": len(ids) * steps_total / max(wall_clock, 1e-9),
                    "resumed": state["resumed"],

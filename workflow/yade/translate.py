@@ -153,6 +153,8 @@ def main(argv):
         O.load(str(Path(args.deposit) / "state.yade.gz"))
         pmat, wmat = _scene.material_ids()
         changed = _scene.set_friction(pmat, wmat, spec["mu_s"], spec["mu_w"])
+        if changed == 0:
+            raise RunError(f"deposit {args.deposit}: the saved state has no contacts")
         log(f"[translate] friction mu_s {spec['mu_s']:g}, mu_w {spec['mu_w']:g} set on "
             f"{changed} existing contacts and for new ones")
         engine_newton = _scene.engine(W.NewtonIntegrator)
@@ -167,7 +169,7 @@ def main(argv):
         state = {"phase": "at_rest", "stage_start_iter": O.iter, "stage_start_time": O.time,
                  "x0": O.bodies[RETAINING].state.pos[0], "rows": [], "steps": {},
                  "wall_clock": {}, "relax_start_iter": None, "wall_clock_s": 0.0,
-                 "resumed": 0, "unbalanced": {}}
+                 "resumed": 0, "unbalanced": {}, "contacts_at_load": changed}
     else:
         state["resumed"] += 1
         log(f"[translate] resumed in phase {state['phase']} (resumed runs are not "
@@ -332,6 +334,7 @@ def main(argv):
         "porosity": sample["porosity"],
         "density_kg_m3": density,
         "b_m": b, "H_m": H, "cushion_m": cushion,
+        "contacts_at_load": state["contacts_at_load"],
         "dt_s": state["dt_s"],
         "dt_stepper_s": state["dt_stepper_s"],
         "steps": {**state["steps"], "total": O.iter - state["stage_start_iter"]},

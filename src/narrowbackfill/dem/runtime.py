@@ -10,10 +10,11 @@ import io
 import json
 import math
 import os
-import tempfile
 import time
 
 import numpy as np
+
+from ..io import atomic_path
 
 
 # --- progress -------------------------------------------------------------------------
@@ -76,23 +77,11 @@ class Progress:
 # --- atomic writes --------------------------------------------------------------------
 
 def _atomic(path, write_bytes):
-    path = os.fspath(path)
-    directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp",
-                               dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as handle:
+    with atomic_path(path) as temporary:
+        with open(temporary, "wb") as handle:
             write_bytes(handle)
             handle.flush()
             os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
 
 
 def atomic_write_bytes(path, data: bytes) -> None:

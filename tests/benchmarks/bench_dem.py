@@ -1,0 +1,87 @@
+"""Benchmark (prints, not a test): cost of the translate stage's recording and checks.
+
+    /usr/bin/python3 tests/benchmarks/bench_dem.py [--deposit DIR] [--speed M_S]
+        [--displacement M] [--history-every M]
+
+Runs workflow/yade/translate.py on a deposit (default: a fresh smoke deposit in a temporary
+directory), reads the particle-steps per second of its moving phase from meta.json, then
+loads the same deposit, sets the same friction, frozen time step and wall speed, and times
+the same number of steps as a bare YADE loop: once with O.run(n, True) (no Python in the
+loop) and once with O.step() in a Python loop (what the scripts use). Goal: recording
+costs < 10 %.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+YADE_DIR = REPO / "workflow" / "yade"
+sys.path.insert(0, str(YADE_DIR))
+
+import _scene  # noqa: E402  (pins one OpenMP thread, puts src/ on sys.path)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--deposit", help="deposit directory (default: fresh smoke deposit)")
+    parser.add_argument("--speed", type=float, default=0.002, help="wall speed, m/s")
+    parser.add_argument("--displacement", type=float, default=0.004, help="m")
+    parser.add_argument("--history-every", type=float, default=1e-4, help="m")
+    args = parser.parse_args()
+    work = Path(tempfile.mkdtemp(prefix="bench_dem_"))
+    deposit = Path(args.deposit) if args.deposit else work / "deposit"
+    if not args.deposit:
+        subprocess.run([sys.executable, str(YADE_DIR / "deposit.py"), "--spec",
+                        str(YADE_DIR / "smoke_deposit.json"), "--out", str(deposit)],
+                       check=True, capture_output=True)
+    spec = json.loads((YADE_DIR / "smoke_translate.json").read_text())
+    spec.update(wall_speed_m_s=args.speed, displacement_m=args.displacement,
+                history_every_m=args.history_every, checkpoint_every_s=1e6, max_steps=10**9)
+    spec_path = work / "translate.json"
+    spec_path.write_text(json.dumps(spec))
+    run = work / "translate"
+    subprocess.run([sys.executable, str(YADE_DIR / "translate.py"), "--spec", str(spec_path),
+                    "--deposit", str(deposit), "--out", str(run)], check=True,
+                   capture_output=True)
+    meta = json.loads((run / "meta.json").read_text())
+    n_steps = meta["steps"]["moving"]
+    recorded = meta["timing"]["phases"]["moving"]["particle_steps_per_s"]
+
+    yade, O, W = _scene.import_yade()
+    results = {}
+    for mode in ("O.run", "O.step loop"):
+        O.load(str(deposit / "state.yade.gz"))
+        pmat, wmat = _scene.material_ids()
+        _scene.set_friction(pmat, wmat, spec["mu_s"], spec["mu_w"])
+        _scene.engine(W.NewtonIntegrator).damping = spec["damping"]
+        _scene.engine(W.GlobalStiffnessTimeStepper).dead = True
+        O.dt = meta["dt_s"]
+        O.bodies[_scene.RETAINING].state.vel = (-spec["wall_speed_m_s"], 0.0, 0.0)
+        n = len(_scene.discs())
+        start = time.perf_counter()
+        if mode == "O.run":
+            O.run(n_steps, True)
+        else:
+            _scene.run_steps(n_steps)
+        seconds = time.perf_counter() - start
+        results[mode] = n * n_steps / seconds
+    print(f"deposit {deposit}: {meta['n_particles']} discs, {n_steps} moving steps, "
+          f"{meta['steps_per_history_row']} steps per history row")
+    print(f"{'loop':<32}{'particle-steps/s':>18}")
+    print(f"{'bare O.run(n, True)':<32}{results['O.run']:>18.4g}")
+    print(f"{'bare O.step() loop':<32}{results['O.step loop']:>18.4g}")
+    print(f"{'translate.py moving (recorded)':<32}{recorded:>18.4g}")
+    print(f"recording + checks cost: {100 * (1 - recorded / results['O.run']):.1f} % of the bare "
+          f"O.run loop ({100 * (1 - results['O.step loop'] / results['O.run']):.1f} % of it "
+          f"is the O.step loop)")
+
+
+if __name__ == "__main__":
+    main()

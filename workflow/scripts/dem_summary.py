@@ -1,0 +1,16 @@
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import json
+
+import pandas as pd
+
+from narrowbackfill.dem_summary import COLUMNS, summary_row
+from narrowbackfill.io import write_csv
+
+rows = []
+for path, (scene, stop) in zip(snakemake.input.metas, snakemake.params.runs):
+    with open(path) as stream:
+        rows.append(summary_row(json.load(stream), scene, stop))
+write_csv(pd.DataFrame(rows, columns=COLUMNS), snakemake.output[0])
