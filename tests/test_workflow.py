@@ -156,3 +156,36 @@ def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path)
     assert "Table 2: h0/H, average over b = 2.0-4.0 m: reproduced 0.38" in completed.stdout + completed.stderr
     assert (directory / "results/report/index.html").exists()
     assert not (directory / "results/regression.ok").exists()
+
+
+def test_dem_rules_write_every_documented_output(built):
+    run = built / "results/dem/smoke/scenes/fig4_b1"
+    for stop in ("paper", "plateau"):
+        profile = pd.read_csv(run / stop / "profile.csv")
+        assert list(profile.columns) == ["wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa",
+                                         "tau_kPa", "contacts"]
+        assert set(profile["wall"]) == {"retaining", "stable"} and len(profile) == 2 * 20
+        history = pd.read_csv(run / stop / "history.csv")
+        assert {"wall_displacement_m", "wall_force_kN_per_m", "resultant_height_m", "phase",
+                "sigma_x_kPa_zone00", "sigma_x_kPa_zone19"} <= set(history.columns)
+        assert set(history["phase"]) == {"at_rest", "moving", "relaxing"}
+        meta = yaml.safe_load((run / stop / "meta.json").read_text())
+        assert meta["complete"] and meta["n_particles"] > 100
+        assert meta["wall_displacement_m"] == pytest.approx({"paper": 0.001, "plateau": 0.005}[stop] * 8.5 * 0.25)
+        assert meta["wall_force_relaxed_kN_per_m"] < meta["at_rest"]["retaining"]["normal_force_kN_per_m"]
+    summary = pd.read_csv(built / "results/dem/smoke/summary.csv")
+    assert list(summary["stop"]) == ["paper", "plateau"]
+    assert summary["gamma_kN_m3"].iloc[0] == pytest.approx(15.2, abs=0.2)
+
+
+def test_a_dem_scene_too_narrow_for_its_particles_fails_before_any_job(tmp_path):
+    directory = copy_project(tmp_path)
+    config = yaml.safe_load((directory / "config/config.yaml").read_text())
+    config["dem"]["fidelities"]["smoke"]["min_particles_across"] = 0
+    config["dem"]["fidelities"]["smoke"]["radius_scale"] = 3.0
+    (directory / "bad.yaml").write_text(yaml.safe_dump(config))
+    completed = snakemake(directory, "--configfile", "bad.yaml", *SMOKE, check=False)
+    assert completed.returncode != 0
+    assert "dem.scenes.fig4_b1 (b = 1.0 m) at fidelity 'smoke'" in completed.stdout + completed.stderr
+    assert "b_m" in completed.stdout + completed.stderr
+    assert not (directory / "results").exists()

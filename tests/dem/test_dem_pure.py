@@ -32,7 +32,7 @@ def test_valid_specs_get_defaults_and_types():
     assert out["check_every_steps"] == 200 and isinstance(out["seed"], int)
     assert isinstance(out["b_m"], float)
     out = specmod.validate_translate(TRANSLATE_OK, b_m=0.8)
-    assert out["plateau_window_fraction"] == 0.25
+    assert out["plateau_window_fraction"] == 0.15
 
 
 @pytest.mark.parametrize("key, value, words", [
@@ -141,16 +141,25 @@ def test_resultant_height_and_K():
 def test_plateau_detection():
     d = np.linspace(0, 1e-2, 101)
     falling = 100.0 * np.exp(-d / 5e-3)
-    out = analysis.detect_plateau(d, falling, 1e-2, 0.25, 0.02)
+    out = analysis.detect_plateau(d, falling, 1e-2, 0.15, 0.05)
     assert not out["reached"] and out["onset_displacement_m"] is None
     levelled = 30.0 + 70.0 * np.exp(-d / 5e-4)
-    out = analysis.detect_plateau(d, levelled, 1e-2, 0.25, 0.02)
+    out = analysis.detect_plateau(d, levelled, 1e-2, 0.15, 0.05)
     assert out["reached"]
-    assert 2.5e-3 <= out["onset_displacement_m"] < 5e-3
-    assert out["final_relative_change"] < 0.02
-    assert "least-squares" in out["criterion"]
-    out = analysis.detect_plateau([0.0, 1e-3], [1.0, 1.0], 1e-3, 0.25, 0.02)
-    assert not out["reached"]  # too few rows in the window
+    assert 2e-3 <= out["onset_displacement_m"] < 5e-3
+    assert out["final_relative_change"] < 0.05
+    assert "mean retaining-wall normal force" in out["criterion"]
+    out = analysis.detect_plateau([0.0, 1e-3], [1.0, 1.0], 1e-3, 0.15, 0.05)
+    assert not out["reached"]  # too few rows in the windows
+
+
+def test_plateau_is_found_through_stick_slip_fluctuations():
+    rng = np.random.default_rng(3)
+    d = np.linspace(0, 4.25e-2, 101)
+    force = 110.0 + 300.0 * np.exp(-d / 2e-3) + rng.normal(0.0, 10.0, d.size)
+    out = analysis.detect_plateau(d, force, 4.25e-2, 0.15, 0.05)
+    assert out["reached"]
+    assert out["onset_displacement_m"] < 2.5e-2
 
 
 def test_inertial_number_and_speed():

@@ -134,36 +134,47 @@ def earth_pressure_coefficient(force_kN_m: float, gamma_kN_m3: float, H_m: float
 # --- loading --------------------------------------------------------------------------
 
 PLATEAU_CRITERION = (
-    "least-squares line of the retaining-wall normal force against wall displacement over "
-    "a trailing window of plateau_window_fraction x displacement_m; the force has levelled "
-    "off where |slope x window| / |mean force in the window| <= plateau_rel_change. "
-    "reached: the criterion holds for the window ending at the end of motion; "
-    "onset_displacement_m: the smallest window end from which it holds for every later "
-    "window end (null if not reached)"
+    "mean retaining-wall normal force over a trailing window of plateau_window_fraction x "
+    "displacement_m against its mean over the window before it; the force has levelled off "
+    "where |difference| / |mean of the trailing window| <= plateau_rel_change (the means "
+    "average out the stick-slip fluctuations of a granular wall force). reached: the "
+    "criterion holds for the windows ending at the end of motion; onset_displacement_m: the "
+    "smallest window end at which the trailing-window mean force first comes within "
+    "plateau_rel_change of the final one, plateau_force (null if not reached)"
 )
 
 
 def plateau_relative_change(displacement_m, force, window_m: float) -> np.ndarray:
-    """For each row, the relative force change |slope x window| / |mean| of the least
-    squares line over rows with displacement in [d - window, d]; nan where the window does
-    not fit (d < window) or holds fewer than 3 rows."""
+    """For each row at displacement d, |mean(F over [d - w, d]) - mean(F over [d - 2w, d - w))|
+    / |mean(F over [d - w, d])|; nan where the two windows do not fit (d < 2 w) or either
+    holds fewer than 3 rows."""
     d = np.asarray(displacement_m, dtype=float)
     f = np.asarray(force, dtype=float)
     out = np.full(d.shape, np.nan)
     tiny = 1e-12 * max(window_m, 1e-300)
     for j in range(d.size):
-        if d[j] < window_m - tiny:
+        if d[j] < 2.0 * window_m - tiny:
             continue
-        sel = (d >= d[j] - window_m - tiny) & (d <= d[j])
-        if np.count_nonzero(sel) < 3:
+        last = (d >= d[j] - window_m - tiny) & (d <= d[j])
+        before = (d >= d[j] - 2.0 * window_m - tiny) & (d < d[j] - window_m - tiny)
+        if np.count_nonzero(last) < 3 or np.count_nonzero(before) < 3:
             continue
-        x, y = d[sel], f[sel]
-        xm, ym = x.mean(), y.mean()
-        sxx = np.sum((x - xm) ** 2)
-        if sxx == 0.0 or ym == 0.0:
+        mean_last = f[last].mean()
+        if mean_last == 0.0:
             continue
-        slope = np.sum((x - xm) * (y - ym)) / sxx
-        out[j] = abs(slope * window_m) / abs(ym)
+        out[j] = abs(mean_last - f[before].mean()) / abs(mean_last)
+    return out
+
+
+def trailing_mean(displacement_m, force, window_m: float) -> np.ndarray:
+    """Mean force over rows with displacement in [d - window, d], per row (nan before d = window)."""
+    d = np.asarray(displacement_m, dtype=float)
+    f = np.asarray(force, dtype=float)
+    tiny = 1e-12 * max(window_m, 1e-300)
+    out = np.full(d.shape, np.nan)
+    for j in range(d.size):
+        if d[j] >= window_m - tiny:
+            out[j] = f[(d >= d[j] - window_m - tiny) & (d <= d[j])].mean()
     return out
 
 
@@ -173,21 +184,19 @@ def detect_plateau(displacement_m, force, total_displacement_m: float,
     d = np.asarray(displacement_m, dtype=float)
     window = window_fraction * total_displacement_m
     rel = plateau_relative_change(d, force, window)
-    ok = np.isfinite(rel) & (rel <= rel_change)
     finite = np.flatnonzero(np.isfinite(rel))
     final = float(rel[finite[-1]]) if finite.size else float("nan")
-    reached = bool(finite.size and ok[finite[-1]])
+    reached = bool(finite.size and rel[finite[-1]] <= rel_change)
     onset = None
     if reached:
-        first = finite[-1]
-        for j in finite[::-1]:
-            if not ok[j]:
-                break
-            first = j
-        onset = float(d[first])
+        means = trailing_mean(d, force, window)
+        level = means[finite[-1]]
+        near = np.isfinite(means) & (np.abs(means - level) <= rel_change * abs(level))
+        onset = float(d[np.flatnonzero(near)[0]])
     return {
         "reached": reached,
         "onset_displacement_m": onset,
+        "plateau_force": float(level) if reached else None,
         "final_relative_change": final,
         "window_m": float(window),
         "window_fraction": float(window_fraction),

@@ -95,13 +95,13 @@ TRANSLATE = {
     "history_every_m": _p(float, 0.0, 1.0, lower_open=True,
                           doc="wall displacement between history rows while moving, m"),
     **_SHARED,
-    "plateau_window_fraction": _p(float, 0.0, 1.0, lower_open=True, default=0.25,
-                                  doc="trailing window of the plateau test, as a fraction "
-                                      "of the total displacement"),
-    "plateau_rel_change": _p(float, 0.0, 1.0, lower_open=True, default=0.02,
-                             doc="plateau reached when the least-squares change of the "
-                                 "retaining-wall force over the window is at most this "
-                                 "fraction of its mean"),
+    "plateau_window_fraction": _p(float, 0.0, 0.5, lower_open=True, default=0.15,
+                                  doc="each of the two trailing windows of the plateau test, "
+                                      "as a fraction of the total displacement"),
+    "plateau_rel_change": _p(float, 0.0, 1.0, lower_open=True, default=0.05,
+                             doc="plateau reached when the mean retaining-wall force of "
+                                 "the last window differs from that of the window before "
+                                 "by at most this fraction"),
 }
 
 
