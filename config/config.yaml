@@ -82,6 +82,14 @@ dem:
     fig4_b1:
       b: 1.0
       mu_s: 1.5
+  # The scenes the DEM figures are drawn from: Figure 2 (the model as built), Figure 4
+  # (profile against theory, with the friction angle phi and the centrifuge tests'
+  # interface angle delta of the theory curves, deg).
+  figures:
+    model_scene: fig4_b1
+    profile_scene: fig4_b1
+    profile_phi: 36.0
+    profile_delta: 25.0
   # Named sets of numerical choices. geometry_scale scales H, the cushion and every b
   # (smoke only); radius_scale scales the radii of Table 1, capped so that at least
   # min_particles_across mean diameters fit across b; the wall moves at wall_speed (m/s)
@@ -120,3 +128,11 @@ dem:
       tolerance: 1.0e-2
       history_points: 50
       max_steps: 5000000
+
+# Slip surfaces read off the DEM displacement fields (narrowbackfill.slip): a particle moves
+# when the median of |u| / u_wall over its neighbours reaches threshold; the uncertainty
+# combines a bootstrap of bootstrap refits with the spread over thresholds 0.3-0.7.
+slip:
+  threshold: 0.5
+  bootstrap: 100
+  seed: 0

@@ -1,3 +1,20 @@
+fig02:
+  title: "Figure 2. The DEM model as built"
+  caption: >-
+    Scene {{ config.dem.figures.model_scene }} at fidelity "{{ config.fidelity }}": discs at the start of loading coloured
+    by deposition layer ({{ config.dem.fidelities[config.fidelity].n_layers }} layers), the fixed cushion in grey, the
+    retaining wall (red, translating to the left) with its {{ config.dem.loading.zones }} measurement zones, and the
+    stable wall. Radii {{ config.dem.material.radius_min }}-{{ config.dem.material.radius_max }} m times the fidelity's
+    radius scale.
+fig04:
+  title: "Figure 4. Normalised lateral stress against normalised depth: DEM and theory"
+  caption: >-
+    Scene {{ config.dem.figures.profile_scene }} (b = {{ config.dem.scenes[config.dem.figures.profile_scene].b }} m) at
+    fidelity "{{ config.fidelity }}": the DEM stress on the retaining wall after relaxation, at the paper's stop and at
+    the plateau stop; the arching solution (equation 6) and the presented approach with phi =
+    {{ config.dem.figures.profile_phi }} deg and delta = {{ config.dem.figures.profile_delta }} deg (the centrifuge
+    tests' interface), and the presented approach with the wall friction the DEM mobilised. gamma is the DEM sample's
+    measured unit weight. {{ measured_note }}
 # Figure captions of the HTML report: Jinja templates rendered with the configuration
 # (config), the figure's case parameters (case) and the study parameters (study).
 fig09:

@@ -107,6 +107,14 @@ def _check_dem(config: dict) -> None:
     if stops["plateau"] <= stops["paper"]:
         raise ConfigError(f"dem.loading.stops.plateau = {stops['plateau']!r}: must exceed "
                           f"stops.paper = {stops['paper']!r}")
+    figures = dem["figures"]
+    for key in ("model_scene", "profile_scene"):
+        if figures[key] not in dem["scenes"]:
+            raise ConfigError(f"dem.figures.{key} = {figures[key]!r}: not a scene of dem.scenes "
+                              f"(allowed: {', '.join(sorted(dem['scenes']))})")
+    if figures["profile_delta"] > figures["profile_phi"]:
+        raise ConfigError(f"dem.figures.profile_delta = {figures['profile_delta']!r}: must not exceed "
+                          f"profile_phi = {figures['profile_phi']!r} deg")
     fidelity = dem["fidelities"][fidelity_name]
     for name, scene in dem["scenes"].items():
         try:

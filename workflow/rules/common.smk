@@ -42,9 +42,10 @@ DEM_ENGINE_SOURCES = sorted(
     + [str(path) for path in Path("src/narrowbackfill/dem").glob("*.py")]
 )
 DEM_STOPS = sorted(DEM["loading"]["stops"])
+SLIP = canonical(config["slip"])
 SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
 CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cases"].items()}
-FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, "fig14", "figS1"])
+FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, "fig02", "fig04", "fig14", "figS1"])
 
 
 wildcard_constraints:
@@ -93,6 +94,16 @@ def figure_inputs(wildcards):
                 "phi": "results/analytic/location/phi.csv",
                 "delta": "results/analytic/location/delta.csv",
                 "paper": "config/paper.yaml"}
+    if figure == "fig02":
+        run = scene_run(DEM["figures"]["model_scene"], "paper")
+        return {"notebook": "notebooks/fig_dem_model.ipynb", "field": f"{run}/field.npz", "meta": f"{run}/meta.json"}
+    if figure == "fig04":
+        scene = DEM["figures"]["profile_scene"]
+        paper, plateau = scene_run(scene, "paper"), scene_run(scene, "plateau")
+        return {"notebook": "notebooks/fig_dem_profile.ipynb",
+                "paper_profile": f"{paper}/profile.csv", "paper_meta": f"{paper}/meta.json",
+                "plateau_profile": f"{plateau}/profile.csv", "plateau_meta": f"{plateau}/meta.json",
+                "measured": measured_points("fig04")}
     if figure == "figS1":
         return {"notebook": "notebooks/fig_dem_history.ipynb",
                 "summary": f"results/dem/{FIDELITY}/summary.csv",
@@ -106,10 +117,13 @@ def figure_parameters(wildcards, input, output):
     parameters = {name: " ".join(map(str, path)) if isinstance(path, list) else str(path)
                   for name, path in input.items() if name != "notebook"}
     parameters.update(figure=wildcards.figure, png=output.png, pdf=output.pdf, csv=output.csv)
+    if "measured" in input.keys():
+        parameters["measured"] = str(input.measured) if input.measured else ""
+    if wildcards.figure == "fig04":
+        parameters.update(phi=DEM["figures"]["profile_phi"], delta=DEM["figures"]["profile_delta"])
     if wildcards.figure in CASE_FIGURES:
         case = CASE_FIGURES[wildcards.figure]
-        parameters.update(case=case, source=ANALYTIC["cases"][case]["source"],
-                          measured=str(input.measured) if input.measured else "")
+        parameters.update(case=case, source=ANALYTIC["cases"][case]["source"])
     return shlex.quote(json.dumps(parameters, sort_keys=True))
 
 
@@ -144,6 +158,11 @@ def benchmark_files():
     ]
 
 
+def scene_run(scene, stop, fidelity=FIDELITY):
+    """Folder of one wall run."""
+    return f"results/dem/{fidelity}/scenes/{scene}/{stop}"
+
+
 def deposit_of_scene(scene):
     return scenes.deposit_name(DEM["scenes"][scene]["b"], DEM["seed"])
 
@@ -166,9 +185,9 @@ def translate_settings_of(wildcards):
 
 
 def dem_scene_outputs(fidelity=FIDELITY):
-    """meta.json of every scene at every stop: the DEM part of the default target."""
-    return expand("results/dem/{fidelity}/scenes/{scene}/{stop}/meta.json", fidelity=fidelity,
-                  scene=DEM["scenes"], stop=DEM_STOPS)
+    """meta.json and slip.json of every scene at every stop: the DEM part of the default target."""
+    return expand("results/dem/{fidelity}/scenes/{scene}/{stop}/{name}.json", fidelity=fidelity,
+                  scene=DEM["scenes"], stop=DEM_STOPS, name=["meta", "slip"])
 
 
 def dem_runs(wildcards=None):

@@ -55,3 +55,21 @@ rule dem_summary:
         runs=dem_runs,
     script:
         "../scripts/dem_summary.py"
+
+
+# Stage 4: the slip surface read off each run's displacement field.
+rule slip:
+    input:
+        field="results/dem/{fidelity}/scenes/{scene}/{stop}/field.npz",
+        meta="results/dem/{fidelity}/scenes/{scene}/{stop}/meta.json",
+        code="src/narrowbackfill/slip.py",
+    output:
+        "results/dem/{fidelity}/scenes/{scene}/{stop}/slip.json",
+    log:
+        "logs/dem/{fidelity}/slip_{scene}_{stop}.log",
+    benchmark:
+        "results/benchmarks/slip/{fidelity}_{scene}_{stop}.tsv"
+    params:
+        settings=SLIP,
+    script:
+        "../scripts/slip.py"

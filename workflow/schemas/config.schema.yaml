@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Configuration of the narrow-backfill workflow (config/README.md documents every key).
 type: object
 additionalProperties: false
-required: [analytic, fidelity, dem]
+required: [analytic, fidelity, dem, slip]
 
 $defs:
   height: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "m"}
@@ -96,7 +96,7 @@ properties:
   dem:
     type: object
     additionalProperties: false
-    required: [geometry, material, loading, seed, scenes, fidelities]
+    required: [geometry, material, loading, seed, scenes, figures, fidelities]
     properties:
       geometry:
         type: object
@@ -144,8 +144,25 @@ properties:
           properties:
             b: {type: number, minimum: 0.1, maximum: 20, description: "m"}
             mu_s: {type: number, minimum: 0, maximum: 10, description: "(-)"}
+      figures:
+        type: object
+        additionalProperties: false
+        required: [model_scene, profile_scene, profile_phi, profile_delta]
+        properties:
+          model_scene: {type: string}
+          profile_scene: {type: string}
+          profile_phi: {$ref: "#/$defs/friction_angle"}
+          profile_delta: {$ref: "#/$defs/wall_friction_angle"}
       fidelities:
         type: object
         required: [smoke]
         propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
         additionalProperties: {$ref: "#/$defs/fidelity_level"}
+  slip:
+    type: object
+    additionalProperties: false
+    required: [threshold]
+    properties:
+      threshold: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 2, description: "of the wall displacement"}
+      bootstrap: {type: integer, minimum: 0, maximum: 10000, default: 100}
+      seed: {type: integer, minimum: 0, maximum: 2147483647, default: 0}

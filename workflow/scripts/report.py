@@ -17,15 +17,20 @@ with open(snakemake.input.paper) as stream:
 with open(snakemake.input.captions) as stream:
     captions = yaml.safe_load(stream)
 
-cases_by_figure = {f"fig{case['figure']:02d}": case for case in config["analytic"]["cases"].values()}
+cases_by_figure = {f"fig{case['figure']:02d}": (name, case) for name, case in config["analytic"]["cases"].items()}
+# Figures drawn against measurements, by the name of their file in config/measured/.
+measured_keys = {figure: name for figure, (name, _) in cases_by_figure.items()}
+measured_keys["fig04"] = "fig04"
 figures = []
 for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
     name = Path(png).stem
-    case = cases_by_figure.get(name, {})
-    measured = Path("config/measured") / f"{next((k for k, v in config['analytic']['cases'].items() if v is case), '')}.csv"
-    measured_note = (f"Measured points: {measured} (user supplied)." if case and measured.is_file() else
-                     "No measured points were supplied (config/measured/ is empty for this case); "
-                     "the paper's measurements are not available to this project." if case else "")
+    case = cases_by_figure.get(name, (None, {}))[1]
+    measured_note = ""
+    if name in measured_keys:
+        measured = Path("config/measured") / f"{measured_keys[name]}.csv"
+        measured_note = (f"Measured points: {measured} (user supplied)." if measured.is_file() else
+                         f"No measured points were supplied (no {measured}); the paper's measurements "
+                         "are not available to this project and none are invented.")
     variables = {"config": config, "case": case, "study": config["analytic"]["study"],
                  "measured_note": measured_note}
     entry = captions[name]
