@@ -90,6 +90,9 @@ dem:
     profile_scene: fig4_b1
     profile_phi: 36.0
     profile_delta: 25.0
+    # Figure 5 (widths at one phi) and Figure 6 (friction angles at one width).
+    width_scenes: [fig4_b1]
+    phi_scenes: [fig4_b1]
   # Named sets of numerical choices. geometry_scale scales H, the cushion and every b
   # (smoke only); radius_scale scales the radii of Table 1, capped so that at least
   # min_particles_across mean diameters fit across b; the wall moves at wall_speed (m/s)

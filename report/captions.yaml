@@ -64,3 +64,41 @@ figS1:
     {{ config.dem.loading.stops.plateau * 100 }} % of H); circles: the force after the wall stopped and the fill
     relaxed. Scenes: {% for name, scene in config.dem.scenes.items() %}{{ name }} (b = {{ scene.b }} m,
     mu_s = {{ scene.mu_s }}){{ ", " if not loop.last }}{% endfor %}. Beyond the paper.
+fig05:
+  title: "Figure 5. Slip surfaces for several widths, wall at the paper's stop"
+  caption: >-
+    Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
+    "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.paper * 100 }} % of H and relaxed. Lines:
+    the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
+    where the field shows no clear boundary the panel says so and no line is drawn. Scenes:
+    {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}.
+fig05b:
+  title: "Figure 5b. Slip surfaces for several widths, wall at the plateau stop"
+  caption: >-
+    Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
+    "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.plateau * 100 }} % of H and relaxed. Lines:
+    the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
+    where the field shows no clear boundary the panel says so and no line is drawn. Scenes:
+    {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}.
+fig06:
+  title: "Figure 6. Slip surfaces for several friction angles, wall at the paper's stop"
+  caption: >-
+    Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
+    "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.paper * 100 }} % of H and relaxed. Lines:
+    the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
+    where the field shows no clear boundary the panel says so and no line is drawn. Scenes:
+    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. The last panel: theta against phi for every scene shown whose phi is declared, with 45 + phi/2.
+fig06b:
+  title: "Figure 6b. Slip surfaces for several friction angles, wall at the plateau stop"
+  caption: >-
+    Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
+    "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.plateau * 100 }} % of H and relaxed. Lines:
+    the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
+    where the field shows no clear boundary the panel says so and no line is drawn. Scenes:
+    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. The last panel: theta against phi for every scene shown whose phi is declared, with 45 + phi/2.
+figS2:
+  title: "Figure S2. DEM wall stress for every width against the presented approach and Coulomb"
+  caption: >-
+    Relaxed DEM stress on the retaining wall at fidelity "{{ config.fidelity }}" (circles: paper's stop; squares: plateau
+    stop) for the scenes of Figure 5, with the presented approach and Coulomb at the measured unit weight, the scene's
+    phi and the wall friction angle mobilised in the DEM (capped at phi). Beyond the paper.

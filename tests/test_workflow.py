@@ -12,6 +12,8 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+FIGURES = ("fig02", "fig04", "fig05", "fig05b", "fig06", "fig06b", "fig09", "fig10", "fig11", "fig12", "fig13",
+           "fig14", "figS1", "figS2")
 PROJECT_FILES = ("Snakefile", "config", "workflow", "notebooks", "report", "src", "environment.lock")
 
 pytestmark = pytest.mark.workflow
@@ -62,7 +64,7 @@ def test_dry_run_builds_the_whole_dag(tmp_path):
     directory = copy_project(tmp_path)
     jobs = planned_jobs(directory)
     assert jobs["report"] == 1 and jobs["regression"] == 1 and jobs["checks"] == 1
-    assert jobs["figure"] == 9
+    assert jobs["figure"] == len(FIGURES)
     assert jobs["analytic_case"] == 2 and jobs["analytic_sweep"] == 3 and jobs["analytic_location"] == 2
     assert jobs["dem_deposit"] == 1 and jobs["dem_translate"] == 2 and jobs["dem_summary"] == 1
     assert jobs["slip"] == 2
@@ -89,7 +91,7 @@ def test_bad_config_fails_before_any_job(tmp_path, change, message):
 
 
 def test_end_to_end_build_of_the_analytical_slice(built):
-    for figure in ("fig02", "fig04", "fig09", "fig10", "fig11", "fig12", "fig13", "fig14", "figS1"):
+    for figure in FIGURES:
         for suffix in ("png", "pdf", "csv"):
             path = built / "results/figures" / f"{figure}.{suffix}"
             assert path.stat().st_size > 0, path
@@ -105,8 +107,8 @@ def test_end_to_end_build_of_the_analytical_slice(built):
 
 def test_report_is_self_contained_with_every_figure_and_check(built):
     html = (built / "results/report/index.html").read_text()
-    assert html.count('src="data:image/png;base64,') == 9
-    assert html.count('href="data:text/csv;base64,') == 9
+    assert html.count('src="data:image/png;base64,') == len(FIGURES)
+    assert html.count('href="data:text/csv;base64,') == len(FIGURES)
     assert 'DEM wall runs (YADE, fidelity "smoke")' in html
     assert "Table 2" in html and "Provenance" in html and "snakemake" in html
     assert "No measured points were supplied" in html
@@ -141,8 +143,8 @@ def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
     (built / "changed_scene.yaml").write_text(yaml.safe_dump(config))
     jobs = planned_jobs(built, "--configfile", "changed_scene.yaml", *SMOKE)
     # The friction changes the translation, not the deposit.
-    assert jobs == {"dem_translate": 2, "slip": 2, "dem_summary": 1, "figure": 3, "report": 1, "regression": 1,
-                    "all": 1}
+    assert jobs == {"dem_translate": 2, "slip": 2, "dem_summary": 1, "checks": 1, "figure": 8, "report": 1,
+                    "regression": 1, "all": 1}
 
 
 def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path):

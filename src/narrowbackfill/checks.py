@@ -60,3 +60,38 @@ def failed_strict(rows) -> list[str]:
     return [f"{row['check']}: reproduced {row['reproduced']:.6g}, published {row['published']:.6g}, "
             f"deviation {row['deviation']:+.3g} exceeds +-{row['tolerance']:g}"
             for row in rows if row["strict"] and not row["passed"]]
+
+
+def slip_checks(slips: dict, scene_phi: dict, width_scenes, tolerance_deg: float = 3.0) -> list[dict]:
+    """Reported (not strict) checks of the DEM slip surfaces against theta = 45 + phi/2.
+
+    slips maps (scene, stop) to a slip.json dict; scene_phi maps a scene to its declared phi
+    (deg) or None. A run without a clear surface is reported as such, with no number.
+    """
+    rows = []
+    for (scene, stop), slip in slips.items():
+        phi = scene_phi.get(scene)
+        if phi is None:
+            continue
+        name = f"DEM slip angle, {scene} at the {stop} stop (deg)"
+        published = 45.0 + phi / 2.0
+        source = "Section 3, equation 3: theta = 45 + phi/2"
+        if slip["found"]:
+            deviation = slip["theta_deg"] - published
+            rows.append({"check": name, "reproduced": slip["theta_deg"], "published": published,
+                         "deviation": deviation, "tolerance": tolerance_deg, "strict": False,
+                         "passed": bool(abs(deviation) <= tolerance_deg), "source": source})
+        else:
+            rows.append({"check": name + f": no clear surface ({slip['reason']})", "reproduced": float("nan"),
+                         "published": published, "deviation": float("nan"), "tolerance": tolerance_deg,
+                         "strict": False, "passed": False, "source": source})
+    for stop in sorted({stop for _, stop in slips}):
+        thetas = [slips[(scene, stop)]["theta_deg"] for scene in width_scenes
+                  if (scene, stop) in slips and slips[(scene, stop)]["found"]]
+        if len(thetas) >= 2:
+            spread = float(np.max(thetas) - np.min(thetas))
+            rows.append({"check": f"DEM slip angle spread over the widths of Figure 5, {stop} stop (deg)",
+                         "reproduced": spread, "published": 0.0, "deviation": spread,
+                         "tolerance": tolerance_deg, "strict": False, "passed": bool(spread <= tolerance_deg),
+                         "source": "Section 3: theta is independent of the width"})
+    return rows

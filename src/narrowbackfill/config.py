@@ -112,6 +112,11 @@ def _check_dem(config: dict) -> None:
         if figures[key] not in dem["scenes"]:
             raise ConfigError(f"dem.figures.{key} = {figures[key]!r}: not a scene of dem.scenes "
                               f"(allowed: {', '.join(sorted(dem['scenes']))})")
+    for key in ("width_scenes", "phi_scenes"):
+        for index, name in enumerate(figures[key]):
+            if name not in dem["scenes"]:
+                raise ConfigError(f"dem.figures.{key}[{index}] = {name!r}: not a scene of dem.scenes "
+                                  f"(allowed: {', '.join(sorted(dem['scenes']))})")
     if figures["profile_delta"] > figures["profile_phi"]:
         raise ConfigError(f"dem.figures.profile_delta = {figures['profile_delta']!r}: must not exceed "
                           f"profile_phi = {figures['profile_phi']!r} deg")

@@ -77,8 +77,10 @@ def environment_summary() -> dict:
             "built": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
 
 
-def table2_frame(reproduced: pd.DataFrame, published: dict) -> pd.DataFrame:
-    """Table 2 with the published rows and the reproduced ones, widths as columns, plus averages."""
+def table2_frame(reproduced: pd.DataFrame, published: dict, dem: pd.DataFrame | None = None,
+                 dem_scenes=(), fidelity: str = "") -> pd.DataFrame:
+    """Table 2 with the published rows and the reproduced ones, widths as columns, plus averages.
+    dem (the DEM summary) adds one row per stop with h0/H of the scenes dem_scenes at their widths."""
     widths = [float(width) for width in published["widths"]]
     labels = {"coulomb": "Coulomb theory (published)", "experiment": "Experimental study [1] (published)",
               "presented_approach": "Presented approach (published)"}
@@ -92,4 +94,11 @@ def table2_frame(reproduced: pd.DataFrame, published: dict) -> pd.DataFrame:
         subset = reproduced[reproduced["method"] == method]
         values = {f"{w:g} m": v for w, v in zip(subset["b_m"], subset["h0_over_H"])}
         rows.append({"method": label, **values, "average": subset["h0_over_H"].mean()})
+    if dem is not None:
+        shown = dem[dem["scene"].isin(list(dem_scenes))]
+        for stop in sorted(shown["stop"].unique()):
+            subset = shown[shown["stop"] == stop].sort_values("b_m")
+            values = {f"{w:g} m": v for w, v in zip(subset["b_m"], subset["h0_over_H_relaxed"])}
+            rows.append({"method": f"DEM, {stop} stop (fidelity {fidelity})", **values,
+                         "average": subset["h0_over_H_relaxed"].mean()})
     return pd.DataFrame(rows)

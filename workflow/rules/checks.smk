@@ -5,12 +5,17 @@ rule checks:
     input:
         paper="config/paper.yaml",
         solver=SOLVER_SOURCES,
+        slips=slip_files,
     output:
         "results/checks.csv",
     log:
         "logs/checks.log",
     benchmark:
         "results/benchmarks/checks.tsv"
+    params:
+        runs=dem_runs,
+        scene_phi=scene_phis,
+        width_scenes=DEM["figures"]["width_scenes"],
     script:
         "../scripts/checks.py"
 

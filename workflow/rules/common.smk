@@ -45,14 +45,17 @@ DEM_STOPS = sorted(DEM["loading"]["stops"])
 SLIP = canonical(config["slip"])
 SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
 CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cases"].items()}
-FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, "fig02", "fig04", "fig14", "figS1"])
+# Figures 5 and 6 at the paper's stop, and again (b) at the plateau stop.
+FIELD_FIGURES = {"fig05": ("width_scenes", "paper"), "fig05b": ("width_scenes", "plateau"),
+                 "fig06": ("phi_scenes", "paper"), "fig06b": ("phi_scenes", "plateau")}
+FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, *FIELD_FIGURES, "fig02", "fig04", "fig14", "figS1", "figS2"])
 
 
 wildcard_constraints:
     case="|".join(ANALYTIC["cases"]),
     sweep="|".join(SWEEP_FIGURES.values()),
     parameter="phi|delta",
-    figure="fig[0-9][0-9]|figS[0-9]+",
+    figure="fig[0-9][0-9]b?|figS[0-9]+",
     fidelity="|".join(DEM["fidelities"]),
     scene="|".join(DEM["scenes"]) or "(?!)",
     stop="|".join(DEM_STOPS),
@@ -104,6 +107,18 @@ def figure_inputs(wildcards):
                 "paper_profile": f"{paper}/profile.csv", "paper_meta": f"{paper}/meta.json",
                 "plateau_profile": f"{plateau}/profile.csv", "plateau_meta": f"{plateau}/meta.json",
                 "measured": measured_points("fig04")}
+    if figure in FIELD_FIGURES:
+        group, stop = FIELD_FIGURES[figure]
+        folders = [scene_run(scene, stop) for scene in DEM["figures"][group]]
+        return {"notebook": "notebooks/fig_dem_fields.ipynb",
+                "fields": [f"{folder}/field.npz" for folder in folders],
+                "metas": [f"{folder}/meta.json" for folder in folders],
+                "slips": [f"{folder}/slip.json" for folder in folders]}
+    if figure == "figS2":
+        folders = [scene_run(scene, stop) for scene in DEM["figures"]["width_scenes"] for stop in DEM_STOPS]
+        return {"notebook": "notebooks/fig_dem_theory.ipynb",
+                "profiles": [f"{folder}/profile.csv" for folder in folders],
+                "metas": [f"{folder}/meta.json" for folder in folders]}
     if figure == "figS1":
         return {"notebook": "notebooks/fig_dem_history.ipynb",
                 "summary": f"results/dem/{FIDELITY}/summary.csv",
@@ -119,6 +134,22 @@ def figure_parameters(wildcards, input, output):
     parameters.update(figure=wildcards.figure, png=output.png, pdf=output.pdf, csv=output.csv)
     if "measured" in input.keys():
         parameters["measured"] = str(input.measured) if input.measured else ""
+    if wildcards.figure in FIELD_FIGURES:
+        group, stop = FIELD_FIGURES[wildcards.figure]
+        scenes_shown = DEM["figures"][group]
+        for name in ("fields", "metas", "slips"):
+            parameters.pop(name)
+        parameters.update(runs=" ".join(scene_run(scene, stop) for scene in scenes_shown),
+                          labels=" ".join(scenes_shown),
+                          phis=" ".join(str(DEM["scenes"][scene].get("phi", "none")) for scene in scenes_shown),
+                          theta_panel=group == "phi_scenes")
+    if wildcards.figure == "figS2":
+        pairs = [(scene, stop) for scene in DEM["figures"]["width_scenes"] for stop in DEM_STOPS]
+        for name in ("profiles", "metas"):
+            parameters.pop(name)
+        parameters.update(runs=" ".join(scene_run(scene, stop) for scene, stop in pairs),
+                          labels=" ".join(scene for scene, _ in pairs),
+                          phis=" ".join(str(DEM["scenes"][scene].get("phi", "none")) for scene, _ in pairs))
     if wildcards.figure == "fig04":
         parameters.update(phi=DEM["figures"]["profile_phi"], delta=DEM["figures"]["profile_delta"])
     if wildcards.figure in CASE_FIGURES:
@@ -198,3 +229,12 @@ def dem_runs(wildcards=None):
 def dem_summary_inputs(wildcards):
     return {"metas": [f"results/dem/{wildcards.fidelity}/scenes/{scene}/{stop}/meta.json"
                       for scene, stop in dem_runs()]}
+
+
+def slip_files(wildcards=None):
+    return [f"{scene_run(scene, stop)}/slip.json" for scene, stop in dem_runs()]
+
+
+def scene_phis(wildcards=None):
+    """The declared friction angle (deg) of every scene, None where a scene states mu_s."""
+    return {scene: values.get("phi") for scene, values in DEM["scenes"].items()}

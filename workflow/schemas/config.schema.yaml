@@ -147,8 +147,10 @@ properties:
       figures:
         type: object
         additionalProperties: false
-        required: [model_scene, profile_scene, profile_phi, profile_delta]
+        required: [model_scene, profile_scene, profile_phi, profile_delta, width_scenes, phi_scenes]
         properties:
+          width_scenes: {type: array, minItems: 1, items: {type: string}}
+          phi_scenes: {type: array, minItems: 1, items: {type: string}}
           model_scene: {type: string}
           profile_scene: {type: string}
           profile_phi: {$ref: "#/$defs/friction_angle"}

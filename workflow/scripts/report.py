@@ -42,11 +42,12 @@ for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
     })
 
 checks = pd.read_csv(snakemake.input.checks)
-table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"])
+dem_runs = pd.read_csv(snakemake.input.dem_summary)
+table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"], dem_runs,
+                             config["dem"]["figures"]["width_scenes"], config["fidelity"])
 resultants = pd.concat([pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", ""))
                         for path in snakemake.input.resultants], ignore_index=True)
 runtimes = report.runtime_rows(snakemake.input.benchmarks)
-dem_runs = pd.read_csv(snakemake.input.dem_summary)
 fidelity = {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]}
 
 environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(snakemake.input.template).parent),

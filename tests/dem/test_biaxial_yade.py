@@ -1,0 +1,140 @@
+"""Smoke tests of workflow/yade/biaxial.py (periodic 2-D biaxial test) with Debian's python
+and YADE: outputs, servo, determinism, refusals, blow-up guard. About 25 s in total."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+from pathlib import Path
+
+import pytest
+
+from dem_helpers import run_script, yade_available
+
+pytestmark = pytest.mark.dem
+
+# About 320 discs (paper radii), 3 % axial strain at inertial number 1e-3: ~5-10 s.
+SMOKE_BIAXIAL = {
+    "width_m": 1.0, "height_m": 2.0, "radius_min_m": 0.03, "radius_max_m": 0.05, "seed": 1,
+    "mu_deposit": 0.5, "mu_s": 1.5, "kn_particle_N_m": 75e6, "ks_particle_N_m": 62.5e6,
+    "confining_kPa": 20.0, "axial_strain_max": 0.03, "inertial_number": 1e-3,
+    "damping": 0.7, "dt_safety": 0.8, "tolerance": 1e-3, "checkpoint_every_s": 600,
+    "max_steps": 2_000_000, "output_points": 30,
+}
+COLUMNS = ["axial_strain", "volumetric_strain", "sigma_1_kPa", "sigma_3_kPa", "q_kPa", "p_kPa"]
+
+
+def write(path, spec):
+    Path(path).write_text(json.dumps(spec))
+    return path
+
+
+def read_curve(path):
+    with open(path, newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    return {key: [float(r[key]) for r in rows] for key in rows[0]}
+
+
+def without_timing(meta):
+    return {k: v for k, v in meta.items() if k != "timing"}
+
+
+@pytest.fixture(scope="module")
+def smoke_runs(tmp_path_factory):
+    if not yade_available():
+        pytest.skip("YADE (Debian package) not installed")
+    runs = []
+    for name in ("a", "b"):
+        out = tmp_path_factory.mktemp(f"biaxial_{name}")
+        spec = write(out.parent / f"spec_{name}.json", SMOKE_BIAXIAL)
+        start = time.monotonic()
+        proc = run_script("biaxial.py", "--spec", spec, "--out", out, timeout=120)
+        runs.append({"dir": out, "seconds": time.monotonic() - start, "stderr": proc.stderr})
+    return runs
+
+
+def test_outputs_complete_and_finite(smoke_runs):
+    out = smoke_runs[0]["dir"]
+    assert sorted(p.name for p in out.iterdir()) == ["curve.csv", "meta.json"]  # no checkpoints
+    curve = read_curve(out / "curve.csv")
+    for key in COLUMNS:
+        assert key in curve
+        assert all(math.isfinite(v) for v in curve[key]), key
+    n = SMOKE_BIAXIAL["output_points"]
+    assert len(curve["axial_strain"]) == n + 1
+    assert curve["axial_strain"][0] == 0.0
+    steps = [b - a for a, b in zip(curve["axial_strain"], curve["axial_strain"][1:])]
+    de = SMOKE_BIAXIAL["axial_strain_max"] / n
+    assert all(abs(s - de) < 0.02 * de for s in steps)  # regular strain intervals
+    assert curve["axial_strain"][-1] == pytest.approx(SMOKE_BIAXIAL["axial_strain_max"], rel=1e-3)
+    for s1, s3, q, p in zip(curve["sigma_1_kPa"], curve["sigma_3_kPa"], curve["q_kPa"],
+                            curve["p_kPa"]):
+        assert q == pytest.approx(0.5 * (s1 - s3), rel=1e-9, abs=1e-9)
+        assert p == pytest.approx(0.5 * (s1 + s3), rel=1e-9)
+
+
+def test_loading_mobilises_shear_at_constant_lateral_stress(smoke_runs):
+    curve = read_curve(smoke_runs[0]["dir"] / "curve.csv")
+    p0 = SMOKE_BIAXIAL["confining_kPa"]
+    assert curve["sigma_1_kPa"][0] == pytest.approx(p0, rel=0.02)  # isotropic start
+    assert curve["sigma_3_kPa"][0] == pytest.approx(p0, rel=0.02)
+    loaded = curve["q_kPa"][len(curve["q_kPa"]) // 3:]
+    assert min(loaded) > 0 and max(curve["q_kPa"]) > 0.1 * p0
+    s3 = curve["sigma_3_kPa"][1:]
+    assert sum(s3) / len(s3) == pytest.approx(p0, rel=0.06)
+    assert max(abs(v / p0 - 1) for v in s3) < 0.25
+
+
+def test_meta(smoke_runs):
+    meta = json.loads((smoke_runs[0]["dir"] / "meta.json").read_text())
+    assert meta["complete"] is True and meta["stage"] == "biaxial"
+    for key, value in SMOKE_BIAXIAL.items():
+        assert meta["spec"][key] == value
+    assert 250 < meta["n_particles"] < 400
+    assert 0.1 < meta["porosity_after_compression"] < 0.3
+    assert meta["dt_s"] > 0 and meta["yade_version"]
+    assert set(meta["steps"]) == {"compression", "friction", "loading", "total"}
+    assert meta["contacts_updated_at_friction_change"] > 0
+    assert meta["inertial_number"] == pytest.approx(1e-3)
+    peak, res = meta["peak"], meta["residual"]
+    assert 0 < peak["q_over_p"] < 1 and peak["phi_deg"] == pytest.approx(
+        math.degrees(math.asin(peak["q_over_p"])))
+    assert res["window_axial_strain"] == pytest.approx([0.024, 0.03])
+    assert res["n_rows"] == 7 and res["q_over_p"] <= peak["q_over_p"]
+    assert meta["timing"]["particle_steps_per_s"] > 0
+    assert "[loading]" in smoke_runs[0]["stderr"] and "ETA" in smoke_runs[0]["stderr"]
+
+
+def test_deterministic_for_a_seed(smoke_runs):
+    a, b = (run["dir"] for run in smoke_runs)
+    assert (a / "curve.csv").read_bytes() == (b / "curve.csv").read_bytes()
+    meta_a = json.loads((a / "meta.json").read_text())
+    meta_b = json.loads((b / "meta.json").read_text())
+    assert without_timing(meta_a) == without_timing(meta_b)
+
+
+@pytest.mark.parametrize("change, key", [({"mu_s": -0.5}, "mu_s"), ({"shape": "disc"}, "shape"),
+                                         ({"rolling_resistance": 0.2}, "rolling_resistance")])
+def test_bad_spec_refused_fast(tmp_path, change, key):
+    if not yade_available():
+        pytest.skip("YADE (Debian package) not installed")
+    spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, **change})
+    start = time.monotonic()
+    proc = run_script("biaxial.py", "--spec", spec, "--out", tmp_path / "out", check=False)
+    assert proc.returncode == 2
+    assert f"'{key}'" in proc.stderr
+    assert time.monotonic() - start < 10
+    assert not (tmp_path / "out" / "meta.json").exists()
+
+
+def test_blow_up_is_detected(tmp_path):
+    if not yade_available():
+        pytest.skip("YADE (Debian package) not installed")
+    spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, "dt_safety": 5.0})
+    proc = run_script("biaxial.py", "--spec", spec, "--out", tmp_path / "out", check=False,
+                      timeout=60)
+    assert proc.returncode == 3
+    assert "blow-up" in proc.stderr
+    assert not (tmp_path / "out" / "meta.json").exists()

@@ -1,0 +1,278 @@
+"""Calibration stage without YADE: q-p' fit, peak/residual extraction, the phi_of_mu table,
+the monotone inverse and the biaxial spec."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from narrowbackfill import calibration as cal
+from narrowbackfill.dem.spec import SpecError
+
+REPO = Path(__file__).resolve().parents[1]
+
+SMOKE = {"width_m": 0.8, "height_m": 1.6, "radius_min_m": 0.03, "radius_max_m": 0.05,
+         "seed": 1, "mu_deposit": 0.5, "mu_s": 1.5, "kn_particle_N_m": 75e6,
+         "ks_particle_N_m": 62.5e6, "confining_kPa": 20, "axial_strain_max": 0.03,
+         "strain_rate_1_s": 0.05, "damping": 0.7, "dt_safety": 0.8, "tolerance": 1e-3,
+         "checkpoint_every_s": 600, "max_steps": 2000000, "output_points": 30}
+
+
+# --- q-p' fit --------------------------------------------------------------------------
+
+def test_fit_exact_line_gives_phi_and_zero_error():
+    p = np.array([10.0, 20.0, 40.0])
+    fit = cal.fit_friction_angle(p, math.sin(math.radians(36.0)) * p)
+    assert fit["phi_deg"] == pytest.approx(36.0, abs=1e-12)
+    assert fit["sin_phi"] == pytest.approx(0.5878, abs=1e-4)  # the paper's 0.588
+    assert fit["phi_se_deg"] == pytest.approx(0.0, abs=1e-9)
+    assert fit["n"] == 3
+
+
+def test_fit_is_least_squares_through_origin_with_standard_error():
+    p = np.array([10.0, 20.0, 40.0])
+    q = np.array([7.0, 11.0, 24.0])
+    slope = (10 * 7.0 + 20 * 11 + 40 * 24) / (100 + 400 + 1600)
+    resid = q - slope * p
+    se = math.sqrt(np.sum(resid ** 2) / 2 / 2100)
+    fit = cal.fit_friction_angle(p, q)
+    assert fit["sin_phi"] == pytest.approx(slope, rel=1e-12)
+    assert fit["sin_phi_se"] == pytest.approx(se, rel=1e-12)
+    assert fit["phi_deg"] == pytest.approx(math.degrees(math.asin(slope)), rel=1e-12)
+    assert fit["phi_se_deg"] == pytest.approx(math.degrees(se / math.sqrt(1 - slope ** 2)),
+                                              rel=1e-12)
+    # no intercept: an ordinary regression with intercept would give another slope
+    assert abs(fit["sin_phi"] - np.polyfit(p, q, 1)[0]) > 1e-3
+
+
+def test_fit_single_point_and_refusals():
+    fit = cal.fit_friction_angle([20.0], [10.0])
+    assert fit["phi_deg"] == pytest.approx(30.0)
+    assert math.isnan(fit["phi_se_deg"])
+    with pytest.raises(ValueError, match="slope"):
+        cal.fit_friction_angle([10.0, 20.0], [11.0, 22.0])  # q > p: no angle
+    with pytest.raises(ValueError):
+        cal.fit_friction_angle([10.0, 20.0], [1.0])
+    with pytest.raises(ValueError):
+        cal.fit_friction_angle([], [])
+
+
+# --- peak and residual of one curve ----------------------------------------------------
+
+def synthetic_curve():
+    eps = np.linspace(0.0, 0.10, 101)
+    ratio = np.where(eps <= 0.02, 0.6 * eps / 0.02, 0.35 + 0.25 * np.exp(-(eps - 0.02) / 0.01))
+    p = 20.0 / (1.0 - ratio)   # constant sigma_3 = 20 kPa: p = s3 / (1 - q/p)
+    return {"axial_strain": eps, "q_kPa": ratio * p, "p_kPa": p}, ratio
+
+
+def test_peak_state_of_synthetic_curve():
+    curve, ratio = synthetic_curve()
+    peak = cal.peak_state(curve)
+    assert peak["axial_strain"] == pytest.approx(0.02)
+    assert peak["q_over_p"] == pytest.approx(0.6)
+    assert peak["phi_deg"] == pytest.approx(math.degrees(math.asin(0.6)))
+    assert peak["p_kPa"] == pytest.approx(50.0)
+    assert peak["q_kPa"] == pytest.approx(30.0)
+
+
+def test_residual_state_window():
+    curve, ratio = synthetic_curve()
+    res = cal.residual_state(curve, 0.10, 0.8)
+    window = (curve["axial_strain"] >= 0.08 - 1e-12)
+    assert res["n_rows"] == 21
+    assert res["window_axial_strain"] == pytest.approx([0.08, 0.10])
+    assert res["q_over_p"] == pytest.approx(np.mean(ratio[window]))
+    assert res["p_kPa"] == pytest.approx(np.mean(curve["p_kPa"][window]))
+    assert res["phi_deg"] == pytest.approx(math.degrees(math.asin(np.mean(ratio[window]))))
+    with pytest.raises(ValueError, match="no curve row"):
+        cal.residual_state({k: v[:50] for k, v in curve.items()}, 0.10, 0.8)
+
+
+def test_peak_needs_a_loaded_row():
+    with pytest.raises(ValueError, match="loaded"):
+        cal.peak_state({"axial_strain": [0.0], "q_kPa": [0.0], "p_kPa": [20.0]})
+    with pytest.raises(ValueError, match="q_kPa"):
+        cal.peak_state({"axial_strain": [0.0], "p_kPa": [20.0]})
+
+
+def test_record_of_test_from_meta_and_from_curve():
+    curve, _ = synthetic_curve()
+    spec = {**SMOKE, "axial_strain_max": 0.10}
+    meta = {"spec": spec, **cal.curve_summary(curve, 0.10)}
+    a = cal.record_of_test(meta)
+    b = cal.record_of_test({"spec": spec}, curve=curve)
+    assert a == pytest.approx(b)
+    assert a["mu_s"] == 1.5 and a["seed"] == 1 and a["confining_kPa"] == 20.0
+    assert a["peak_q_kPa"] / a["peak_p_kPa"] == pytest.approx(0.6)
+
+
+# --- table -----------------------------------------------------------------------------
+
+def synthetic_records(phi_of_mu, seeds=(1, 2, 3), pressures=(10.0, 20.0, 40.0), spread=1.0):
+    records = []
+    for mu, phi in phi_of_mu.items():
+        for k, seed in enumerate(seeds):
+            peak = math.sin(math.radians(phi + spread * (k - 1)))
+            res = math.sin(math.radians(0.6 * phi))
+            for p in pressures:
+                records.append({"mu_s": mu, "seed": seed, "confining_kPa": p,
+                                "peak_p_kPa": 1.8 * p, "peak_q_kPa": peak * 1.8 * p,
+                                "peak_axial_strain": 0.02, "residual_p_kPa": 1.4 * p,
+                                "residual_q_kPa": res * 1.4 * p})
+    return records
+
+
+def test_phi_of_mu_table_columns_and_values():
+    phis = {0.1: 15.0, 0.5: 22.0, 1.5: 26.0}
+    table = cal.phi_of_mu_table(synthetic_records(phis))
+    assert list(table.columns) == cal.TABLE_COLUMNS
+    assert table["mu_s"].tolist() == [0.1, 0.5, 1.5]
+    for _, row in table.iterrows():
+        phi = phis[row["mu_s"]]
+        seeds = [math.degrees(math.asin(math.sin(math.radians(phi + d)))) for d in (-1, 0, 1)]
+        pooled = math.degrees(math.asin(np.mean([math.sin(math.radians(s)) for s in seeds])))
+        assert row["phi_peak_deg"] == pytest.approx(pooled, abs=1e-9)
+        assert row["phi_peak_std_deg"] == pytest.approx(np.std(seeds, ddof=1), abs=1e-9)
+        assert row["phi_residual_deg"] == pytest.approx(0.6 * phi, abs=1e-9)
+        assert row["phi_residual_std_deg"] == pytest.approx(0.0, abs=1e-9)
+        assert row["n_seeds"] == 3 and row["n_tests"] == 9
+        assert row["sin_phi_peak"] == pytest.approx(math.sin(math.radians(row["phi_peak_deg"])))
+        assert row["pressures_kPa"] == "10;20;40"
+
+
+def test_table_with_one_seed_has_nan_scatter():
+    table = cal.phi_of_mu_table(synthetic_records({0.5: 22.0}, seeds=(7,), spread=0.0))
+    assert math.isnan(table["phi_peak_std_deg"].iloc[0])
+    assert table["phi_peak_deg"].iloc[0] == pytest.approx(22.0)
+
+
+# --- monotone inverse ------------------------------------------------------------------
+
+LINEAR = {"mu_s": [0.1, 0.2, 0.3, 0.5, 0.8, 1.5],
+          "phi_peak_deg": [15 + 10 * m for m in (0.1, 0.2, 0.3, 0.5, 0.8, 1.5)],
+          "phi_residual_deg": [10 + 4 * m for m in (0.1, 0.2, 0.3, 0.5, 0.8, 1.5)],
+          "n_seeds": [1] * 6}
+
+
+def test_mu_for_phi_reproduces_nodes_and_linear_data():
+    assert cal.mu_for_phi(LINEAR, 20.0) == pytest.approx(0.5)
+    assert cal.mu_for_phi(LINEAR, 21.5) == pytest.approx(0.65)
+    assert cal.mu_for_phi(LINEAR, 30.0) == pytest.approx(1.5)
+    assert cal.mu_for_phi(LINEAR, 12.0, basis="residual") == pytest.approx(0.5)
+    assert cal.phi_for_mu(LINEAR, 0.65) == pytest.approx(21.5)
+
+
+def test_mu_for_phi_is_monotone_between_nodes():
+    table = {"mu_s": [0.1, 0.2, 0.3, 0.5, 0.8, 1.5],
+             "phi_peak_deg": [14.0, 18.0, 20.5, 23.0, 24.5, 26.0], "n_seeds": [3] * 6}
+    targets = np.linspace(14.0, 26.0, 200)
+    mus = [cal.mu_for_phi(table, t) for t in targets]
+    assert np.all(np.diff(mus) > 0)
+    assert mus[0] == pytest.approx(0.1) and mus[-1] == pytest.approx(1.5)
+
+
+def test_target_outside_range_names_target_and_range():
+    with pytest.raises(ValueError) as info:
+        cal.mu_for_phi(LINEAR, 12.0)
+    text = str(info.value)
+    assert "12.0" in text and "[16.000, 30.000]" in text and "smaller mu_s" in text
+    with pytest.raises(ValueError) as info:
+        cal.mu_for_phi(LINEAR, 36.0)
+    assert "36.0" in str(info.value) and "rolling resistance" in str(info.value)
+    with pytest.raises(ValueError) as info:
+        cal.mu_for_phi(LINEAR, 31.0)
+    assert "larger mu_s" in str(info.value) and "rolling" not in str(info.value)
+    with pytest.raises(ValueError, match="basis"):
+        cal.mu_for_phi(LINEAR, 20.0, basis="mean")
+
+
+def test_non_monotone_table_is_made_monotone_by_the_documented_rule():
+    table = {"mu_s": [0.1, 0.2, 0.3, 0.5], "phi_peak_deg": [15.0, 20.0, 19.0, 25.0],
+             "n_seeds": [1, 1, 1, 1]}
+    curve = cal.monotone_curve(table["mu_s"], table["phi_peak_deg"], table["n_seeds"])
+    assert curve["adjusted"] is True
+    assert curve["mu_s"].tolist() == pytest.approx([0.1, 0.25, 0.5])
+    assert curve["phi_deg"].tolist() == pytest.approx([15.0, 19.5, 25.0])
+    assert cal.mu_for_phi(table, 19.5) == pytest.approx(0.25)
+    assert "isotonic" in curve["rule"]
+    # weights pull the pooled value towards the better-sampled point
+    weighted = cal.monotone_curve([0.1, 0.2, 0.3], [15.0, 20.0, 19.0], [1, 3, 1])
+    assert weighted["phi_deg"][1] == pytest.approx((3 * 20 + 19) / 4)
+
+
+def test_monotone_curve_refusals_and_order():
+    unsorted = cal.monotone_curve([0.5, 0.1, 0.3], [25.0, 15.0, 20.0])
+    assert unsorted["mu_s"].tolist() == [0.1, 0.3, 0.5] and unsorted["adjusted"] is False
+    with pytest.raises(ValueError, match="repeat"):
+        cal.monotone_curve([0.1, 0.1], [15.0, 16.0])
+    with pytest.raises(ValueError, match="does not increase"):
+        cal.monotone_curve([0.1, 0.2], [20.0, 18.0])
+
+
+def test_isotonic_regression():
+    y = cal.isotonic_increasing([1.0, 3.0, 2.0, 4.0, 0.0])
+    assert y.tolist() == pytest.approx([1.0, 2.25, 2.25, 2.25, 2.25])
+    assert np.all(np.diff(y) >= 0)
+
+
+def test_table_to_inverse_end_to_end():
+    table = cal.phi_of_mu_table(synthetic_records({0.1: 15.0, 0.5: 22.0, 1.5: 26.0},
+                                                  spread=0.0))
+    assert cal.mu_for_phi(table, 22.0) == pytest.approx(0.5)
+    assert 0.1 < cal.mu_for_phi(table, 20.0) < 0.5
+
+
+# --- biaxial spec ----------------------------------------------------------------------
+
+def test_spec_defaults_and_rate():
+    spec = cal.validate_biaxial(SMOKE)
+    assert spec["rolling_resistance"] == 0.0 and spec["check_every_steps"] == 200
+    assert spec["inertial_number"] is None
+    assert cal.strain_rate_of(spec) == 0.05
+    by_i = cal.validate_biaxial({**{k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"},
+                                 "inertial_number": 1e-3})
+    rate = cal.strain_rate_of(by_i)
+    assert cal.inertial_number(rate, 0.08, 1900.0, 20.0) == pytest.approx(1e-3)
+    assert cal.particle_count(spec) == round(0.8 * 1.6 * 0.82 / (math.pi * (0.03 ** 2 + 0.03 * 0.05 + 0.05 ** 2) / 3))
+
+
+@pytest.mark.parametrize("change, key", [
+    ({"colour": 1}, "colour"),
+    ({"mu_s": -1.0}, "mu_s"),
+    ({"confining_kPa": 0}, "confining_kPa"),
+    ({"axial_strain_max": 0.7}, "axial_strain_max"),
+    ({"rolling_resistance": 0.3}, "rolling_resistance"),
+    ({"radius_min_m": 0.06}, "radius_min_m"),
+    ({"width_m": 0.2}, "width_m"),
+    ({"seed": 1.5}, "seed"),
+    ({"inertial_number": 1e-3}, "inertial_number"),
+    ({"output_points": 3}, "output_points"),
+])
+def test_spec_refusals_name_the_key(change, key):
+    with pytest.raises(SpecError) as info:
+        cal.validate_biaxial({**SMOKE, **change})
+    assert f"'{key}'" in str(info.value)
+
+
+def test_spec_needs_a_rate():
+    spec = {k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"}
+    with pytest.raises(SpecError, match="neither"):
+        cal.validate_biaxial(spec)
+    with pytest.raises(SpecError, match="missing required key 'mu_s'"):
+        cal.validate_biaxial({k: v for k, v in SMOKE.items() if k != "mu_s"})
+
+
+@pytest.mark.skipif(not Path("/usr/bin/python3").exists(), reason="no Debian python")
+def test_calibration_imports_in_debian_python_without_scipy():
+    code = ("import sys; sys.path.insert(0, %r); import narrowbackfill.calibration as c; "
+            "print(c.validate_biaxial(%s)['mu_s'])" % (str(REPO / "src"), json.dumps(SMOKE)))
+    out = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "1.5"

@@ -1,0 +1,435 @@
+"""2-D biaxial test of the wall scenes' disc material in a periodic cell (calibration stage).
+
+    /usr/bin/python3 workflow/yade/biaxial.py --spec SPEC.json --out DIR
+
+Phases: compression (loose periodic cloud, grain friction mu_deposit, isotropic
+compression to confining_kPa by a dynamic cell), friction (friction raised to mu_s on the
+material and on every existing contact, relaxed at the confining stress by a stiffness
+servo), loading (axial true strain rate constant, lateral stress servo-controlled at
+confining_kPa, to axial_strain_max). Writes DIR/curve.csv and, last, DIR/meta.json (the
+completion marker). See workflow/yade/BIAXIAL.md for the method, the conventions and every
+output key. Exit codes: 0 done, 2 refused spec, 3 run failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+import _scene
+from _scene import RunError, log
+from narrowbackfill import calibration as cal
+from narrowbackfill.dem import runtime, spec as specmod
+
+PARTICLES = "particles"
+PHASES = ("compression", "friction", "loading")
+CURVE_COLUMNS = ["axial_strain", "volumetric_strain", "sigma_1_kPa", "sigma_3_kPa", "q_kPa",
+                 "p_kPa", "q_over_p", "step", "time_s", "lateral_strain", "porosity",
+                 "coordination_number", "unbalanced_force"]
+LATERAL_RATE_FACTOR = 20.0          # lateral servo strain-rate cap = factor x axial rate
+LATERAL_RATE_MIN = 0.01             # 1/s, lower bound of that cap (relaxation phase)
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--spec", required=True, help="biaxial spec JSON")
+    parser.add_argument("--out", required=True, help="output directory")
+    return parser.parse_args(argv)
+
+
+# --- scene ----------------------------------------------------------------------------
+
+def dt_cap_s(spec):
+    """dt_safety x sqrt(m_min / k) of the stiffest contact (series rule kn/2)."""
+    k = spec["kn_particle_N_m"] / 2.0
+    m = spec["density_kg_m3"] * math.pi * spec["radius_min_m"] ** 2
+    return spec["dt_safety"] * math.sqrt(m / k)
+
+
+def build(spec):
+    """Periodic cell with a loose cloud (fixed seed) and the engines. Returns n discs."""
+    O, W, U = _scene.O, _scene.W, _scene.U
+    from yade._packSpheres import SpherePack
+    from yade.minieigenHP import Matrix3
+    r_min, r_max = spec["radius_min_m"], spec["radius_max_m"]
+    n = cal.particle_count(spec)
+    solid = n * math.pi * cal.mean_square_radius(r_min, r_max)
+    area = solid / spec["cloud_solid_fraction"]
+    aspect = spec["height_m"] / spec["width_m"]
+    for attempt in range(20):
+        w0 = math.sqrt(area / aspect)
+        h0 = aspect * w0
+        pack = SpherePack()
+        placed = pack.makeCloud((0.0, 0.0, 0.0), (w0, h0, 0.0), rMean=0.5 * (r_min + r_max),
+                                rRelFuzz=(r_max - r_min) / (r_max + r_min), num=n,
+                                periodic=True, seed=spec["seed"])
+        if placed == n:
+            break
+        area *= 1.25
+    else:
+        raise RunError(f"makeCloud placed {placed} of {n} discs")
+    O.reset()
+    O.periodic = True
+    O.cell.hSize = Matrix3(w0, 0, 0, 0, h0, 0, 0, 0, 1.0)  # z: 1 m thickness
+    rho = spec["density_kg_m3"]
+    pmat = O.materials.append(W.ViscElMat(
+        kn=spec["kn_particle_N_m"], ks=spec["ks_particle_N_m"], cn=0.0, cs=0.0,
+        frictionAngle=math.atan(spec["mu_deposit"]), density=rho, label=PARTICLES))
+    for centre, radius in pack:
+        _scene.add_disc(centre[0], centre[1], radius, pmat, rho)
+    p_pa = spec["confining_kPa"] * 1000.0
+    cap = dt_cap_s(spec)
+    O.engines = [
+        W.ForceResetter(),
+        W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
+        W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()],
+                          [W.Ip2_ViscElMat_ViscElMat_ViscElPhys()],
+                          [W.Law2_ScGeom_ViscElPhys_Basic()]),
+        W.PeriTriaxController(dynCell=True, stressMask=0b011, goal=(-p_pa, -p_pa, 0.0),
+                              maxStrainRate=(spec["compression_strain_rate_1_s"],
+                                             spec["compression_strain_rate_1_s"], 0.0),
+                              maxUnbalanced=spec["tolerance"], relStressTol=spec["stress_tolerance"],
+                              globUpdate=5, label="triax"),
+        W.GlobalStiffnessTimeStepper(timestepSafetyCoefficient=spec["dt_safety"],
+                                     timeStepUpdateInterval=50, defaultDt=0.5 * cap, maxDt=cap),
+        W.NewtonIntegrator(damping=spec["damping"], gravity=(0.0, 0.0, 0.0)),
+    ]
+    O.dt = 0.5 * cap
+    return n
+
+
+def triax():
+    return _scene.engine(_scene.W.PeriTriaxController)
+
+
+def stepper():
+    return _scene.engine(_scene.W.GlobalStiffnessTimeStepper)
+
+
+def stresses_kPa():
+    """(sigma_3, sigma_1) = (lateral xx, axial yy), compression positive, kPa; volume =
+    cell area x 1 m."""
+    O, U = _scene.O, _scene.U
+    s = U.getStress(O.cell.volume)
+    return -s[0, 0] / 1000.0, -s[1, 1] / 1000.0
+
+
+def disc_area():
+    return sum(math.pi * b.shape.radius ** 2 for b in _scene.discs())
+
+
+def coordination():
+    O = _scene.O
+    return 2.0 * O.interactions.countReal() / max(len(_scene.discs()), 1)
+
+
+def set_friction(mu):
+    """Friction of the material (new contacts) and of every existing contact."""
+    O = _scene.O
+    for material in O.materials:
+        material.frictionAngle = math.atan(mu)
+    changed = 0
+    for inter in O.interactions:
+        if inter.isReal:
+            inter.phys.tangensOfFrictionAngle = mu
+            changed += 1
+    return changed
+
+
+# --- guard ----------------------------------------------------------------------------
+
+class Guard:
+    """Blow-up detector of the periodic cell: non-finite state or stresses, kinetic energy
+    above the work the confining stress can do on the whole cell (p V at the phase start),
+    stress above 1000 x the confining stress, or a cell side outside [0.05, 20] x its size
+    at the phase start."""
+
+    def __init__(self, p_kPa):
+        self.p = p_kPa
+        self.reset()
+
+    def reset(self):
+        O = _scene.O
+        self.size0 = (O.cell.size[0], O.cell.size[1])
+        self.energy_cap = max(self.p * 1000.0 * O.cell.volume, 1e-9)
+
+    def check(self, where):
+        O, U = _scene.O, _scene.U
+        ke = U.kineticEnergy()
+        s3, s1 = stresses_kPa()
+        size = (O.cell.size[0], O.cell.size[1])
+        step = O.iter
+        if not all(math.isfinite(v) for v in (ke, s3, s1, *size)):
+            raise RunError(f"blow-up at step {step} ({where}): non-finite state (kinetic "
+                           f"energy {ke!r} J/m, stresses {s1!r}, {s3!r} kPa, cell {size})")
+        if ke > self.energy_cap:
+            raise RunError(f"blow-up at step {step} ({where}): kinetic energy {ke:.6g} J/m "
+                           f"exceeds p V = {self.energy_cap:.6g} J/m")
+        if max(abs(s1), abs(s3)) > 1000.0 * self.p:
+            raise RunError(f"blow-up at step {step} ({where}): stress {max(abs(s1), abs(s3)):.6g}"
+                           f" kPa exceeds 1000 x confining {self.p:g} kPa")
+        for axis, (now, start) in enumerate(zip(size, self.size0)):
+            if not 0.05 * start <= now <= 20.0 * start:
+                raise RunError(f"blow-up at step {step} ({where}): cell side {axis} = "
+                               f"{now:.6g} m left [0.05, 20] x {start:.6g} m")
+
+
+def step_n(n, where):
+    try:
+        _scene.run_steps(n)
+    except RuntimeError as error:  # e.g. the periodic collider's minimum cell size
+        raise RunError(f"YADE stopped at step {_scene.O.iter} ({where}): {error}") from None
+
+
+# --- phases ---------------------------------------------------------------------------
+
+def equilibrate(spec, state, guard, checkpointer, progress, label, elapsed):
+    """Run until both axis stresses are within stress_tolerance of the confining stress
+    and unbalancedForce() <= tolerance (at least two checks)."""
+    O, U = _scene.O, _scene.U
+    every, p = spec["check_every_steps"], spec["confining_kPa"]
+    info = state["phase_info"]
+    info.setdefault("start_iter", O.iter)
+    while True:
+        step_n(every, label)
+        guard.check(label)
+        if O.iter >= spec["max_steps"]:
+            raise RunError(f"{label}: reached max_steps = {spec['max_steps']} before "
+                           f"equilibrium (stresses {stresses_kPa()} kPa, unbalanced "
+                           f"{U.unbalancedForce():.3g})")
+        s3, s1 = stresses_kPa()
+        info["max_mean_stress_kPa"] = max(info.get("max_mean_stress_kPa", 0.0), 0.5 * (s1 + s3))
+        unbalanced = U.unbalancedForce()
+        error = max(abs(s3 / p - 1.0), abs(s1 / p - 1.0))
+        # progress: half for the mean stress reaching p, half for the force balance
+        fraction = 0.5 * min(max(0.5 * (s1 + s3) / p, 0.0), 1.0)
+        if math.isfinite(unbalanced):
+            fraction += 0.5 * min(1.0, spec["tolerance"] / max(unbalanced, 1e-300))
+        progress.update(min(fraction, 0.99), f"{label} step {O.iter} dt {O.dt:.3g}s sigma "
+                        f"{s1:.4g}/{s3:.4g} kPa unbalanced {unbalanced:.3g}")
+        if (O.iter - info["start_iter"] >= 2 * every and error <= spec["stress_tolerance"]
+                and unbalanced <= spec["tolerance"]):
+            return O.iter - info["start_iter"], unbalanced, error
+        if checkpointer.due():
+            state["wall_clock_s"] = elapsed()
+            checkpointer.save(state)
+
+
+def curve_row(state, step0, time0):
+    O, U = _scene.O, _scene.U
+    ref = state["ref"]
+    s3, s1 = stresses_kPa()
+    q, p = 0.5 * (s1 - s3), 0.5 * (s1 + s3)
+    return [1.0 - O.cell.size[1] / ref["height_m"], 1.0 - O.cell.volume / ref["volume_m3"],
+            s1, s3, q, p, q / p if p > 0 else float("nan"), O.iter - step0, O.time - time0,
+            1.0 - O.cell.size[0] / ref["width_m"],
+            1.0 - state["disc_area_m2"] / (O.cell.size[0] * O.cell.size[1]), coordination(),
+            U.unbalancedForce()]
+
+
+def row_targets(spec, rate, dt):
+    """Loading steps (from its start) of rows 1..output_points: the true strain rate is
+    constant, so engineering strain e is reached at -ln(1 - e) / (rate dt) steps."""
+    n_out = spec["output_points"]
+    e_max = spec["axial_strain_max"]
+    return [max(1, int(round(-math.log(1.0 - e_max * k / n_out) / (rate * dt))))
+            for k in range(1, n_out + 1)]
+
+
+def main(argv):
+    args = parse(argv)
+    spec = cal.validate_biaxial(specmod.load_json(args.spec))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for name in ("meta.json", "curve.csv"):
+        if (out / name).exists():
+            (out / name).unlink()  # an old completion marker must not survive a rerun
+    yade, O, W = _scene.import_yade()
+    import numpy as np
+
+    wall_start = time.time()
+    spec_hash = specmod.spec_hash(spec)
+    checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
+    rate = cal.strain_rate_of(spec)
+    p = spec["confining_kPa"]
+
+    state = checkpointer.load()
+    if state is None:
+        n = build(spec)
+        _scene.fix_tags(spec_hash[:16])
+        state = {"phase": 0, "phase_info": {}, "phases": {}, "rows": [], "resumed": 0,
+                 "wall_clock_s": 0.0, "n_particles": n, "disc_area_m2": disc_area()}
+        log(f"[biaxial] {n} discs in a periodic cell {O.cell.size[0]:.4g} x "
+            f"{O.cell.size[1]:.4g} x 1 m (loose cloud, solid fraction "
+            f"{spec['cloud_solid_fraction']:g})")
+    else:
+        state["resumed"] += 1
+    run_start, clock_base = time.time(), state["wall_clock_s"]
+
+    def elapsed():
+        return clock_base + (time.time() - run_start)
+
+    guard = Guard(p)
+    while state["phase"] < len(PHASES):
+        phase = PHASES[state["phase"]]
+        info = state["phase_info"]
+        progress = runtime.Progress(phase, log, step_fraction=0.05, max_silence_s=30.0)
+        if not info:
+            info.update({"start_iter": O.iter, "start_clock": elapsed()})
+            guard.reset()
+            info["guard_size0"], info["guard_cap"] = list(guard.size0), guard.energy_cap
+            if phase == "friction":
+                changed = set_friction(spec["mu_s"])
+                if changed == 0:
+                    raise RunError("friction: no contact after compression")
+                tri = triax()
+                tri.dynCell = False  # stiffness servo: the dynamic cell oscillates at mu_s
+                lat = max(LATERAL_RATE_FACTOR * rate, LATERAL_RATE_MIN)
+                tri.maxStrainRate = (lat, lat, 0.0)
+                info["contacts_updated"] = changed
+                log(f"[biaxial] friction {spec['mu_deposit']:g} -> {spec['mu_s']:g} on the "
+                    f"material and {changed} contacts")
+            elif phase == "loading":
+                tri = triax()
+                step = stepper()
+                step.dead = True  # dt frozen: rows fall on exact step counts
+                dt = O.dt
+                ref = {"width_m": O.cell.size[0], "height_m": O.cell.size[1],
+                       "volume_m3": O.cell.volume}
+                state["ref"] = ref
+                strain_y0 = math.log(O.cell.trsf[1, 1])
+                tri.stressMask = 0b001
+                tri.goal = (-p * 1000.0, strain_y0 + math.log(1.0 - spec["axial_strain_max"])
+                            - 0.05, 0.0)  # beyond the end: constant rate; stop by steps
+                tri.maxStrainRate = (max(LATERAL_RATE_FACTOR * rate, LATERAL_RATE_MIN), rate, 0.0)
+                info.update({"dt_s": dt, "targets": row_targets(spec, rate, dt), "next": 0,
+                             "start_time": O.time})
+                state["rows"] = [curve_row(state, O.iter, O.time)]
+                log(f"[biaxial] loading: axial true strain rate {rate:.4g} 1/s, dt {dt:.4g} s "
+                    f"(frozen), {info['targets'][-1]} steps to axial strain "
+                    f"{spec['axial_strain_max']:g}")
+        else:  # resumed inside this phase
+            guard.size0, guard.energy_cap = tuple(info["guard_size0"]), info["guard_cap"]
+
+        if phase in ("compression", "friction"):
+            steps, unbalanced, error = equilibrate(spec, state, guard, checkpointer, progress,
+                                                   phase, elapsed)
+            record = {"steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced,
+                      "stress_error": error,
+                      "porosity": 1.0 - state["disc_area_m2"] / (O.cell.size[0] * O.cell.size[1]),
+                      "coordination_number": coordination(),
+                      "cell_m": [O.cell.size[0], O.cell.size[1]],
+                      "max_mean_stress_kPa": info["max_mean_stress_kPa"]}
+            if phase == "friction":
+                record["contacts_updated"] = info["contacts_updated"]
+        else:
+            targets, every = info["targets"], spec["check_every_steps"]
+            start = info["start_iter"]
+            last_check = O.iter
+            while info["next"] < len(targets):
+                done = O.iter - start
+                chunk = min(every - (O.iter - last_check), targets[info["next"]] - done)
+                step_n(max(chunk, 0), phase)
+                while info["next"] < len(targets) and O.iter - start >= targets[info["next"]]:
+                    state["rows"].append(curve_row(state, start, info["start_time"]))
+                    info["next"] += 1
+                if O.iter - last_check >= every or info["next"] == len(targets):
+                    last_check = O.iter
+                    guard.check(phase)
+                    if O.iter >= spec["max_steps"]:
+                        raise RunError(f"loading: reached max_steps = {spec['max_steps']} at "
+                                       f"axial strain {1 - O.cell.size[1] / state['ref']['height_m']:.4g}")
+                    row = state["rows"][-1]
+                    progress.update((O.iter - start) / targets[-1],
+                                    f"step {O.iter} axial strain {row[0]:.4f} q/p {row[6]:.3f} "
+                                    f"sigma_3 {row[3]:.4g} kPa")
+                    if checkpointer.due():
+                        state["wall_clock_s"] = elapsed()
+                        checkpointer.save(state)
+            record = {"steps": O.iter - start, "dt_s": info["dt_s"],
+                      "unbalanced_force": _scene.U.unbalancedForce()}
+        clock = elapsed() - info["start_clock"]
+        record["wall_clock_s"] = clock
+        record["particle_steps_per_s"] = state["n_particles"] * record["steps"] / max(clock, 1e-9)
+        state["phases"][phase] = record
+        log(f"[biaxial] {phase} done: {record['steps']} steps, {runtime.format_duration(clock)}")
+        state["phase"] += 1
+        state["phase_info"] = {}
+
+    # --- outputs ------------------------------------------------------------------------
+    rows = state["rows"]
+    columns = {name: np.array([r[i] for r in rows], dtype=float)
+               for i, name in enumerate(CURVE_COLUMNS)}
+    summary = cal.curve_summary(columns, spec["axial_strain_max"], spec["residual_from_fraction"])
+    sigma3 = columns["sigma_3_kPa"][1:]
+    wall_clock = elapsed()
+    steps_total = O.iter
+    phases = state["phases"]
+    d = spec["radius_min_m"] + spec["radius_max_m"]
+    meta = {
+        "complete": True,
+        "stage": "biaxial",
+        "spec": spec,
+        "spec_hash": spec_hash,
+        "seed": spec["seed"],
+        "mu_s": spec["mu_s"],
+        "confining_kPa": p,
+        "yade_version": _scene.yade_version(),
+        "method": "periodic cell (PeriTriaxController, z size 1 m): dynamic cell for the "
+                  "isotropic compression, stiffness servo for relaxation and loading",
+        "n_particles": state["n_particles"],
+        "disc_area_m2": state["disc_area_m2"],
+        "cell_after_compression_m": phases["compression"]["cell_m"],
+        "cell_at_loading_start_m": [state["ref"]["width_m"], state["ref"]["height_m"]],
+        "porosity_after_compression": phases["compression"]["porosity"],
+        "porosity_at_loading_start": phases["friction"]["porosity"],
+        "porosity_final": float(columns["porosity"][-1]),
+        "coordination_number_at_loading_start": phases["friction"]["coordination_number"],
+        "contacts_updated_at_friction_change": phases["friction"]["contacts_updated"],
+        "density_kg_m3": spec["density_kg_m3"],
+        "dt_s": phases["loading"]["dt_s"],
+        "strain_rate_1_s": rate,
+        "inertial_number": cal.inertial_number(rate, d, spec["density_kg_m3"], p),
+        "inertial_number_definition": cal.INERTIAL_NUMBER_DEFINITION,
+        "steps": {**{k: phases[k]["steps"] for k in PHASES}, "total": steps_total},
+        "phases": phases,
+        "sigma_3_during_loading_kPa": {"mean": float(np.mean(sigma3)),
+                                       "min": float(np.min(sigma3)),
+                                       "max": float(np.max(sigma3)),
+                                       "max_rel_deviation": float(np.max(np.abs(sigma3 / p - 1)))},
+        "peak": summary["peak"],
+        "residual": summary["residual"],
+        "final": {"axial_strain": float(columns["axial_strain"][-1]),
+                  "volumetric_strain": float(columns["volumetric_strain"][-1]),
+                  "q_over_p": float(columns["q_over_p"][-1])},
+        "conventions": "compression positive; sigma_1 axial (y, strain-controlled), sigma_3 "
+                       "lateral (x, servo); stresses = Love-formula stress of the periodic "
+                       "cell with volume = cell area x 1 m, kPa; q = (s1 - s3)/2, p = "
+                       "(s1 + s3)/2; axial_strain = 1 - Ly/Ly0, volumetric_strain = 1 - V/V0 "
+                       "(dilation negative), from the start of loading",
+        "curve_columns": CURVE_COLUMNS,
+        "timing": {"wall_clock_s": wall_clock,
+                   "particle_steps_per_s": state["n_particles"] * steps_total / max(wall_clock, 1e-9),
+                   "resumed": state["resumed"],
+                   "phases": {k: {"wall_clock_s": phases[k]["wall_clock_s"],
+                                  "particle_steps_per_s": phases[k]["particle_steps_per_s"]}
+                              for k in PHASES},
+                   "total_wall_clock_s_this_run": time.time() - wall_start},
+    }
+    for k in PHASES:  # timing lives only under "timing" (the rest is deterministic)
+        meta["phases"][k] = {key: v for key, v in phases[k].items()
+                             if key not in ("wall_clock_s", "particle_steps_per_s")}
+    runtime.atomic_write_text(out / "curve.csv", runtime.csv_text(CURVE_COLUMNS, rows))
+    runtime.atomic_write_json(out / "meta.json", meta)  # completion marker, last
+    checkpointer.remove()
+    pk, rs = summary["peak"], summary["residual"]
+    log(f"[biaxial] done: {state['n_particles']} discs, mu_s {spec['mu_s']:g}, p {p:g} kPa: "
+        f"peak q/p {pk['q_over_p']:.4f} (phi {pk['phi_deg']:.2f} deg at axial strain "
+        f"{pk['axial_strain']:.4f}), residual q/p {rs['q_over_p']:.4f} (phi "
+        f"{rs['phi_deg']:.2f} deg), {steps_total} steps, {runtime.format_duration(wall_clock)}")
+
+
+if __name__ == "__main__":
+    _scene.main_wrapper(main)
