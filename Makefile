@@ -9,18 +9,19 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 DEBIAN_PINS := $(shell sed -n 's/^\# debian: //p' environment.lock)
+DEBIAN_TEST_PACKAGES := $(shell sed -n 's/^\# debian-test: //p' environment.lock)
 CORES ?= 2
 # Extra Snakemake arguments, e.g. make report SNAKEMAKE_ARGS="--config fidelity=paper"
 SNAKEMAKE_ARGS ?=
 
-.PHONY: report test setup debian-packages lock clean
+.PHONY: report test setup debian-packages debian-test-packages lock clean
 
 # The design keeps the profile in workflow/profiles/default; with the Snakefile at the top
 # level Snakemake only looks in ./profiles/default, so it is named here.
 report: setup
 	$(VENV)/bin/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) $(SNAKEMAKE_ARGS)
 
-test: setup
+test: setup debian-test-packages
 	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
 
 setup: debian-packages $(STAMP)
@@ -34,7 +35,16 @@ debian-packages:
 	  if [ "$$have" != "$$version" ]; then \
 	    echo "setup: installing Debian package $$pin (found '$${have:-none}')"; \
 	    apt-get update -qq; \
-	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "$$pin"; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$$pin"; \
+	  fi; \
+	done
+
+debian-test-packages:
+	@for name in $(DEBIAN_TEST_PACKAGES); do \
+	  if ! dpkg-query -W -f='$${Status}' "$$name" 2>/dev/null | grep -q 'install ok installed'; then \
+	    echo "setup: installing Debian package $$name for the tests"; \
+	    apt-get update -qq; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$$name"; \
 	  fi; \
 	done
 

@@ -193,3 +193,17 @@ def test_a_dem_scene_too_narrow_for_its_particles_fails_before_any_job(tmp_path)
     assert "dem.scenes.fig4_b1 (b = 1.0 m) at fidelity 'smoke'" in completed.stdout + completed.stderr
     assert "b_m" in completed.stdout + completed.stderr
     assert not (directory / "results").exists()
+
+
+def test_report_opens_in_a_browser_with_nothing_missing(built):
+    from browser import chromium_path, inspect_page
+
+    if chromium_path() is None:
+        pytest.fail("Debian's chromium is missing: make test installs it (the debian-test pins of environment.lock)")
+    screenshot = ROOT / "test-artifacts" / "report.png"
+    page = inspect_page(built / "results/report/index.html", screenshot)
+    assert page["images"] == len(FIGURES)
+    assert page["broken"] == []
+    assert page["links"] >= len(FIGURES) and page["badLinks"] == []
+    assert page["console_errors"] == []
+    assert screenshot.stat().st_size > 10_000

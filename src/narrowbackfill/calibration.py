@@ -210,11 +210,12 @@ def peak_state(curve) -> dict:
 
 def residual_state(curve, axial_strain_max: float, from_fraction: float = 0.8) -> dict:
     """Mean state over the rows with axial strain in [from_fraction, 1] x axial_strain_max
-    (a small tolerance admits the last row's rounding)."""
+    (rows fall on whole time steps: a tolerance of 1e-3 x axial_strain_max admits rows
+    that are one step short of a window edge)."""
     c = _curve_arrays(curve)
     lo, hi = from_fraction * axial_strain_max, axial_strain_max
-    eps = 1e-9 + 1e-6 * axial_strain_max
-    keep = (c["axial_strain"] >= lo - eps) & (c["axial_strain"] <= hi + 2 * eps) & (c["p_kPa"] > 0)
+    eps = 1e-3 * axial_strain_max
+    keep = (c["axial_strain"] >= lo - eps) & (c["axial_strain"] <= hi + eps) & (c["p_kPa"] > 0)
     if not np.any(keep):
         raise ValueError(f"no curve row with axial strain in [{lo:g}, {hi:g}]")
     ratio = c["q_kPa"][keep] / c["p_kPa"][keep]

@@ -78,9 +78,10 @@ def environment_summary() -> dict:
 
 
 def table2_frame(reproduced: pd.DataFrame, published: dict, dem: pd.DataFrame | None = None,
-                 dem_scenes=(), fidelity: str = "") -> pd.DataFrame:
+                 dem_widths: dict | None = None, fidelity: str = "") -> pd.DataFrame:
     """Table 2 with the published rows and the reproduced ones, widths as columns, plus averages.
-    dem (the DEM summary) adds one row per stop with h0/H of the scenes dem_scenes at their widths."""
+    dem (the DEM summary) adds one row per stop with h0/H of the scenes of dem_widths (scene ->
+    configured width b, m, before any geometry scaling of the fidelity)."""
     widths = [float(width) for width in published["widths"]]
     labels = {"coulomb": "Coulomb theory (published)", "experiment": "Experimental study [1] (published)",
               "presented_approach": "Presented approach (published)"}
@@ -95,10 +96,13 @@ def table2_frame(reproduced: pd.DataFrame, published: dict, dem: pd.DataFrame | 
         values = {f"{w:g} m": v for w, v in zip(subset["b_m"], subset["h0_over_H"])}
         rows.append({"method": label, **values, "average": subset["h0_over_H"].mean()})
     if dem is not None:
-        shown = dem[dem["scene"].isin(list(dem_scenes))]
+        shown = dem[dem["scene"].isin(list(dem_widths or {}))]
         for stop in sorted(shown["stop"].unique()):
-            subset = shown[shown["stop"] == stop].sort_values("b_m")
-            values = {f"{w:g} m": v for w, v in zip(subset["b_m"], subset["h0_over_H_relaxed"])}
+            subset = shown[shown["stop"] == stop]
+            values = {f"{dem_widths[scene]:g} m": v for scene, v in zip(subset["scene"], subset["h0_over_H_relaxed"])}
             rows.append({"method": f"DEM, {stop} stop (fidelity {fidelity})", **values,
                          "average": subset["h0_over_H_relaxed"].mean()})
-    return pd.DataFrame(rows)
+    frame = pd.DataFrame(rows)
+    widths_shown = sorted((column for column in frame.columns if column.endswith(" m")),
+                          key=lambda column: float(column[:-2]))
+    return frame[["method", *widths_shown, "average"]]

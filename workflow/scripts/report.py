@@ -44,7 +44,8 @@ for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
 checks = pd.read_csv(snakemake.input.checks)
 dem_runs = pd.read_csv(snakemake.input.dem_summary)
 table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"], dem_runs,
-                             config["dem"]["figures"]["width_scenes"], config["fidelity"])
+                             {scene: config["dem"]["scenes"][scene]["b"]
+                              for scene in config["dem"]["figures"]["width_scenes"]}, config["fidelity"])
 resultants = pd.concat([pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", ""))
                         for path in snakemake.input.resultants], ignore_index=True)
 runtimes = report.runtime_rows(snakemake.input.benchmarks)

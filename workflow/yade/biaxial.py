@@ -29,7 +29,7 @@ CURVE_COLUMNS = ["axial_strain", "volumetric_strain", "sigma_1_kPa", "sigma_3_kP
                  "p_kPa", "q_over_p", "step", "time_s", "lateral_strain", "porosity",
                  "coordination_number", "unbalanced_force"]
 LATERAL_RATE_FACTOR = 20.0          # lateral servo strain-rate cap = factor x axial rate
-LATERAL_RATE_MIN = 0.01             # 1/s, lower bound of that cap (relaxation phase)
+LATERAL_RATE_MIN = 0.01             # 1/s, lower bound of that cap
 
 
 def parse(argv):
@@ -284,15 +284,13 @@ def main(argv):
                 changed = set_friction(spec["mu_s"])
                 if changed == 0:
                     raise RunError("friction: no contact after compression")
-                tri = triax()
-                tri.dynCell = False  # stiffness servo: the dynamic cell oscillates at mu_s
-                lat = max(LATERAL_RATE_FACTOR * rate, LATERAL_RATE_MIN)
-                tri.maxStrainRate = (lat, lat, 0.0)
+                # the dynamic cell (as in compression) relaxes the new contact forces
                 info["contacts_updated"] = changed
                 log(f"[biaxial] friction {spec['mu_deposit']:g} -> {spec['mu_s']:g} on the "
                     f"material and {changed} contacts")
             elif phase == "loading":
                 tri = triax()
+                tri.dynCell = False  # stiffness servo: the dynamic cell oscillates at mu_s
                 step = stepper()
                 step.dead = True  # dt frozen: rows fall on exact step counts
                 dt = O.dt
@@ -378,7 +376,8 @@ def main(argv):
         "confining_kPa": p,
         "yade_version": _scene.yade_version(),
         "method": "periodic cell (PeriTriaxController, z size 1 m): dynamic cell for the "
-                  "isotropic compression, stiffness servo for relaxation and loading",
+                  "isotropic compression and the relaxation after the friction change, "
+                  "stiffness servo (static cell) on the lateral stress during loading",
         "n_particles": state["n_particles"],
         "disc_area_m2": state["disc_area_m2"],
         "cell_after_compression_m": phases["compression"]["cell_m"],
