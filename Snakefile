@@ -10,6 +10,7 @@ configfile: "config/config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/analytic.smk"
+include: "workflow/rules/calibration.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/checks.smk"

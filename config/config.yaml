@@ -77,11 +77,20 @@ dem:
       plateau: 0.005
   # Seeds of the deposits (one deposit per width, seed and fidelity).
   seed: 1
-  # Wall scenes: width b (m) and grain friction mu_s.
+  # Wall scenes: width b (m) and either the grain friction mu_s, or the friction angle phi
+  # (deg), which the calibration turns into mu_s. Measured here: discs without rolling
+  # resistance reach a peak phi of only about 19 deg at mu_s = 1.5 (the paper's 20-35 deg
+  # cannot be reached; see README), so the figure scenes state mu_s and their phi comes
+  # from the calibration.
   scenes:
-    fig4_b1:
-      b: 1.0
-      mu_s: 1.5
+    fig4_b1: {b: 1.0, mu_s: 1.5}
+    b2_mu15: {b: 2.0, mu_s: 1.5}
+    b3_mu15: {b: 3.0, mu_s: 1.5}
+    b4_mu15: {b: 4.0, mu_s: 1.5}
+    b6_mu15: {b: 6.0, mu_s: 1.5}
+    b8_mu15: {b: 8.0, mu_s: 1.5}
+    b3_mu03: {b: 3.0, mu_s: 0.3}
+    b3_mu06: {b: 3.0, mu_s: 0.6}
   # The scenes the DEM figures are drawn from: Figure 2 (the model as built), Figure 4
   # (profile against theory, with the friction angle phi and the centrifuge tests'
   # interface angle delta of the theory curves, deg).
@@ -91,12 +100,14 @@ dem:
     profile_phi: 36.0
     profile_delta: 25.0
     # Figure 5 (widths at one phi) and Figure 6 (friction angles at one width).
-    width_scenes: [fig4_b1]
-    phi_scenes: [fig4_b1]
+    width_scenes: [b2_mu15, b3_mu15, b4_mu15, b6_mu15, b8_mu15]
+    phi_scenes: [b3_mu03, b3_mu06, b3_mu15]
   # Named sets of numerical choices. geometry_scale scales H, the cushion and every b
   # (smoke only); radius_scale scales the radii of Table 1, capped so that at least
   # min_particles_across mean diameters fit across b; the wall moves at wall_speed (m/s)
-  # or, when inertial_number is given instead, at the speed that gives it.
+  # or, when inertial_number is given instead, at the speed that gives it. biaxial: the
+  # calibration's periodic sample (width, height in m, radii as the walls' without the
+  # across-b cap), its strain rate (inertial number), end strain and curve points.
   fidelities:
     paper:
       geometry_scale: 1.0
@@ -109,6 +120,7 @@ dem:
       tolerance: 1.0e-3
       history_points: 200
       max_steps: 200000000
+      biaxial: {width: 4.2, height: 8.4, inertial_number: 2.5e-4, axial_strain_max: 0.15, output_points: 150}
     default:
       geometry_scale: 1.0
       radius_scale: 1.5
@@ -120,6 +132,7 @@ dem:
       tolerance: 1.0e-3
       history_points: 100
       max_steps: 50000000
+      biaxial: {width: 2.7, height: 5.4, inertial_number: 2.5e-4, axial_strain_max: 0.10, output_points: 100}
     smoke:
       geometry_scale: 0.25
       radius_scale: 0.8
@@ -131,6 +144,7 @@ dem:
       tolerance: 1.0e-2
       history_points: 50
       max_steps: 5000000
+      biaxial: {width: 1.0, height: 2.0, inertial_number: 1.0e-3, axial_strain_max: 0.03, output_points: 30}
 
 # Slip surfaces read off the DEM displacement fields (narrowbackfill.slip): a particle moves
 # when the median of |u| / u_wall over its neighbours reaches threshold; the uncertainty
@@ -139,3 +153,14 @@ slip:
   threshold: 0.5
   bootstrap: 100
   seed: 0
+
+# Calibration by biaxial tests (section 2.3): one test per mu_s, confining pressure (kPa)
+# and seed; phi from the line through the origin in the q-p' plane. basis: which phi maps
+# to mu_s (peak: the dense, small-strain strength; residual: large strain). check_mu_s:
+# the mu_s of the paper's q/p' = 0.588 (Table 1).
+calibration:
+  basis: peak
+  mu_s: [0.1, 0.3, 0.6, 1.0, 1.5]
+  pressures: [10, 20, 40]
+  seeds: [1]
+  check_mu_s: 1.5

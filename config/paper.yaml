@@ -83,3 +83,10 @@ checks:
   - {name: "Section 3: minimum width for a full Coulomb wedge (m)", quantity: min_width_coulomb,
      parameters: {H: 8.5, phi: 30.0, delta: 20.0}, published: 5.889, tolerance: 0.02,
      strict: false, source: "Section 3 (the wall friction behind this value is not stated)"}
+
+# Published values the DEM stages are compared with (reported, not strict: the DEM of this
+# project is a different code, 2-D discs at other fidelities).
+dem_checks:
+  biaxial_q_over_p: {mu_s: 1.5, published: 0.588, tolerance: 0.03,
+                     source: "Section 2.3, equation 2: q/p' = sin(phi) = 0.588 at mu_s = 1.5"}
+  slip_angle_tolerance_deg: 3.0

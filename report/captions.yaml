@@ -1,3 +1,13 @@
+fig03:
+  title: "Figure 3. Biaxial calibration"
+  caption: >-
+    Periodic 2-D biaxial tests at fidelity "{{ config.fidelity }}" with the wall scenes' particles and contact model,
+    prepared with grain friction {{ config.dem.material.mu_deposit }}: q against axial strain at mu_s =
+    {{ config.calibration.check_mu_s }} for {{ config.calibration.pressures | join(', ') }} kPa; the peak states with the
+    line through the origin, q/p' = sin(phi) (dashed: the paper's 0.588); phi against mu_s for the grid
+    {{ config.calibration.mu_s | join(', ') }} ({{ config.calibration.seeds | length }} seed(s)), peak and residual
+    (mean over the last 20 % of the strain). Scenes that declare phi take mu_s from the {{ config.calibration.basis }}
+    curve.
 fig02:
   title: "Figure 2. The DEM model as built"
   caption: >-

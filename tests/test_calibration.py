@@ -187,7 +187,7 @@ def test_target_outside_range_names_target_and_range():
     assert "36.0" in str(info.value) and "rolling resistance" in str(info.value)
     with pytest.raises(ValueError) as info:
         cal.mu_for_phi(LINEAR, 31.0)
-    assert "larger mu_s" in str(info.value) and "rolling" not in str(info.value)
+    assert "larger mu_s" in str(info.value) and "not implemented" not in str(info.value)
     with pytest.raises(ValueError, match="basis"):
         cal.mu_for_phi(LINEAR, 20.0, basis="mean")
 

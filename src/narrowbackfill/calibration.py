@@ -412,7 +412,8 @@ def mu_for_phi(table, target_phi_deg: float, basis: str = "peak") -> float:
                         "36-37 deg at any mu_s: the documented option is rolling resistance "
                         "(spec key rolling_resistance, not implemented in the ViscElMat model)")
         elif math.isfinite(target) and target > hi:
-            message += "; extend the table to larger mu_s"
+            message += ("; extend the table to larger mu_s (if phi has levelled off with "
+                        "mu_s, only rolling resistance or a denser preparation raises it)")
         else:
             message += "; extend the table to smaller mu_s"
         raise ValueError(message)
@@ -428,3 +429,21 @@ def phi_for_mu(table, mu_s: float, basis: str = "peak") -> float:
         raise ValueError(f"mu_s = {mu_s!r} is outside the table range [{curve['mu_s'][0]:g}, "
                          f"{curve['mu_s'][-1]:g}]")
     return float(PchipInterpolator(curve["mu_s"], curve["phi_deg"])(mu_s))
+
+
+def scene_angle_rows(scenes: Mapping, table, basis: str) -> list[dict]:
+    """Friction angle and mu_s of every wall scene: a declared phi gives mu_s by mu_for_phi;
+    a declared mu_s gives phi by phi_for_mu, or nan (with the reason) outside the table."""
+    rows = []
+    for name, scene in scenes.items():
+        if scene.get("phi") is not None:
+            rows.append({"scene": name, "b_m": scene["b"], "mu_s": mu_for_phi(table, scene["phi"], basis),
+                         "phi_deg": float(scene["phi"]), "phi_source": "declared"})
+            continue
+        try:
+            phi, source = phi_for_mu(table, scene["mu_s"], basis), f"calibration ({basis})"
+        except ValueError as error:
+            phi, source = float("nan"), f"not calibrated: {error}"
+        rows.append({"scene": name, "b_m": scene["b"], "mu_s": float(scene["mu_s"]), "phi_deg": phi,
+                     "phi_source": source})
+    return rows

@@ -95,3 +95,13 @@ def slip_checks(slips: dict, scene_phi: dict, width_scenes, tolerance_deg: float
                          "tolerance": tolerance_deg, "strict": False, "passed": bool(spread <= tolerance_deg),
                          "source": "Section 3: theta is independent of the width"})
     return rows
+
+
+def calibration_check(table, spec: dict) -> dict:
+    """The biaxial q/p' (sin of the peak phi) at the paper's mu_s against equation 2."""
+    row = table[np.isclose(table["mu_s"], spec["mu_s"])]
+    reproduced = float(row["sin_phi_peak"].iloc[0]) if len(row) else float("nan")
+    deviation = reproduced - spec["published"]
+    return {"check": f"Biaxial q/p' at the peak, mu_s = {spec['mu_s']:g}", "reproduced": reproduced,
+            "published": spec["published"], "deviation": deviation, "tolerance": spec["tolerance"],
+            "strict": False, "passed": bool(abs(deviation) <= spec["tolerance"]), "source": spec["source"]}

@@ -48,7 +48,8 @@ def _describe(error: jsonschema.ValidationError) -> str:
     if error.validator == "required":
         return f"{key}: {error.message}"
     if error.validator == "oneOf":
-        return f"{key}: give exactly one of wall_speed (m/s) or inertial_number"
+        choices = " or ".join(option["required"][0] for option in error.validator_value)
+        return f"{key}: give exactly one of {choices}"
     if error.validator == "type":
         return f"{key} = {error.instance!r}: must be of type {error.validator_value}"
     bounds = {name: error.schema[name] for name in
@@ -120,6 +121,10 @@ def _check_dem(config: dict) -> None:
     if figures["profile_delta"] > figures["profile_phi"]:
         raise ConfigError(f"dem.figures.profile_delta = {figures['profile_delta']!r}: must not exceed "
                           f"profile_phi = {figures['profile_phi']!r} deg")
+    calibration = config["calibration"]
+    if calibration["check_mu_s"] not in calibration["mu_s"]:
+        raise ConfigError(f"calibration.check_mu_s = {calibration['check_mu_s']!r}: must be one of "
+                          f"calibration.mu_s {calibration['mu_s']}")
     fidelity = dem["fidelities"][fidelity_name]
     for name, scene in dem["scenes"].items():
         try:

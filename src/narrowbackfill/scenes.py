@@ -62,7 +62,8 @@ def translate_settings(dem: dict, fidelity: dict, scene: dict, stop: str) -> dic
     H = dem["geometry"]["H"] * fidelity["geometry_scale"]
     displacement = dem["loading"]["stops"][stop] * H
     return {
-        "mu_s": scene["mu_s"],
+        "mu_s": scene.get("mu_s"),  # None: from the calibration at the scene's phi
+        "phi": scene.get("phi"),
         "mu_w": dem["material"]["mu_wall"],
         "displacement_m": displacement,
         "n_zones": dem["loading"]["zones"],
@@ -77,14 +78,19 @@ def translate_settings(dem: dict, fidelity: dict, scene: dict, stop: str) -> dic
     }
 
 
-def translate_spec(settings: dict, deposit: dict, sample: dict) -> tuple[dict, dict]:
-    """The translate spec, and how its wall speed was chosen.
+def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | None = None) -> tuple[dict, dict]:
+    """The translate spec, and how its wall speed was chosen. mu_s (from the calibration)
+    replaces the settings' when the scene declares phi instead.
 
     With an inertial number I the speed is I b / (d sqrt(rho / p)): shear rate v/b across the
     fill, mean diameter d, particle density rho of the sample, and p the mean vertical stress
     gamma H / 2 of the fill (kPa -> Pa).
     """
-    spec = {key: value for key, value in settings.items() if key not in ("wall_speed", "inertial_number")}
+    spec = {key: value for key, value in settings.items() if key not in ("wall_speed", "inertial_number", "phi")}
+    if mu_s is not None:
+        spec["mu_s"] = float(mu_s)
+    if spec["mu_s"] is None:
+        raise ValueError(f"the scene declares phi = {settings['phi']!r} deg: its mu_s comes from the calibration")
     diameter = deposit["radius_min_m"] + deposit["radius_max_m"]
     density = sample["density_kg_m3"]
     pressure_kPa = 0.5 * sample["gamma_kN_m3"] * deposit["H_m"]
@@ -100,3 +106,34 @@ def translate_spec(settings: dict, deposit: dict, sample: dict) -> tuple[dict, d
               "chosen_by": "wall_speed" if settings["wall_speed"] is not None else "inertial_number",
               "definition": "I = (v / b) d sqrt(rho / p), p = gamma H / 2"}
     return spec, choice
+
+
+def biaxial_name(mu_s: float, pressure_kPa: float, seed: int) -> str:
+    """Name of one biaxial test, e.g. 'mu1.5_p20_seed1'."""
+    return f"mu{mu_s:g}_p{pressure_kPa:g}_seed{seed}"
+
+
+def biaxial_spec(dem: dict, fidelity: dict, mu_s: float, pressure_kPa: float, seed: int) -> dict:
+    """Spec of one biaxial test (workflow/yade/BIAXIAL.md): the wall scenes' material and radii
+    at this fidelity, prepared with the same mu_deposit, in the fidelity's periodic sample."""
+    material, biaxial = dem["material"], fidelity["biaxial"]
+    return {
+        "width_m": biaxial["width"],
+        "height_m": biaxial["height"],
+        "radius_min_m": material["radius_min"] * fidelity["radius_scale"],
+        "radius_max_m": material["radius_max"] * fidelity["radius_scale"],
+        "seed": seed,
+        "mu_deposit": material["mu_deposit"],
+        "mu_s": mu_s,
+        "kn_particle_N_m": material["kn_particle"],
+        "ks_particle_N_m": material["ks_particle"],
+        "confining_kPa": pressure_kPa,
+        "axial_strain_max": biaxial["axial_strain_max"],
+        "inertial_number": biaxial["inertial_number"],
+        "damping": fidelity["damping"],
+        "dt_safety": fidelity["dt_safety"],
+        "tolerance": fidelity["tolerance"],
+        "checkpoint_every_s": CHECKPOINT_EVERY_S,
+        "max_steps": fidelity["max_steps"],
+        "output_points": biaxial["output_points"],
+    }

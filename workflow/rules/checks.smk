@@ -6,6 +6,8 @@ rule checks:
         paper="config/paper.yaml",
         solver=SOLVER_SOURCES,
         slips=slip_files,
+        angles=f"results/dem/{FIDELITY}/scene_angles.csv",
+        calibration=f"results/calibration/{FIDELITY}/phi_of_mu.csv",
     output:
         "results/checks.csv",
     log:
@@ -14,7 +16,6 @@ rule checks:
         "results/benchmarks/checks.tsv"
     params:
         runs=dem_runs,
-        scene_phi=scene_phis,
         width_scenes=DEM["figures"]["width_scenes"],
     script:
         "../scripts/checks.py"

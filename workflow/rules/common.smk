@@ -37,10 +37,16 @@ SOLVER_SOURCES = [f"src/narrowbackfill/{name}.py" for name in
 YADE_PYTHON = os.environ.get("NARROWBACKFILL_YADE_PYTHON", "/usr/bin/python3")
 DEM = canonical(config["dem"])
 FIDELITY = config["fidelity"]
+DEM_PACKAGE_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/dem").glob("*.py"))
 DEM_ENGINE_SOURCES = sorted(
-    [str(path) for path in Path("workflow/yade").glob("*.py")]
-    + [str(path) for path in Path("src/narrowbackfill/dem").glob("*.py")]
+    [str(path) for path in Path("workflow/yade").glob("*.py") if path.name != "biaxial.py"]
+    + DEM_PACKAGE_SOURCES
 )
+CALIBRATION_ENGINE_SOURCES = sorted(
+    ["workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/calibration.py"]
+    + DEM_PACKAGE_SOURCES
+)
+CALIBRATION = canonical(config["calibration"])
 DEM_STOPS = sorted(DEM["loading"]["stops"])
 SLIP = canonical(config["slip"])
 SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
@@ -48,7 +54,8 @@ CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cas
 # Figures 5 and 6 at the paper's stop, and again (b) at the plateau stop.
 FIELD_FIGURES = {"fig05": ("width_scenes", "paper"), "fig05b": ("width_scenes", "plateau"),
                  "fig06": ("phi_scenes", "paper"), "fig06b": ("phi_scenes", "plateau")}
-FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, *FIELD_FIGURES, "fig02", "fig04", "fig14", "figS1", "figS2"])
+FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, *FIELD_FIGURES, "fig02", "fig03", "fig04", "fig14", "figS1",
+                  "figS2"])
 
 
 wildcard_constraints:
@@ -60,6 +67,7 @@ wildcard_constraints:
     scene="|".join(DEM["scenes"]) or "(?!)",
     stop="|".join(DEM_STOPS),
     deposit=r"b[0-9.]+_seed[0-9]+",
+    test=r"mu[0-9.]+_p[0-9.]+_seed[0-9]+",
 
 
 def case_parameters(wildcards):
@@ -107,16 +115,22 @@ def figure_inputs(wildcards):
                 "paper_profile": f"{paper}/profile.csv", "paper_meta": f"{paper}/meta.json",
                 "plateau_profile": f"{plateau}/profile.csv", "plateau_meta": f"{plateau}/meta.json",
                 "measured": measured_points("fig04")}
+    if figure == "fig03":
+        folders = [f"results/calibration/biaxial/{FIDELITY}/{test}" for test in biaxial_tests()]
+        return {"notebook": "notebooks/fig_calibration.ipynb",
+                "curves": [f"{folder}/curve.csv" for folder in folders],
+                "metas": [f"{folder}/meta.json" for folder in folders],
+                "table": f"results/calibration/{FIDELITY}/phi_of_mu.csv", "paper": "config/paper.yaml"}
     if figure in FIELD_FIGURES:
         group, stop = FIELD_FIGURES[figure]
         folders = [scene_run(scene, stop) for scene in DEM["figures"][group]]
-        return {"notebook": "notebooks/fig_dem_fields.ipynb",
+        return {"notebook": "notebooks/fig_dem_fields.ipynb", "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
                 "fields": [f"{folder}/field.npz" for folder in folders],
                 "metas": [f"{folder}/meta.json" for folder in folders],
                 "slips": [f"{folder}/slip.json" for folder in folders]}
     if figure == "figS2":
         folders = [scene_run(scene, stop) for scene in DEM["figures"]["width_scenes"] for stop in DEM_STOPS]
-        return {"notebook": "notebooks/fig_dem_theory.ipynb",
+        return {"notebook": "notebooks/fig_dem_theory.ipynb", "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
                 "profiles": [f"{folder}/profile.csv" for folder in folders],
                 "metas": [f"{folder}/meta.json" for folder in folders]}
     if figure == "figS1":
@@ -140,16 +154,17 @@ def figure_parameters(wildcards, input, output):
         for name in ("fields", "metas", "slips"):
             parameters.pop(name)
         parameters.update(runs=" ".join(scene_run(scene, stop) for scene in scenes_shown),
-                          labels=" ".join(scenes_shown),
-                          phis=" ".join(str(DEM["scenes"][scene].get("phi", "none")) for scene in scenes_shown),
-                          theta_panel=group == "phi_scenes")
+                          labels=" ".join(scenes_shown), theta_panel=group == "phi_scenes")
     if wildcards.figure == "figS2":
         pairs = [(scene, stop) for scene in DEM["figures"]["width_scenes"] for stop in DEM_STOPS]
         for name in ("profiles", "metas"):
             parameters.pop(name)
         parameters.update(runs=" ".join(scene_run(scene, stop) for scene, stop in pairs),
-                          labels=" ".join(scene for scene, _ in pairs),
-                          phis=" ".join(str(DEM["scenes"][scene].get("phi", "none")) for scene, _ in pairs))
+                          labels=" ".join(scene for scene, _ in pairs))
+    if wildcards.figure == "fig03":
+        for name in ("curves", "metas"):
+            parameters[name] = " ".join(str(path) for path in input[name])
+        parameters.update(check_mu_s=CALIBRATION["check_mu_s"])
     if wildcards.figure == "fig04":
         parameters.update(phi=DEM["figures"]["profile_phi"], delta=DEM["figures"]["profile_delta"])
     if wildcards.figure in CASE_FIGURES:
@@ -206,8 +221,11 @@ def deposit_spec_of(wildcards):
 
 def translate_inputs(wildcards):
     deposit = f"results/dem/{wildcards.fidelity}/deposits/{deposit_of_scene(wildcards.scene)}"
-    return {"engine": DEM_ENGINE_SOURCES, "deposit_spec": f"{deposit}/spec.json",
-            "state": f"{deposit}/state.yade.gz", "sample": f"{deposit}/sample.json"}
+    inputs = {"engine": DEM_ENGINE_SOURCES, "deposit_spec": f"{deposit}/spec.json",
+              "state": f"{deposit}/state.yade.gz", "sample": f"{deposit}/sample.json"}
+    if "phi" in DEM["scenes"][wildcards.scene]:
+        inputs["calibration"] = f"results/calibration/{wildcards.fidelity}/phi_of_mu.csv"
+    return inputs
 
 
 def translate_settings_of(wildcards):
@@ -235,6 +253,18 @@ def slip_files(wildcards=None):
     return [f"{scene_run(scene, stop)}/slip.json" for scene, stop in dem_runs()]
 
 
-def scene_phis(wildcards=None):
-    """The declared friction angle (deg) of every scene, None where a scene states mu_s."""
-    return {scene: values.get("phi") for scene, values in DEM["scenes"].items()}
+def biaxial_tests():
+    return [scenes.biaxial_name(mu, pressure, seed) for mu in CALIBRATION["mu_s"]
+            for pressure in CALIBRATION["pressures"] for seed in CALIBRATION["seeds"]]
+
+
+def biaxial_spec_of(wildcards):
+    mu, rest = wildcards.test[2:].split("_p")
+    pressure, seed = rest.split("_seed")
+    return scenes.biaxial_spec(DEM, DEM["fidelities"][wildcards.fidelity], float(mu), float(pressure), int(seed))
+
+
+def calibration_inputs(wildcards):
+    return {"metas": [f"results/calibration/biaxial/{wildcards.fidelity}/{test}/meta.json"
+                      for test in biaxial_tests()],
+            "code": "src/narrowbackfill/calibration.py"}

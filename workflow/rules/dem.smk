@@ -36,6 +36,7 @@ rule dem_translate:
         "results/benchmarks/dem_translate/{fidelity}_{scene}_{stop}.tsv"
     params:
         settings=translate_settings_of,
+        calibration_basis=CALIBRATION["basis"],
         yade_python=YADE_PYTHON,
     threads: 1
     script:

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Configuration of the narrow-backfill workflow (config/README.md documents every key).
 type: object
 additionalProperties: false
-required: [analytic, fidelity, dem, slip]
+required: [analytic, fidelity, dem, slip, calibration]
 
 $defs:
   height: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "m"}
@@ -26,7 +26,7 @@ $defs:
     type: object
     additionalProperties: false
     required: [geometry_scale, radius_scale, min_particles_across, n_layers, damping, dt_safety,
-               tolerance, history_points, max_steps]
+               tolerance, history_points, max_steps, biaxial]
     oneOf:
       - required: [wall_speed]
       - required: [inertial_number]
@@ -42,6 +42,16 @@ $defs:
       tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
       history_points: {type: integer, minimum: 2, maximum: 100000}
       max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
+      biaxial:
+        type: object
+        additionalProperties: false
+        required: [width, height, inertial_number, axial_strain_max, output_points]
+        properties:
+          width: {type: number, exclusiveMinimum: 0, maximum: 100, description: "m"}
+          height: {type: number, exclusiveMinimum: 0, maximum: 100, description: "m"}
+          inertial_number: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "(-)"}
+          axial_strain_max: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+          output_points: {type: integer, minimum: 2, maximum: 100000}
   range:
     type: object
     additionalProperties: false
@@ -140,10 +150,14 @@ properties:
         additionalProperties:
           type: object
           additionalProperties: false
-          required: [b, mu_s]
+          required: [b]
+          oneOf:
+            - required: [mu_s]
+            - required: [phi]
           properties:
             b: {type: number, minimum: 0.1, maximum: 20, description: "m"}
             mu_s: {type: number, minimum: 0, maximum: 10, description: "(-)"}
+            phi: {$ref: "#/$defs/friction_angle"}
       figures:
         type: object
         additionalProperties: false
@@ -168,3 +182,13 @@ properties:
       threshold: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 2, description: "of the wall displacement"}
       bootstrap: {type: integer, minimum: 0, maximum: 10000, default: 100}
       seed: {type: integer, minimum: 0, maximum: 2147483647, default: 0}
+  calibration:
+    type: object
+    additionalProperties: false
+    required: [basis, mu_s, pressures, seeds, check_mu_s]
+    properties:
+      basis: {enum: [peak, residual]}
+      mu_s: {type: array, minItems: 2, uniqueItems: true, items: {type: number, minimum: 0, maximum: 10}}
+      pressures: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, maximum: 100000, description: "kPa"}}
+      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}}
+      check_mu_s: {type: number, minimum: 0, maximum: 10}

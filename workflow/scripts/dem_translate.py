@@ -14,7 +14,17 @@ with open(snakemake.input.deposit_spec) as stream:
     deposit = json.load(stream)
 with open(snakemake.input.sample) as stream:
     sample = json.load(stream)
-spec, speed_choice = scenes.translate_spec(snakemake.params.settings, deposit, sample)
+mu_s = None
+if snakemake.params.settings["phi"] is not None:
+    import pandas as pd
+
+    from narrowbackfill.calibration import mu_for_phi
+
+    mu_s = mu_for_phi(pd.read_csv(snakemake.input.calibration), snakemake.params.settings["phi"],
+                      snakemake.params.calibration_basis)
+    print(f"phi = {snakemake.params.settings['phi']:g} deg -> mu_s = {mu_s:.4g} (calibration, "
+          f"{snakemake.params.calibration_basis})", file=sys.stderr, flush=True)
+spec, speed_choice = scenes.translate_spec(snakemake.params.settings, deposit, sample, mu_s)
 print(f"wall speed {speed_choice['wall_speed_m_s']:.4g} m/s, inertial number "
       f"{speed_choice['inertial_number']:.3g} ({speed_choice['chosen_by']})", file=sys.stderr, flush=True)
 write_text(json_text(spec), snakemake.output.spec)

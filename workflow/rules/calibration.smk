@@ -1,0 +1,52 @@
+# Stage 1 of DESIGN.md: biaxial tests over a grid of mu_s and confining pressures, then the
+# phi(mu_s) table that turns a scene's phi into its mu_s.
+
+
+rule calibration_biaxial:
+    input:
+        engine=CALIBRATION_ENGINE_SOURCES,
+    output:
+        spec="results/calibration/biaxial/{fidelity}/{test}/spec.json",
+        curve="results/calibration/biaxial/{fidelity}/{test}/curve.csv",
+        meta="results/calibration/biaxial/{fidelity}/{test}/meta.json",
+    log:
+        "logs/calibration/{fidelity}/biaxial_{test}.log",
+    benchmark:
+        "results/benchmarks/calibration_biaxial/{fidelity}_{test}.tsv"
+    params:
+        spec=biaxial_spec_of,
+        yade_python=YADE_PYTHON,
+    threads: 1
+    script:
+        "../scripts/calibration_biaxial.py"
+
+
+rule calibration_table:
+    input:
+        unpack(calibration_inputs),
+    output:
+        "results/calibration/{fidelity}/phi_of_mu.csv",
+    log:
+        "logs/calibration/{fidelity}/table.log",
+    benchmark:
+        "results/benchmarks/calibration_table/{fidelity}.tsv"
+    script:
+        "../scripts/calibration_table.py"
+
+
+# The friction angle of every wall scene: declared, or from the calibration at its mu_s.
+rule scene_angles:
+    input:
+        table="results/calibration/{fidelity}/phi_of_mu.csv",
+        code="src/narrowbackfill/calibration.py",
+    output:
+        "results/dem/{fidelity}/scene_angles.csv",
+    log:
+        "logs/dem/{fidelity}/scene_angles.log",
+    benchmark:
+        "results/benchmarks/scene_angles/{fidelity}.tsv"
+    params:
+        scenes=DEM["scenes"],
+        basis=CALIBRATION["basis"],
+    script:
+        "../scripts/scene_angles.py"
