@@ -12,7 +12,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-FIGURES = ("fig02", "fig04", "fig05", "fig05b", "fig06", "fig06b", "fig09", "fig10", "fig11", "fig12", "fig13",
+FIGURES = ("fig02", "fig03", "fig04", "fig05", "fig05b", "fig06", "fig06b", "fig09", "fig10", "fig11", "fig12", "fig13",
            "fig14", "figS1", "figS2")
 PROJECT_FILES = ("Snakefile", "config", "workflow", "notebooks", "report", "src", "environment.lock")
 
@@ -66,8 +66,14 @@ def test_dry_run_builds_the_whole_dag(tmp_path):
     assert jobs["report"] == 1 and jobs["regression"] == 1 and jobs["checks"] == 1
     assert jobs["figure"] == len(FIGURES)
     assert jobs["analytic_case"] == 2 and jobs["analytic_sweep"] == 3 and jobs["analytic_location"] == 2
-    assert jobs["dem_deposit"] == 1 and jobs["dem_translate"] == 2 and jobs["dem_summary"] == 1
-    assert jobs["slip"] == 2
+    config = yaml.safe_load((directory / "config/config.yaml").read_text())
+    scenes, calibration = config["dem"]["scenes"], config["calibration"]
+    widths = {scene["b"] for scene in scenes.values()}
+    assert jobs["dem_deposit"] == len(widths)  # one deposit per width serves every friction
+    assert jobs["dem_translate"] == jobs["slip"] == 2 * len(scenes) and jobs["dem_summary"] == 1
+    assert jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(
+        calibration["seeds"])
+    assert jobs["calibration_table"] == 1 and jobs["scene_angles"] == 1
 
 
 @pytest.mark.parametrize("change, message", [
@@ -142,9 +148,11 @@ def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
     config["dem"]["scenes"]["fig4_b1"]["mu_s"] = 1.0
     (built / "changed_scene.yaml").write_text(yaml.safe_dump(config))
     jobs = planned_jobs(built, "--configfile", "changed_scene.yaml", *SMOKE)
-    # The friction changes the translation, not the deposit.
-    assert jobs == {"dem_translate": 2, "slip": 2, "dem_summary": 1, "checks": 1, "figure": 8, "report": 1,
-                    "regression": 1, "all": 1}
+    # The friction changes that scene's translations, not its deposit, not the calibration,
+    # not the other scenes and not the analytical stage.
+    assert jobs["dem_translate"] == 2 and jobs["slip"] == 2
+    assert not {"dem_deposit", "calibration_biaxial", "calibration_table", "analytic_case", "analytic_sweep",
+                "analytic_location", "analytic_table2"} & set(jobs)
 
 
 def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path):
@@ -207,3 +215,30 @@ def test_report_opens_in_a_browser_with_nothing_missing(built):
     assert page["links"] >= len(FIGURES) and page["badLinks"] == []
     assert page["console_errors"] == []
     assert screenshot.stat().st_size > 10_000
+
+
+def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
+    directory = copy_project(tmp_path)
+    config = yaml.safe_load((directory / "config/config.yaml").read_text())
+    config["dem"]["scenes"]["b3_phi15"] = {"b": 3.0, "phi": 15.0}
+    (directory / "phi_scene.yaml").write_text(yaml.safe_dump(config))
+    target = "results/dem/smoke/scenes/b3_phi15/paper/meta.json"
+    output = snakemake(directory, target, "--configfile", "phi_scene.yaml", *SMOKE, "-n").stdout
+    jobs = {line.split()[0]: int(line.split()[1]) for line in output.splitlines()
+            if re.match(r"^[a-z_]+\s+\d+$", line.strip())}
+    assert jobs["calibration_biaxial"] == 15 and jobs["calibration_table"] == 1
+    assert jobs["dem_translate"] == 1 and jobs["dem_deposit"] == 1
+    assert "results/calibration/smoke/phi_of_mu.csv" in output
+
+
+def test_slip_surfaces_of_the_smoke_runs_are_reported(built):
+    for stop in ("paper", "plateau"):
+        slip = yaml.safe_load((built / f"results/dem/smoke/scenes/b3_mu15/{stop}/slip.json").read_text())
+        assert {"found", "reason", "theta_deg", "theta_uncertainty_deg", "start_height_m", "end_height_m",
+                "ends_on", "quality", "counts", "threshold"} <= set(slip)
+        if slip["found"]:
+            assert 5.0 < slip["theta_deg"] < 85.0 and slip["theta_uncertainty_deg"] >= 0.0
+        else:
+            assert slip["theta_deg"] is None and slip["reason"]
+    checks = pd.read_csv(built / "results/checks.csv")
+    assert checks["check"].str.contains("Biaxial q/p' at the peak, mu_s = 1.5").any()
