@@ -186,8 +186,9 @@ def test_dem_rules_write_every_documented_output(built):
         assert meta["wall_displacement_m"] == pytest.approx({"paper": 0.001, "plateau": 0.005}[stop] * 8.5 * 0.25)
         assert meta["wall_force_relaxed_kN_per_m"] < meta["at_rest"]["retaining"]["normal_force_kN_per_m"]
     summary = pd.read_csv(built / "results/dem/smoke/summary.csv")
-    assert list(summary["stop"]) == ["paper", "plateau"]
-    assert summary["gamma_kN_m3"].iloc[0] == pytest.approx(15.2, abs=0.2)
+    assert list(summary.loc[summary["scene"] == "fig4_b1", "stop"]) == ["paper", "plateau"]
+    assert len(summary) == 2 * len(yaml.safe_load((built / "config/config.yaml").read_text())["dem"]["scenes"])
+    assert summary["gamma_kN_m3"].to_numpy() == pytest.approx(15.2, abs=0.2)
 
 
 def test_a_dem_scene_too_narrow_for_its_particles_fails_before_any_job(tmp_path):
@@ -198,8 +199,8 @@ def test_a_dem_scene_too_narrow_for_its_particles_fails_before_any_job(tmp_path)
     (directory / "bad.yaml").write_text(yaml.safe_dump(config))
     completed = snakemake(directory, "--configfile", "bad.yaml", *SMOKE, check=False)
     assert completed.returncode != 0
-    assert "dem.scenes.fig4_b1 (b = 1.0 m) at fidelity 'smoke'" in completed.stdout + completed.stderr
-    assert "b_m" in completed.stdout + completed.stderr
+    output = completed.stdout + completed.stderr
+    assert re.search(r"dem\.scenes\.\w+ \(b = [0-9.]+ m\) at fidelity 'smoke': deposit spec: key 'b_m'", output)
     assert not (directory / "results").exists()
 
 

@@ -422,13 +422,18 @@ def mu_for_phi(table, target_phi_deg: float, basis: str = "peak") -> float:
 
 
 def phi_for_mu(table, mu_s: float, basis: str = "peak") -> float:
-    """Forward interpolation: phi (deg) at mu_s on the monotone table (PCHIP)."""
+    """Forward interpolation: phi (deg) at mu_s, PCHIP through the measured points of the
+    table. The forward relation needs no monotone adjustment (that is for the inverse, where
+    merging tied points would otherwise shrink the mu_s range a measured value can have)."""
     from scipy.interpolate import PchipInterpolator
-    curve = _curve_from_table(table, basis)
-    if not curve["mu_s"][0] - 1e-12 <= mu_s <= curve["mu_s"][-1] + 1e-12:
-        raise ValueError(f"mu_s = {mu_s!r} is outside the table range [{curve['mu_s'][0]:g}, "
-                         f"{curve['mu_s'][-1]:g}]")
-    return float(PchipInterpolator(curve["mu_s"], curve["phi_deg"])(mu_s))
+    column = _basis_column(basis)
+    mu = np.asarray(table["mu_s"], dtype=float)
+    phi = np.asarray(table[column], dtype=float)
+    order = np.argsort(mu, kind="stable")
+    mu, phi = mu[order], phi[order]
+    if not mu[0] - 1e-12 <= mu_s <= mu[-1] + 1e-12:
+        raise ValueError(f"mu_s = {mu_s!r} is outside the table range [{mu[0]:g}, {mu[-1]:g}]")
+    return float(PchipInterpolator(mu, phi)(mu_s))
 
 
 def scene_angle_rows(scenes: Mapping, table, basis: str) -> list[dict]:
