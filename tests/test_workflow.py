@@ -243,3 +243,10 @@ def test_slip_surfaces_of_the_smoke_runs_are_reported(built):
             assert slip["theta_deg"] is None and slip["reason"]
     checks = pd.read_csv(built / "results/checks.csv")
     assert checks["check"].str.contains("Biaxial q/p' at the peak, mu_s = 1.5").any()
+
+
+def test_snakemake_report_collects_every_figure(built):
+    snakemake(built, *SMOKE, "--report", "snakemake-report.html")
+    html = (built / "snakemake-report.html").read_text()
+    for figure in FIGURES:
+        assert f"{figure}.png" in html

@@ -5,7 +5,7 @@ rule figure:
     input:
         unpack(figure_inputs),
     output:
-        png="results/figures/{figure}.png",
+        png=report("results/figures/{figure}.png", caption="../../report/figure.rst", category="Figures"),
         pdf="results/figures/{figure}.pdf",
         csv="results/figures/{figure}.csv",
         notebook="results/notebooks/{figure}.ipynb",
