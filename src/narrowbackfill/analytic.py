@@ -69,6 +69,26 @@ def wedge_coefficient(phi_deg, delta_deg) -> np.ndarray:
     return -K * tan_delta * (tan_theta + 2.0 * tan_delta / (root + np.sin(phi)))
 
 
+def arching_decay(K, delta_deg, b) -> np.ndarray:
+    """Rate 2 K tan(delta) / b (1/m) at which arching between two walls b apart relieves sigma_z."""
+    return 2.0 * K * np.tan(np.radians(delta_deg)) / b
+
+
+def arching_vertical_stress(z, gamma, q, decay) -> np.ndarray:
+    """sigma_z = gamma z phi_1(-decay z) + q exp(-decay z) (kPa): equation 9 with a surcharge."""
+    phi1, _, _ = phi_functions(decay * z)
+    return gamma * z * phi1 + q * np.exp(-decay * z)
+
+
+def arching_integrals(h, gamma, q, decay) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The arching sigma_z at z = h (kPa) and, in closed form, its integrals over 0 <= z <= h:
+    of sigma_z (kN/m per unit K) and of sigma_z (h - z), the moment about z = h (kN m/m per
+    unit K). One evaluation of the phi functions serves all three."""
+    phi1, phi2, phi3 = phi_functions(decay * h)
+    return (gamma * h * phi1 + q * np.exp(-decay * h), gamma * h**2 * phi2 + q * h * phi1,
+            gamma * h**3 * phi3 + q * h**2 * phi2)
+
+
 class _State(NamedTuple):
     K: np.ndarray
     theta_deg: np.ndarray
@@ -76,8 +96,9 @@ class _State(NamedTuple):
     h: np.ndarray  # depth of the upper rectangle (m)
     wedge_height: np.ndarray  # H - h = min(b tan theta, H) (m)
     decay: np.ndarray  # arching rate 2 K tan(delta) / b (1/m)
-    phi_h: tuple  # phi_1, phi_2, phi_3 at -decay h
     sigma_z_h: np.ndarray  # vertical stress at z = h (kPa)
+    upper_integral: np.ndarray  # integral of sigma_z over the upper rectangle (kN/m)
+    upper_moment_about_h: np.ndarray  # its moment about z = h (kN m/m)
 
 
 def _state(H, b, gamma, phi, delta, q) -> _State:
@@ -86,10 +107,9 @@ def _state(H, b, gamma, phi, delta, q) -> _State:
     b0 = wedge_coefficient(phi, delta)
     wedge_height = np.minimum(b * np.tan(np.radians(theta_deg)), H)
     h = H - wedge_height
-    decay = 2.0 * K * np.tan(np.radians(delta)) / b
-    phi_h = phi_functions(decay * h)
-    sigma_z_h = gamma * h * phi_h[0] + q * np.exp(-decay * h)
-    return _State(K, theta_deg, b0, h, wedge_height, decay, phi_h, sigma_z_h)
+    decay = arching_decay(K, delta, b)
+    sigma_z_h, integral, moment = arching_integrals(h, gamma, q, decay)
+    return _State(K, theta_deg, b0, h, wedge_height, decay, sigma_z_h, integral, moment)
 
 
 def solve(H, b, gamma, phi, delta, q=0.0) -> EarthPressure:
@@ -102,9 +122,8 @@ def solve(H, b, gamma, phi, delta, q=0.0) -> EarthPressure:
     """
     H, b, gamma, phi, delta, q = check_parameters(H, b, gamma, phi, delta, q)
     s = _state(H, b, gamma, phi, delta, q)
-    phi1, phi2, phi3 = s.phi_h
-    upper_force = s.K * (gamma * s.h**2 * phi2 + q * s.h * phi1)
-    upper_moment = s.wedge_height * upper_force + s.K * (gamma * s.h**3 * phi3 + q * s.h**2 * phi2)
+    upper_force = s.K * s.upper_integral
+    upper_moment = s.wedge_height * upper_force + s.K * s.upper_moment_about_h
     p = -s.b0
     u = s.wedge_height
     wedge_force = s.K * u * (s.sigma_z_h + 0.5 * gamma * u) / (1.0 + p)
@@ -128,9 +147,7 @@ def vertical_stress(z, H, b, gamma, phi, delta, q=0.0) -> np.ndarray:
     if np.any((z < 0) | (z > H) | np.isnan(z)):
         raise ValueError("z must lie on the wall, 0 <= z <= H (m)")
     s = _state(H, b, gamma, phi, delta, q)
-    z_upper = np.minimum(z, s.h)
-    phi1, _, _ = phi_functions(s.decay * z_upper)
-    upper = gamma * z_upper * phi1 + q * np.exp(-s.decay * z_upper)
+    upper = arching_vertical_stress(np.minimum(z, s.h), gamma, q, s.decay)
     p = -s.b0
     with np.errstate(divide="ignore", invalid="ignore"):
         r = np.clip((H - z) / s.wedge_height, 0.0, 1.0)

@@ -11,7 +11,6 @@ from __future__ import annotations
 import numpy as np
 
 from . import analytic
-from ._special import phi_functions
 from .analytic import EarthPressure
 from .parameters import check_parameters
 
@@ -84,10 +83,8 @@ def arching(H, b, gamma, phi, delta, q=0.0) -> EarthPressure:
     over the whole wall height: the paper's upper rectangle extended to the heel."""
     H, b, gamma, phi, delta, q = check_parameters(H, b, gamma, phi, delta, q)
     K = analytic.lateral_coefficient(phi, delta)
-    decay = 2.0 * K * np.tan(np.radians(delta)) / b
-    phi1, phi2, phi3 = phi_functions(decay * H)
-    E_h = K * (gamma * H**2 * phi2 + q * H * phi1)
-    M = K * (gamma * H**3 * phi3 + q * H**2 * phi2)
+    _, force, moment = analytic.arching_integrals(H, gamma, q, analytic.arching_decay(K, delta, b))
+    E_h, M = K * force, K * moment
     h0 = M / E_h
     nan = np.full_like(E_h, np.nan)
     return EarthPressure(K, nan, nan, H, E_h, M, h0, h0 / H)
@@ -96,11 +93,9 @@ def arching(H, b, gamma, phi, delta, q=0.0) -> EarthPressure:
 def arching_lateral_stress(z, H, b, gamma, phi, delta, q=0.0) -> np.ndarray:
     """sigma_x = K [gamma z phi_1(-decay z) + q exp(-decay z)], equation 6 with a surcharge."""
     H, b, gamma, phi, delta, q = check_parameters(H, b, gamma, phi, delta, q)
-    z = np.asarray(z, dtype=float)
     K = analytic.lateral_coefficient(phi, delta)
-    decay = 2.0 * K * np.tan(np.radians(delta)) / b
-    phi1, _, _ = phi_functions(decay * z)
-    return K * (gamma * z * phi1 + q * np.exp(-decay * z))
+    return K * analytic.arching_vertical_stress(np.asarray(z, dtype=float), gamma, q,
+                                                analytic.arching_decay(K, delta, b))
 
 
 def full_width(H, b, gamma, phi, delta, q=0.0) -> EarthPressure:
