@@ -10,16 +10,21 @@ PYTHON := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 DEBIAN_PINS := $(shell sed -n 's/^\# debian: //p' environment.lock)
 DEBIAN_TEST_PACKAGES := $(shell sed -n 's/^\# debian-test: //p' environment.lock)
+DEBIAN_SLURM_PACKAGES := $(shell sed -n 's/^\# debian-slurm: //p' environment.lock)
 CORES ?= 2
 # Extra Snakemake arguments, e.g. make report SNAKEMAKE_ARGS="--config fidelity=paper"
 SNAKEMAKE_ARGS ?=
 
-.PHONY: report test setup debian-packages debian-test-packages lock clean
+.PHONY: report study test setup debian-packages debian-test-packages lock clean
 
 # The design keeps the profile in workflow/profiles/default; with the Snakefile at the top
 # level Snakemake only looks in ./profiles/default, so it is named here.
 report: setup
 	$(VENV)/bin/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) $(SNAKEMAKE_ARGS)
+
+# The DEM fidelity study (issue 7, about an hour on 2 cores), then the report with its section.
+study: setup
+	$(VENV)/bin/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) --configfile config/config.yaml config/study.yaml $(SNAKEMAKE_ARGS)
 
 test: setup debian-test-packages
 	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
@@ -39,14 +44,19 @@ debian-packages:
 	  fi; \
 	done
 
-debian-test-packages:
-	@for name in $(DEBIAN_TEST_PACKAGES); do \
+# $(call install-missing,PACKAGES,PURPOSE): apt-get install each package that is not installed.
+define install-missing
+	@for name in $(1); do \
 	  if ! dpkg-query -W -f='$${Status}' "$$name" 2>/dev/null | grep -q 'install ok installed'; then \
-	    echo "setup: installing Debian package $$name for the tests"; \
+	    echo "setup: installing Debian package $$name for $(2)"; \
 	    apt-get update -qq; \
 	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$$name"; \
 	  fi; \
 	done
+endef
+
+debian-test-packages:
+	$(call install-missing,$(DEBIAN_TEST_PACKAGES),the tests)
 
 # The stamp depends on the lock and the package metadata: a changed lock reinstalls.
 $(STAMP): environment.lock pyproject.toml
@@ -58,12 +68,27 @@ $(STAMP): environment.lock pyproject.toml
 	$(PYTHON) -c 'import pathlib, sysconfig; pathlib.Path(sysconfig.get_paths()["purelib"], "narrowbackfill.pth").write_text(str(pathlib.Path("src").resolve()) + "\n")'
 	@touch $@
 
+# The SLURM test (issue 8, a few minutes): a one-node cluster on loopback runs a smoke build
+# through workflow/profiles/slurm and compares it with a local run (tests/slurm/). It needs
+# root; Debian's slurm-wlm and munge are installed only when missing.
+.PHONY: test-slurm debian-slurm-packages
+test-slurm: setup debian-slurm-packages
+	$(VENV)/bin/python -m pytest tests/slurm $(PYTEST_ARGS)
+
+debian-slurm-packages:
+	$(call install-missing,$(DEBIAN_SLURM_PACKAGES),the SLURM test)
+
 # Regenerates environment.lock from pyproject.toml; keeps the Debian pins of the header.
 lock:
 	@python3 -m venv /tmp/narrowbackfill-lock && /tmp/narrowbackfill-lock/bin/pip install --quiet uv
-	@{ sed -n '/^#/p;/^$$/q' environment.lock; \
-	   /tmp/narrowbackfill-lock/bin/uv pip compile pyproject.toml --extra test --generate-hashes \
-	     --python-version 3.11 --no-header --quiet -o -; } > environment.lock.new
+	@# uv keeps the pins already in its output file where they still fit, so only what the
+	@# change of pyproject.toml needs moves; it is given a copy of the lock (recent uv takes
+	@# "-o -" for a file named "-", so stdout is not used).
+	@cp environment.lock environment.lock.body
+	@/tmp/narrowbackfill-lock/bin/uv pip compile pyproject.toml --extra test --generate-hashes \
+	   --python-version 3.11 --no-header --quiet -o environment.lock.body
+	@{ sed -n '/^#/p;/^$$/q' environment.lock; cat environment.lock.body; } > environment.lock.new
+	@rm environment.lock.body
 	@mv environment.lock.new environment.lock
 	@echo "environment.lock regenerated; run make setup to install it"
 

@@ -45,6 +45,10 @@ analytic:
   # Table 2: the widths, the other parameters as in study.
   table2_widths: [2.0, 2.5, 3.0, 3.5, 4.0]
 
+# The interpreter that imports YADE: Debian's python3 with the package yade (2023.02a). The
+# workflow's own Python (the virtual environment) drives it as a subprocess.
+yade_python: /usr/bin/python3
+
 # The fidelity level of every DEM job (a key of dem.fidelities); switch it for the whole
 # workflow with --config fidelity=NAME.
 fidelity: default
@@ -57,7 +61,9 @@ dem:
     cushion: 0.5
   # Table 1. Stiffnesses in N/m (combined in series at a contact, as in PFC); friction
   # as coefficients. mu_deposit is the grain friction while the layers settle (walls
-  # frictionless then): it sets the density and the at-rest stress.
+  # frictionless then): it sets the density and the at-rest stress. 0, as the paper raises
+  # the grain friction only after the last layer: dense (porosity about 0.16, like the
+  # calibration's samples), at-rest K near 1 (not a soil's K0; no at-rest result is drawn).
   material:
     gamma: 15.2
     radius_min: 0.03
@@ -67,7 +73,7 @@ dem:
     kn_wall: 2.0e+9
     ks_wall: 2.0e+9
     mu_wall: 1.0
-    mu_deposit: 0.5
+    mu_deposit: 0.0
   # Wall translation: zones of the wall stress profile, and where the wall stops, as a
   # fraction of H (paper: 0.1 % of H; plateau: far enough for the active plateau).
   loading:
@@ -78,19 +84,20 @@ dem:
   # Seeds of the deposits (one deposit per width, seed and fidelity).
   seed: 1
   # Wall scenes: width b (m) and either the grain friction mu_s, or the friction angle phi
-  # (deg), which the calibration turns into mu_s. Measured here: discs without rolling
-  # resistance reach a peak phi of only about 19 deg at mu_s = 1.5 (the paper's 20-35 deg
-  # cannot be reached; see README), so the figure scenes state mu_s and their phi comes
-  # from the calibration.
+  # (deg), which the calibration turns into mu_s. With the frictionless (dense) preparation
+  # the calibrated discs reach the paper's 20-36 deg (README, "What the calibration found"),
+  # so the scenes declare the paper's phi: Figure 4 at 36 deg, Figure 5 at 30 deg, Figure 6
+  # at 20-35 deg.
   scenes:
-    fig4_b1: {b: 1.0, mu_s: 1.5}
-    b2_mu15: {b: 2.0, mu_s: 1.5}
-    b3_mu15: {b: 3.0, mu_s: 1.5}
-    b4_mu15: {b: 4.0, mu_s: 1.5}
-    b6_mu15: {b: 6.0, mu_s: 1.5}
-    b8_mu15: {b: 8.0, mu_s: 1.5}
-    b3_mu03: {b: 3.0, mu_s: 0.3}
-    b3_mu06: {b: 3.0, mu_s: 0.6}
+    fig4_b1: {b: 1.0, phi: 36.0}
+    b2_phi30: {b: 2.0, phi: 30.0}
+    b3_phi30: {b: 3.0, phi: 30.0}
+    b4_phi30: {b: 4.0, phi: 30.0}
+    b6_phi30: {b: 6.0, phi: 30.0}
+    b8_phi30: {b: 8.0, phi: 30.0}
+    b3_phi20: {b: 3.0, phi: 20.0}
+    b3_phi25: {b: 3.0, phi: 25.0}
+    b3_phi35: {b: 3.0, phi: 35.0}
   # The scenes the DEM figures are drawn from: Figure 2 (the model as built), Figure 4
   # (profile against theory, with the friction angle phi and the centrifuge tests'
   # interface angle delta of the theory curves, deg).
@@ -100,8 +107,8 @@ dem:
     profile_phi: 36.0
     profile_delta: 25.0
     # Figure 5 (widths at one phi) and Figure 6 (friction angles at one width).
-    width_scenes: [b2_mu15, b3_mu15, b4_mu15, b6_mu15, b8_mu15]
-    phi_scenes: [b3_mu03, b3_mu06, b3_mu15]
+    width_scenes: [b2_phi30, b3_phi30, b4_phi30, b6_phi30, b8_phi30]
+    phi_scenes: [b3_phi20, b3_phi25, b3_phi30, b3_phi35]
   # Named sets of numerical choices. geometry_scale scales H, the cushion and every b
   # (smoke only); radius_scale scales the radii of Table 1, capped so that at least
   # min_particles_across mean diameters fit across b; the wall moves at wall_speed (m/s)
@@ -160,7 +167,40 @@ slip:
 # the mu_s of the paper's q/p' = 0.588 (Table 1).
 calibration:
   basis: peak
-  mu_s: [0.1, 0.3, 0.6, 1.0, 1.5]
+  # 0 (frictionless discs) keeps phi = 20 deg inside the reachable range at every fidelity.
+  mu_s: [0.0, 0.1, 0.3, 0.6, 1.0, 1.5]
   pressures: [10, 20, 40]
   seeds: [1]
   check_mu_s: 1.5
+
+# Issue 7: the DEM's speed/accuracy trade. One reference scene run at a set of fidelity
+# points (each a base level of dem.fidelities with overrides, run as fidelity study-<point>)
+# and seeds; errors against reference_point (mean over its seeds), judged against the
+# reference's seed-to-seed scatter. Outside the default build: `make study` builds it and
+# puts it in the report (include_in_report). rankine_phi: the friction angle (deg) of the
+# Rankine normalisation of the profile error (peak phi of the calibration at mu_s = 1.5).
+fidelity_study:
+  include_in_report: false
+  reference_scene: {b: 2.0, mu_s: 1.5}
+  seeds: [1, 2, 3]
+  stops: [plateau]
+  rankine_phi: 16.2
+  # The reference: the paper's radii, layers, tolerance, damping and time step at the default's
+  # inertial number (the paper's 1e-4 m/s, I about 7e-7 here, costs about 20 times more; a
+  # run at I = 5e-6, r10i05, costs 2.5 times r10's wall run). One-at-a-time variations around the
+  # default and the reference; points with one seed check a choice (their noise floor is wider
+  # and the recommendation ignores them).
+  reference_point: r10
+  points:
+    r10: {base: paper, overrides: {inertial_number: 1.5e-5, history_points: 100, max_steps: 100000000}}
+    r10i05: {base: paper, seeds: [1], overrides: {inertial_number: 5.0e-6, history_points: 100, max_steps: 100000000}}
+    r10i50: {base: paper, overrides: {inertial_number: 5.0e-5, history_points: 100, max_steps: 100000000}}
+    default: {base: default, overrides: {}}
+    r20: {base: default, overrides: {radius_scale: 2.0}}
+    r25: {base: default, overrides: {radius_scale: 2.5}}
+    i05: {base: default, seeds: [1], overrides: {inertial_number: 5.0e-6}}
+    i50: {base: default, overrides: {inertial_number: 5.0e-5}}
+    tol1e2: {base: default, seeds: [3], overrides: {tolerance: 1.0e-2}}
+    layers5: {base: default, seeds: [3], overrides: {n_layers: 5}}
+    damp03: {base: default, seeds: [3], overrides: {damping: 0.3}}
+    dt05: {base: default, seeds: [1], overrides: {dt_safety: 0.5}}

@@ -90,3 +90,21 @@ dem_checks:
   biaxial_q_over_p: {mu_s: 1.5, published: 0.588, tolerance: 0.03,
                      source: "Section 2.3, equation 2: q/p' = sin(phi) = 0.588 at mu_s = 1.5"}
   slip_angle_tolerance_deg: 3.0
+
+# The DEM model as the paper describes it (section 2, Table 1), for the report's list of what
+# this reproduction does differently. Not compared numerically: the report sets each beside
+# the configured value and says why they differ.
+dem_model:
+  software: "PFC-2D (Itasca), linear contact model"
+  radius_min: 0.03
+  radius_max: 0.05
+  n_layers: 9
+  tolerance: 1.0e-3
+  H: 8.5
+  cushion: 0.5
+  wall_stop: 0.001
+  wall_speed: "not stated"
+  biaxial_sample: "4.2 m x 8.4 m between walls, 3,422 discs"
+  figure5_scenes: "b = 2, 3, 4, 5, 6, 7, 8 m at phi = 30 deg"
+  figure6_scenes: "phi = 20, 25, 30, 35 deg at b = 3 m"
+  friction_angle_at_mu_s_1_5: 36.0

@@ -27,6 +27,23 @@ fig04:
     measured unit weight. {{ measured_note }}
 # Figure captions of the HTML report: Jinja templates rendered with the configuration
 # (config), the figure's case parameters (case) and the study parameters (study).
+fig07:
+  title: "Figure 7. A horizontal layer between two rigid walls, and the Mohr circle beside the wall"
+  caption: >-
+    Drawn for the study case (H = {{ study.H }} m, b = {{ study.b }} m, gamma = {{ study.gamma }} kN/m3, phi =
+    {{ study.phi }} deg, delta = {{ study.delta }} deg, q = {{ study.q }} kPa) from the computed solution: (a) the
+    layer at mid-depth of the upper rectangle with the stresses of equation 4 (thickness exaggerated, width to
+    scale); (b) the limit Mohr circle through the wall point (sigma_x, sigma_x tan delta), whose sigma_x / sigma_z
+    reproduces K of equation 5. Analytical, no DEM involved.
+fig08:
+  title: "Figure 8. The trapezoid block and a thin layer of its triangle"
+  caption: >-
+    Drawn for the study case (H = {{ study.H }} m, b = {{ study.b }} m, gamma = {{ study.gamma }} kN/m3, phi =
+    {{ study.phi }} deg, delta = {{ study.delta }} deg, q = {{ study.q }} kPa): (a) the block ABCD to scale, the
+    slip plane BD at theta = 45 + phi/2, the rectangle AECD and the triangle EBD, the lateral stress of the
+    presented approach on the retaining wall and its resultant E_h at h0 above the heel; (b) the layer at mid-depth
+    of the triangle with the stresses its equilibrium carries (equations 11-13; the stresses drawn balance to
+    round-off, a test checks it). Analytical, no DEM involved.
 fig09:
   title: "Figure 9. Case 1: the method against the classic theories"
   caption: >-
@@ -73,14 +90,14 @@ figS1:
     that stops at {{ config.dem.loading.stops.paper * 100 }} % of H; solid: the run to
     {{ config.dem.loading.stops.plateau * 100 }} % of H); circles: the force after the wall stopped and the fill
     relaxed. Scenes: {% for name, scene in config.dem.scenes.items() %}{{ name }} (b = {{ scene.b }} m,
-    mu_s = {{ scene.mu_s }}){{ ", " if not loop.last }}{% endfor %}. Beyond the paper.
+    {% if scene.phi is defined %}phi = {{ scene.phi }} deg{% else %}mu_s = {{ scene.mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Beyond the paper.
 fig05:
   title: "Figure 5. Slip surfaces for several widths, wall at the paper's stop"
   caption: >-
     Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.paper * 100 }} % of H and relaxed. Lines:
     the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
-    where the field shows no clear boundary the panel says so and no line is drawn. Scenes:
+    dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
     {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}.
 fig05b:
   title: "Figure 5b. Slip surfaces for several widths, wall at the plateau stop"
@@ -88,7 +105,7 @@ fig05b:
     Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.plateau * 100 }} % of H and relaxed. Lines:
     the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
-    where the field shows no clear boundary the panel says so and no line is drawn. Scenes:
+    dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
     {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}.
 fig06:
   title: "Figure 6. Slip surfaces for several friction angles, wall at the paper's stop"
@@ -96,16 +113,16 @@ fig06:
     Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.paper * 100 }} % of H and relaxed. Lines:
     the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
-    where the field shows no clear boundary the panel says so and no line is drawn. Scenes:
-    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. The last panel: theta against phi for every scene shown whose phi is declared, with 45 + phi/2.
+    dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
+    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. The last panel: theta against phi (declared, or from the calibration) for every wall scene at this stop (circles: surfaces; squares: centre lines of diffuse bands, which are not surfaces), with 45 + phi/2.
 fig06b:
   title: "Figure 6b. Slip surfaces for several friction angles, wall at the plateau stop"
   caption: >-
     Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.plateau * 100 }} % of H and relaxed. Lines:
     the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
-    where the field shows no clear boundary the panel says so and no line is drawn. Scenes:
-    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. The last panel: theta against phi for every scene shown whose phi is declared, with 45 + phi/2.
+    dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
+    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. The last panel: theta against phi (declared, or from the calibration) for every wall scene at this stop (circles: surfaces; squares: centre lines of diffuse bands, which are not surfaces), with 45 + phi/2.
 figS2:
   title: "Figure S2. DEM wall stress for every width against the presented approach and Coulomb"
   caption: >-

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from narrowbackfill import calibration as cal
+from narrowbackfill import biaxial, calibration as cal
 from narrowbackfill.dem.spec import SpecError
 
 REPO = Path(__file__).resolve().parents[1]
@@ -73,7 +73,7 @@ def synthetic_curve():
 
 def test_peak_state_of_synthetic_curve():
     curve, ratio = synthetic_curve()
-    peak = cal.peak_state(curve)
+    peak = biaxial.peak_state(curve)
     assert peak["axial_strain"] == pytest.approx(0.02)
     assert peak["q_over_p"] == pytest.approx(0.6)
     assert peak["phi_deg"] == pytest.approx(math.degrees(math.asin(0.6)))
@@ -83,7 +83,7 @@ def test_peak_state_of_synthetic_curve():
 
 def test_residual_state_window():
     curve, ratio = synthetic_curve()
-    res = cal.residual_state(curve, 0.10, 0.8)
+    res = biaxial.residual_state(curve, 0.10, 0.8)
     window = (curve["axial_strain"] >= 0.08 - 1e-12)
     assert res["n_rows"] == 21
     assert res["window_axial_strain"] == pytest.approx([0.08, 0.10])
@@ -91,20 +91,20 @@ def test_residual_state_window():
     assert res["p_kPa"] == pytest.approx(np.mean(curve["p_kPa"][window]))
     assert res["phi_deg"] == pytest.approx(math.degrees(math.asin(np.mean(ratio[window]))))
     with pytest.raises(ValueError, match="no curve row"):
-        cal.residual_state({k: v[:50] for k, v in curve.items()}, 0.10, 0.8)
+        biaxial.residual_state({k: v[:50] for k, v in curve.items()}, 0.10, 0.8)
 
 
 def test_peak_needs_a_loaded_row():
     with pytest.raises(ValueError, match="loaded"):
-        cal.peak_state({"axial_strain": [0.0], "q_kPa": [0.0], "p_kPa": [20.0]})
+        biaxial.peak_state({"axial_strain": [0.0], "q_kPa": [0.0], "p_kPa": [20.0]})
     with pytest.raises(ValueError, match="q_kPa"):
-        cal.peak_state({"axial_strain": [0.0], "p_kPa": [20.0]})
+        biaxial.peak_state({"axial_strain": [0.0], "p_kPa": [20.0]})
 
 
 def test_record_of_test_from_meta_and_from_curve():
     curve, _ = synthetic_curve()
     spec = {**SMOKE, "axial_strain_max": 0.10}
-    meta = {"spec": spec, **cal.curve_summary(curve, 0.10)}
+    meta = {"spec": spec, **biaxial.curve_summary(curve, 0.10)}
     a = cal.record_of_test(meta)
     b = cal.record_of_test({"spec": spec}, curve=curve)
     assert a == pytest.approx(b)
@@ -231,15 +231,15 @@ def test_table_to_inverse_end_to_end():
 # --- biaxial spec ----------------------------------------------------------------------
 
 def test_spec_defaults_and_rate():
-    spec = cal.validate_biaxial(SMOKE)
+    spec = biaxial.validate_biaxial(SMOKE)
     assert spec["rolling_resistance"] == 0.0 and spec["check_every_steps"] == 200
     assert spec["inertial_number"] is None
-    assert cal.strain_rate_of(spec) == 0.05
-    by_i = cal.validate_biaxial({**{k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"},
+    assert biaxial.strain_rate_of(spec) == 0.05
+    by_i = biaxial.validate_biaxial({**{k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"},
                                  "inertial_number": 1e-3})
-    rate = cal.strain_rate_of(by_i)
-    assert cal.inertial_number(rate, 0.08, 1900.0, 20.0) == pytest.approx(1e-3)
-    assert cal.particle_count(spec) == round(0.8 * 1.6 * 0.82 / (math.pi * (0.03 ** 2 + 0.03 * 0.05 + 0.05 ** 2) / 3))
+    rate = biaxial.strain_rate_of(by_i)
+    assert biaxial.inertial_number(rate, 0.08, 1900.0, 20.0) == pytest.approx(1e-3)
+    assert biaxial.particle_count(spec) == round(0.8 * 1.6 * 0.82 / (math.pi * (0.03 ** 2 + 0.03 * 0.05 + 0.05 ** 2) / 3))
 
 
 @pytest.mark.parametrize("change, key", [
@@ -256,22 +256,22 @@ def test_spec_defaults_and_rate():
 ])
 def test_spec_refusals_name_the_key(change, key):
     with pytest.raises(SpecError) as info:
-        cal.validate_biaxial({**SMOKE, **change})
+        biaxial.validate_biaxial({**SMOKE, **change})
     assert f"'{key}'" in str(info.value)
 
 
 def test_spec_needs_a_rate():
     spec = {k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"}
     with pytest.raises(SpecError, match="neither"):
-        cal.validate_biaxial(spec)
+        biaxial.validate_biaxial(spec)
     with pytest.raises(SpecError, match="missing required key 'mu_s'"):
-        cal.validate_biaxial({k: v for k, v in SMOKE.items() if k != "mu_s"})
+        biaxial.validate_biaxial({k: v for k, v in SMOKE.items() if k != "mu_s"})
 
 
 @pytest.mark.skipif(not Path("/usr/bin/python3").exists(), reason="no Debian python")
-def test_calibration_imports_in_debian_python_without_scipy():
-    code = ("import sys; sys.path.insert(0, %r); import narrowbackfill.calibration as c; "
-            "print(c.validate_biaxial(%s)['mu_s'])" % (str(REPO / "src"), json.dumps(SMOKE)))
+def test_biaxial_spec_imports_in_debian_python_without_scipy():
+    code = ("import sys; sys.path.insert(0, %r); import narrowbackfill.biaxial as b; "
+            "print(b.validate_biaxial(%s)['mu_s'])" % (str(REPO / "src"), json.dumps(SMOKE)))
     out = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
                          timeout=60)
     assert out.returncode == 0, out.stderr

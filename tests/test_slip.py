@@ -398,3 +398,34 @@ def test_nonfinite_particles_are_excluded():
     result = extract(field, 3.0)
     assert result["counts"]["nonfinite"] == 25
     assert abs(result["theta_deg"] - 60.0) < 0.5
+
+
+# --- diffuse bands ---------------------------------------------------------------------------
+
+def test_band_width_of_a_linear_ramp_is_half_the_ramp():
+    rng = np.random.default_rng(3)
+    distance = rng.uniform(-2.0, 2.0, 20000)
+    s = np.clip(0.5 + distance / 1.2, 0.0, 1.0) + rng.normal(0.0, 0.05, distance.size)
+    width, jump = slip.band_width_m(distance, s, 0.1)
+    assert width == pytest.approx(0.6, abs=0.06) and jump == pytest.approx(1.0, abs=0.05)
+
+
+def test_a_wide_ramp_across_a_line_is_a_diffuse_band_not_a_surface():
+    result = extract(make_field(8.0, 60.0, kind="ramp", ramp_m=3.0, seed=12), 8.0)
+    assert not result["found"] and result["theta_deg"] is None
+    assert result["classification"] == "diffuse band"
+    band = result["diffuse_band"]
+    assert band["theta_deg"] == pytest.approx(60.0, abs=1.5)
+    assert band["band_width_m"] == pytest.approx(1.5, rel=0.25)
+    assert band["contrast"] < 0.5 and band["theta_uncertainty_deg"] > 0
+
+
+def test_a_gradient_wider_than_half_the_fill_is_not_a_band():
+    result = extract(make_field(4.0, 60.0, kind="ramp", ramp_m=6.0, seed=12), 4.0)
+    assert result["classification"] == "none" and result["diffuse_band"] is None
+    assert "no band either" in result["reason"]
+
+
+def test_a_sharp_surface_is_classified_as_one():
+    result = extract(make_field(4.0, 60.0, seed=1), 4.0)
+    assert result["found"] and result["classification"] == "surface" and result["diffuse_band"] is None

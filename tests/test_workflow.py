@@ -12,8 +12,8 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-FIGURES = ("fig02", "fig03", "fig04", "fig05", "fig05b", "fig06", "fig06b", "fig09", "fig10", "fig11", "fig12", "fig13",
-           "fig14", "figS1", "figS2")
+FIGURES = ("fig02", "fig03", "fig04", "fig05", "fig05b", "fig06", "fig06b", "fig07", "fig08", "fig09", "fig10",
+           "fig11", "fig12", "fig13", "fig14", "figS1", "figS2")
 PROJECT_FILES = ("Snakefile", "config", "workflow", "notebooks", "report", "src", "environment.lock")
 
 pytestmark = pytest.mark.workflow
@@ -58,6 +58,12 @@ def built(tmp_path_factory):
     directory = copy_project(tmp_path_factory.mktemp("workflow"))
     snakemake(directory, *SMOKE)
     return directory
+
+
+def test_lint_reports_nothing(tmp_path):
+    completed = subprocess.run([*SNAKEMAKE, "--lint"], cwd=copy_project(tmp_path), capture_output=True, text=True)
+    assert completed.returncode == 0, completed.stdout + completed.stderr
+    assert "good condition" in completed.stdout + completed.stderr, completed.stdout + completed.stderr
 
 
 def test_dry_run_builds_the_whole_dag(tmp_path):
@@ -145,11 +151,11 @@ def test_changing_one_parameter_reruns_exactly_what_depends_on_it(built):
 
 def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
     config = yaml.safe_load((built / "config/config.yaml").read_text())
-    config["dem"]["scenes"]["fig4_b1"]["mu_s"] = 1.0
+    config["dem"]["scenes"]["fig4_b1"]["phi"] = 35.0
     (built / "changed_scene.yaml").write_text(yaml.safe_dump(config))
     jobs = planned_jobs(built, "--configfile", "changed_scene.yaml", *SMOKE)
-    # The friction changes that scene's translations, not its deposit, not the calibration,
-    # not the other scenes and not the analytical stage.
+    # The friction angle changes that scene's translations (its mu_s from the calibration),
+    # not its deposit, not the calibration, not the other scenes and not the analytical stage.
     assert jobs["dem_translate"] == 2 and jobs["slip"] == 2
     assert not {"dem_deposit", "calibration_biaxial", "calibration_table", "analytic_case", "analytic_sweep",
                 "analytic_location", "analytic_table2"} & set(jobs)
@@ -221,20 +227,22 @@ def test_report_opens_in_a_browser_with_nothing_missing(built):
 def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
     directory = copy_project(tmp_path)
     config = yaml.safe_load((directory / "config/config.yaml").read_text())
-    config["dem"]["scenes"]["b3_phi15"] = {"b": 3.0, "phi": 15.0}
+    config["dem"]["scenes"]["b3_phi28"] = {"b": 3.0, "phi": 28.0}
     (directory / "phi_scene.yaml").write_text(yaml.safe_dump(config))
-    target = "results/dem/smoke/scenes/b3_phi15/paper/meta.json"
+    target = "results/dem/smoke/scenes/b3_phi28/paper/meta.json"
     output = snakemake(directory, target, "--configfile", "phi_scene.yaml", *SMOKE, "-n").stdout
     jobs = {line.split()[0]: int(line.split()[1]) for line in output.splitlines()
             if re.match(r"^[a-z_]+\s+\d+$", line.strip())}
-    assert jobs["calibration_biaxial"] == 15 and jobs["calibration_table"] == 1
+    calibration = config["calibration"]
+    assert jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(
+        calibration["seeds"]) and jobs["calibration_table"] == 1
     assert jobs["dem_translate"] == 1 and jobs["dem_deposit"] == 1
     assert "results/calibration/smoke/phi_of_mu.csv" in output
 
 
 def test_slip_surfaces_of_the_smoke_runs_are_reported(built):
     for stop in ("paper", "plateau"):
-        slip = yaml.safe_load((built / f"results/dem/smoke/scenes/b3_mu15/{stop}/slip.json").read_text())
+        slip = yaml.safe_load((built / f"results/dem/smoke/scenes/b3_phi30/{stop}/slip.json").read_text())
         assert {"found", "reason", "theta_deg", "theta_uncertainty_deg", "start_height_m", "end_height_m",
                 "ends_on", "quality", "counts", "threshold"} <= set(slip)
         if slip["found"]:

@@ -66,7 +66,8 @@ def slip_checks(slips: dict, scene_phi: dict, width_scenes, tolerance_deg: float
     """Reported (not strict) checks of the DEM slip surfaces against theta = 45 + phi/2.
 
     slips maps (scene, stop) to a slip.json dict; scene_phi maps a scene to its declared phi
-    (deg) or None. A run without a clear surface is reported as such, with no number.
+    (deg) or None. A run without a clear surface is reported as such, with no number, unless
+    its field shows a diffuse band: then the band's centre line is reported, named as a band.
     """
     rows = []
     for (scene, stop), slip in slips.items():
@@ -81,6 +82,14 @@ def slip_checks(slips: dict, scene_phi: dict, width_scenes, tolerance_deg: float
             rows.append({"check": name, "reproduced": slip["theta_deg"], "published": published,
                          "deviation": deviation, "tolerance": tolerance_deg, "strict": False,
                          "passed": bool(abs(deviation) <= tolerance_deg), "source": source})
+        elif slip.get("diffuse_band"):
+            band = slip["diffuse_band"]
+            deviation = band["theta_deg"] - published
+            rows.append({"check": name + f": diffuse band {band['band_width_m']:.2f} m wide, not a surface "
+                                         f"(contrast {band['contrast']:.2f})",
+                         "reproduced": band["theta_deg"], "published": published, "deviation": deviation,
+                         "tolerance": tolerance_deg, "strict": False, "passed": bool(abs(deviation) <= tolerance_deg),
+                         "source": source})
         else:
             rows.append({"check": name + f": no clear surface ({slip['reason']})", "reproduced": float("nan"),
                          "published": published, "deviation": float("nan"), "tolerance": tolerance_deg,

@@ -91,15 +91,16 @@ def _parameter_sets(config: dict):
         yield f"analytic.table2_widths[{index}]", {**study, "b": width}
 
 
-def _check_dem(config: dict) -> None:
+def _check_dem(config: dict, schema: dict) -> None:
     """Every DEM job's spec, at the selected fidelity, as the YADE scripts will check it."""
     from . import scenes
     from .dem import spec
 
     dem, fidelity_name = config["dem"], config["fidelity"]
-    if fidelity_name not in dem["fidelities"]:
+    levels = {**dem["fidelities"], **_study_levels(config, schema)}
+    if fidelity_name not in levels:
         raise ConfigError(f"fidelity = {fidelity_name!r}: not a level of dem.fidelities "
-                          f"(allowed: {', '.join(sorted(dem['fidelities']))})")
+                          f"(allowed: {', '.join(sorted(levels))})")
     material = dem["material"]
     if material["radius_min"] > material["radius_max"]:
         raise ConfigError(f"dem.material.radius_min = {material['radius_min']!r}: must not exceed "
@@ -125,13 +126,109 @@ def _check_dem(config: dict) -> None:
     if calibration["check_mu_s"] not in calibration["mu_s"]:
         raise ConfigError(f"calibration.check_mu_s = {calibration['check_mu_s']!r}: must be one of "
                           f"calibration.mu_s {calibration['mu_s']}")
-    fidelity = dem["fidelities"][fidelity_name]
-    for name, scene in dem["scenes"].items():
+    runs = [(f"dem.scenes.{name}", scene, fidelity_name) for name, scene in dem["scenes"].items()]
+    study = config.get("fidelity_study")
+    if study:
+        runs += [(f"fidelity_study.reference_scene (seed {seed})", {**study["reference_scene"], "seed": seed},
+                  level) for level, seeds in _study_level_seeds(study) for seed in seeds]
+    for key, scene, level in runs:
         try:
-            spec.validate_deposit(scenes.deposit_spec(dem, fidelity, scene["b"], dem["seed"]))
+            deposit = spec.validate_deposit(scenes.deposit_spec(dem, levels[level], scene["b"],
+                                                                scene.get("seed", dem["seed"])))
+            _check_scale(deposit, levels[level], dem)
         except spec.SpecError as error:
-            raise ConfigError(f"dem.scenes.{name} (b = {scene['b']!r} m) at fidelity {fidelity_name!r}: "
-                              f"{error}") from None
+            raise ConfigError(f"{key} (b = {scene['b']!r} m) at fidelity {level!r}: {error}") from None
+
+
+# Extremes of the model (issue 7), refused before any job. MAX_PARTICLES: the estimated disc
+# count of one deposit (at the measured 2-3e6 particle-steps/s, 50,000 discs run 40-60 steps/s:
+# a wall run of 1e5-1e6 steps would take hours to days on one core). QUASI_STATIC_I: the
+# inertial number above which dense granular flow leaves the quasi-static regime (GDR MiDi,
+# Eur. Phys. J. E 14, 341 (2004); da Cruz et al., Phys. Rev. E 72, 021309 (2005): I < 1e-3);
+# the wall run must stay quasi-static for an active earth pressure to mean anything.
+MAX_PARTICLES = 50_000
+QUASI_STATIC_I = 1.0e-3
+# Fewer mean diameters across b than this leave a column of grains, not a fill: no continuum
+# stress profile, no slip surface to resolve (min_particles_across keeps the default and smoke
+# levels above it by shrinking the radii; the paper level keeps its radii and is refused).
+MIN_DIAMETERS_ACROSS = 5.0
+GRAVITY_M_S2 = 9.81
+
+
+def estimated_particles(deposit: dict) -> float:
+    """Disc count of a deposit spec: the fill and cushion area at the porosity guess over the
+    mean disc area (radii uniform between radius_min_m and radius_max_m)."""
+    r_min, r_max = deposit["radius_min_m"], deposit["radius_max_m"]
+    mean_area = 3.141592653589793 * (r_min ** 2 + r_min * r_max + r_max ** 2) / 3.0
+    area = deposit["b_m"] * (deposit["H_m"] + deposit["cushion_m"])
+    return area * (1.0 - deposit.get("porosity_guess", 0.18)) / mean_area
+
+
+def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float) -> float:
+    """Inertial number of a wall run before the deposit exists: the level's, or that of its
+    wall_speed with the particle density gamma / (g (1 - porosity guess)) and p = gamma H / 2."""
+    if level.get("inertial_number") is not None:
+        return float(level["inertial_number"])
+    from .dem import analysis
+
+    density = gamma_kN_m3 * 1000.0 / (GRAVITY_M_S2 * (1.0 - deposit.get("porosity_guess", 0.18)))
+    return float(analysis.inertial_number(level["wall_speed"], deposit["b_m"],
+                                          deposit["radius_min_m"] + deposit["radius_max_m"], density,
+                                          0.5 * gamma_kN_m3 * deposit["H_m"]))
+
+
+def _check_scale(deposit: dict, level: dict, dem: dict) -> None:
+    from .dem.spec import SpecError
+
+    across = deposit["b_m"] / (deposit["radius_min_m"] + deposit["radius_max_m"])
+    if across < MIN_DIAMETERS_ACROSS:
+        raise SpecError(f"only {across:.2f} mean disc diameters fit across b = {deposit['b_m']:g} m "
+                        f"(radii {deposit['radius_min_m']:.3g}-{deposit['radius_max_m']:.3g} m); at least "
+                        f"{MIN_DIAMETERS_ACROSS:g} are needed: a wider b, a smaller radius_scale or "
+                        f"min_particles_across >= {MIN_DIAMETERS_ACROSS:g}")
+    count = estimated_particles(deposit)
+    if count > MAX_PARTICLES:
+        raise SpecError(f"about {count:,.0f} discs (radii {deposit['radius_min_m']:.3g}-"
+                        f"{deposit['radius_max_m']:.3g} m), above the cap of {MAX_PARTICLES:,} discs per "
+                        f"deposit; allowed: a wider b or a larger radius_scale / smaller min_particles_across")
+    inertial = estimated_inertial_number(deposit, level, dem["material"]["gamma"])
+    if inertial > QUASI_STATIC_I:
+        raise SpecError(f"inertial number {inertial:.3g} of the wall motion is above the quasi-static "
+                        f"limit {QUASI_STATIC_I:g} (GDR MiDi 2004); allowed: a lower wall_speed or "
+                        f"inertial_number")
+
+
+def _study_levels(config: dict, schema: dict) -> dict:
+    """The fidelity levels of the study points (fidelity_study), each validated like a level of
+    dem.fidelities."""
+    study = config.get("fidelity_study")
+    if not study:
+        return {}
+    from . import fidelity_study
+
+    dem = config["dem"]
+    for point, entry in study["points"].items():
+        if entry["base"] not in dem["fidelities"]:
+            raise ConfigError(f"fidelity_study.points.{point}.base = {entry['base']!r}: not a level of "
+                              f"dem.fidelities (allowed: {', '.join(sorted(dem['fidelities']))})")
+    if study["reference_point"] not in study["points"]:
+        raise ConfigError(f"fidelity_study.reference_point = {study['reference_point']!r}: not a point "
+                          f"of fidelity_study.points (allowed: {', '.join(sorted(study['points']))})")
+    levels = fidelity_study.study_fidelities(dem, study)
+    validator = jsonschema.Draft202012Validator({"$defs": schema["$defs"], "$ref": "#/$defs/fidelity_level"})
+    for name, level in levels.items():
+        errors = sorted(validator.iter_errors(level), key=lambda e: list(map(str, e.absolute_path)))
+        if errors:
+            point = name[len(fidelity_study.PREFIX):]
+            raise ConfigError(f"fidelity_study.points.{point} (fidelity {name!r}): {_describe(errors[0])}")
+    return levels
+
+
+def _study_level_seeds(study: dict):
+    from . import fidelity_study
+
+    for point in sorted(study["points"]):
+        yield fidelity_study.fidelity_name(point), fidelity_study.point_seeds(study, point)
 
 
 def validate_config(config: dict, schema_path) -> dict:
@@ -147,5 +244,5 @@ def validate_config(config: dict, schema_path) -> dict:
                              parameters.get("q", 0.0))
         except ValueError as error:
             raise ConfigError(f"{key}: {error}") from None
-    _check_dem(config)
+    _check_dem(config, schema)
     return config

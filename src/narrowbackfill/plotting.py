@@ -54,3 +54,13 @@ def save_figure(fig, png_path, pdf_path) -> None:
     with atomic_path(pdf_path) as temporary:
         fig.savefig(temporary, format="pdf", metadata={"CreationDate": None, "ModDate": None,
                                                        "Producer": None, "Creator": None})
+
+
+def force_arrow(ax, tail, head, label="", label_offset=(0.0, 0.0), color="k", **text) -> None:
+    """An arrow from tail to head (data coordinates) with its label near the head, for the
+    free-body diagrams of Figures 7 and 8."""
+    ax.annotate("", xy=head, xytext=tail, arrowprops={"arrowstyle": "-|>", "color": color, "lw": 0.9,
+                                                      "shrinkA": 0, "shrinkB": 0})
+    if label:
+        text.setdefault("bbox", {"facecolor": "white", "edgecolor": "none", "pad": 0.4, "alpha": 0.85})
+        ax.text(head[0] + label_offset[0], head[1] + label_offset[1], label, color=color, fontsize=7, **text)

@@ -106,3 +106,96 @@ def table2_frame(reproduced: pd.DataFrame, published: dict, dem: pd.DataFrame | 
     widths_shown = sorted((column for column in frame.columns if column.endswith(" m")),
                           key=lambda column: float(column[:-2]))
     return frame[["method", *widths_shown, "average"]]
+
+
+def sample_rows(samples: dict[str, dict]) -> pd.DataFrame:
+    """Measured properties of each deposit (name -> sample.json) as built, before any wall motion."""
+    rows = [{"deposit": name, "b_m": sample["b_m"], "H_m": sample["H_m"], "discs_fill": sample["n_fill"],
+             "discs_cushion": sample["n_cushion"], "radius_min_m": sample["radius_min_m"],
+             "radius_max_m": sample["radius_max_m"], "gamma_kN_m3": sample["gamma_kN_m3"],
+             "gamma_target_kN_m3": sample["gamma_target_kN_m3"], "porosity": sample["porosity"],
+             "porosity_interior": sample["porosity_interior"],
+             "coordination": 2.0 * sample["n_contacts"] / sample["n_particles"]}
+            for name, sample in sorted(samples.items())]
+    return pd.DataFrame(rows)
+
+
+def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, dem_runs: pd.DataFrame) -> list[dict]:
+    """What this reproduction does differently from the paper's DEM (paper.yaml dem_model), each
+    with the paper's choice, the configured one and the reason; generated from the config, the
+    scene angles and the DEM summary, so that a changed config changes the list."""
+    dem, fidelity_name = config["dem"], config["fidelity"]
+    fidelity = dem["fidelities"][fidelity_name]
+    material = dem["material"]
+    rows = [{"item": "software", "paper": published["software"],
+             "here": "YADE 2023.02a (Debian), 2-D discs, linear contacts in series, Coulomb friction",
+             "why": "open source and scriptable; the contact law is the PFC linear model (workflow/yade/README.md)"}]
+    scale = fidelity["radius_scale"]
+    radii = f"{material['radius_min'] * scale:.3g}-{material['radius_max'] * scale:.3g} m"
+    if scale != 1 or fidelity["min_particles_across"] > 0:
+        rows.append({"item": "disc radii", "paper": f"{published['radius_min']}-{published['radius_max']} m",
+                     "here": f"{radii} (radius scale {scale:g}, capped so that {fidelity['min_particles_across']:g} "
+                             f"mean diameters fit across b)",
+                     "why": f"cost: fidelity \"{fidelity_name}\"; the paper fidelity uses the paper's radii"})
+    if fidelity["n_layers"] != published["n_layers"] or fidelity["tolerance"] != published["tolerance"]:
+        rows.append({"item": "deposition", "paper": f"{published['n_layers']} layers, tolerance {published['tolerance']:g}",
+                     "here": f"{fidelity['n_layers']} layers, tolerance {fidelity['tolerance']:g}",
+                     "why": f"cost: fidelity \"{fidelity_name}\""})
+    if fidelity["geometry_scale"] != 1:
+        rows.append({"item": "geometry", "paper": f"H = {published['H']} m, cushion {published['cushion']} m",
+                     "here": f"scaled by {fidelity['geometry_scale']:g}",
+                     "why": "a smoke test of the machinery, not the physics"})
+    speed = (f"{fidelity['wall_speed']:g} m/s" if "wall_speed" in fidelity and fidelity["wall_speed"] is not None
+             else f"inertial number I = {fidelity['inertial_number']:g} (speed per scene in the DEM table)")
+    rows.append({"item": "wall speed", "paper": published["wall_speed"], "here": speed,
+                 "why": "quasi-static by the inertial number, so that wider fills are not driven harder"})
+    stops = dem["loading"]["stops"]
+    at_paper_stop = dem_runs[dem_runs["stop"] == "paper"]
+    rows.append({"item": "wall stop", "paper": f"{published['wall_stop'] * 100:g} % of H",
+                 "here": f"{stops['paper'] * 100:g} % and {stops['plateau'] * 100:g} % of H",
+                 "why": f"the wall force had levelled off by {stops['paper'] * 100:g} % of H in "
+                        f"{int(at_paper_stop['plateau_reached'].sum())} of {len(at_paper_stop)} runs "
+                        "(the DEM table's plateau column); the second stop shows the active state"})
+    biaxial = fidelity["biaxial"]
+    rows.append({"item": "calibration sample", "paper": published["biaxial_sample"],
+                 "here": f"periodic cell {biaxial['width']:g} m x {biaxial['height']:g} m, no walls",
+                 "why": "no wall effects; servo on the cell (workflow/yade/BIAXIAL.md)"})
+    rows.append({"item": "preparation", "paper": "grain friction raised to its final value after the last layer",
+                 "here": f"grain friction {material['mu_deposit']:g} while the layers settle and in the biaxial "
+                         "compression, then mu_s",
+                 "why": "a frictionless preparation is dense (as the calibration's samples) and reaches the paper's "
+                        "friction angles; its at-rest K is near 1, so no at-rest result is drawn from it"})
+    if len(angles):
+        declared = angles[angles["phi_source"] == "declared"]
+        calibrated = angles[angles["phi_source"] != "declared"]
+        here = []
+        if len(declared):
+            here.append(f"scenes declare phi = {declared['phi_deg'].min():.1f}-{declared['phi_deg'].max():.1f} deg; "
+                        f"the calibration gives their mu_s = {declared['mu_s'].min():.3g}-{declared['mu_s'].max():.3g}")
+        if len(calibrated):
+            here.append(f"scenes stating mu_s get phi = {calibrated['phi_deg'].min():.1f}-"
+                        f"{calibrated['phi_deg'].max():.1f} deg from the calibration")
+        rows.append({"item": "friction angle of the fill",
+                     "paper": f"{published['friction_angle_at_mu_s_1_5']:g} deg at mu_s = 1.5; "
+                              f"{published['figure5_scenes']}; {published['figure6_scenes']}",
+                     "here": "; ".join(here),
+                     "why": "mu_s is calibrated by periodic biaxial tests with the Cundall-Strack law (YADE's ViscEl "
+                            "law errs across a periodic boundary; workflow/yade/BIAXIAL.md)"})
+    return rows
+
+
+def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
+    """The wall scenes: width, what they declare, the friction angle they get and the figures
+    that show them."""
+    figures = config["dem"]["figures"]
+    shown_in = {"Figure 2": [figures["model_scene"]], "Figure 4": [figures["profile_scene"]],
+                "Figures 5, S2, Table 2": figures["width_scenes"], "Figure 6": figures["phi_scenes"]}
+    rows = []
+    for row in angles.itertuples():
+        scene = config["dem"]["scenes"][row.scene]
+        declared = f"phi = {scene['phi']:g} deg" if "phi" in scene else f"mu_s = {scene['mu_s']:g}"
+        rows.append({"scene": row.scene, "b_m": scene["b"], "declared": declared, "mu_s": row.mu_s,
+                     "phi_deg": row.phi_deg, "phi_source": row.phi_source,
+                     "seed": scene.get("seed", config["dem"]["seed"]),
+                     "shown_in": ", ".join(name for name, members in shown_in.items() if row.scene in members)})
+    return pd.DataFrame(rows)

@@ -114,6 +114,12 @@ MIN_CLASS_COUNT = 30
 MIN_ACCURACY = 0.9
 MIN_CONTRAST = 0.5
 THETA_RANGE_DEG = (5.0, 85.0)
+# A fit that fails only the contrast criterion is a diffuse band when the displacement rises
+# from 25 % to 75 % of its jump within this fraction of the fill width b across the line
+# (wider: a gradient over the whole fill, not a band). Its profile is read over b, and at
+# least this many mean diameters, either side of the line.
+DIFFUSE_MAX_WIDTH_FRACTION = 0.5
+BAND_PROFILE_DIAMETERS = 15.0
 MIN_STRIP_COUNT = 10
 
 NO_SURFACE_CRITERION = (
@@ -571,6 +577,31 @@ def boundary_scores(x_m, z_m, s, s_filtered, threshold, theta_deg, normal_offset
     }
 
 
+def band_width_m(distance_m, s, diameter_m: float, reach_m: float | None = None):
+    """Width (m) across the line over which the median of s, binned by the signed distance
+    from the line (one mean diameter per bin), rises from 25 % to 75 % of its jump between the
+    two outermost occupied bins on either side; with the jump. (None, jump) when the profile
+    has fewer than four occupied bins or rises by less than 0.2 wall displacements."""
+    reach = max(reach_m or 0.0, BAND_PROFILE_DIAMETERS * diameter_m)
+    edges = np.arange(-reach, reach + diameter_m, diameter_m)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    index = np.digitize(distance_m, edges) - 1
+    medians = np.array([np.median(s[index == k]) if np.count_nonzero(index == k) >= MIN_STRIP_COUNT // 2
+                        else np.nan for k in range(len(centres))])
+    occupied = np.isfinite(medians)
+    if occupied.sum() < 4:
+        return None, None
+    centres, medians = centres[occupied], medians[occupied]
+    low, high = float(np.mean(medians[:2])), float(np.mean(medians[-2:]))
+    jump = high - low
+    if jump < 0.2:
+        return None, jump
+    # A non-decreasing envelope (noise can make the binned profile dip) read at both levels.
+    rising = np.maximum.accumulate(medians) + 1e-12 * np.arange(len(medians))
+    quarter, three_quarters = np.interp([low + 0.25 * jump, low + 0.75 * jump], rising, centres)
+    return float(three_quarters - quarter), jump
+
+
 def _bootstrap(x, z, sign, width, theta, p, n_bootstrap, rng, reach_m):
     """(theta_deg, start_height_m) of n_bootstrap refits with Poisson(1) particle weights,
     each started from the fitted line (theta rad, p m) with its width (m)."""
@@ -629,7 +660,11 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
     (where it ends), ``ends_on`` ("stable_wall" or "surface"), ``quality``, ``counts``,
     ``threshold``, ``component``, ``parameters``, ``criterion``, ``method`` and ``fit``
     (the fitted line even when not found, for diagnosis; None when no fit was made).
-    Surface-related values are None when found is False."""
+    Surface-related values are None when found is False. ``classification``: "surface",
+    "diffuse band" (every criterion holds but the contrast, and the displacement rises from
+    25 % to 75 % of its jump within DIFFUSE_MAX_WIDTH_FRACTION b: ``diffuse_band`` then holds
+    its band_width_m, jump, contrast and the centre line's theta, uncertainty and ends,
+    computed as for a surface) or "none"."""
     threshold = float(threshold)
     sel = select_particles(field, b_m, H_m, cushion_m, surface_band_m, min_contacts,
                            component, median_neighbours, rattler_tolerance,
@@ -652,7 +687,7 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
         "found": False, "reason": None, "theta_deg": None, "theta_uncertainty_deg": None,
         "start_height_m": None, "start_x_m": None, "end_height_m": None, "end_x_m": None,
         "ends_on": None, "uncertainty": None, "quality": None, "checks": None,
-        "counts": counts,
+        "classification": "none", "diffuse_band": None, "counts": counts,
         "threshold": threshold, "component": component, "fit": None,
         "method": METHOD, "criterion": NO_SURFACE_CRITERION,
         "parameters": {
@@ -720,9 +755,21 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
                                      f"(smooth gradient)"))
     result["checks"] = {name: all(name != failed for failed, _ in failures)
                         for name in ("converged", "theta_range", "accuracy", "contrast")}
+    result["classification"] = "surface" if not failures else "none"
+    diffuse = None
     if failures:
         result["reason"] = "; ".join(message for _, message in failures)
-        return result
+        if [name for name, _ in failures] != ["contrast"] or scores["contrast"] is None:
+            return result
+        distance = _signed_distance(x, z, math.radians(theta_deg), p)
+        width_m, jump = band_width_m(distance, s, diameter, reach_m=b_m)
+        if width_m is None or width_m > DIFFUSE_MAX_WIDTH_FRACTION * b_m:
+            result["reason"] += (f"; no band either: the displacement rises by {jump if jump is not None else 0:.2f}"
+                                 f" u_wall over {'an unmeasurable width' if width_m is None else f'{width_m:.2f} m'}"
+                                 f" (a band needs at most {DIFFUSE_MAX_WIDTH_FRACTION:g} b = "
+                                 f"{DIFFUSE_MAX_WIDTH_FRACTION * b_m:.2f} m)")
+            return result
+        diffuse = {"band_width_m": width_m, "jump": jump, "contrast": scores["contrast"]}
 
     # uncertainty: bootstrap over particles, spread over thresholds
     sign = np.where(raw, 1.0, -1.0)
@@ -757,8 +804,8 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
         half = 0.5 * (max(values) - min(values)) if values else 0.0
         return math.hypot(std, half)
 
-    result.update({
-        "found": True, "reason": "ok", "theta_deg": theta_deg,
+    surface = {
+        "theta_deg": theta_deg,
         "theta_uncertainty_deg": math.hypot(boot_std, spread),
         "start_height_m": start, "start_x_m": geometry["start_x_m"],
         "end_height_m": geometry["end_height_m"], "end_x_m": geometry["end_x_m"],
@@ -772,5 +819,11 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
             "n_bootstrap": int(len(boot)),
             "by_threshold": by_threshold,
         },
-    })
+    }
+    if diffuse is not None:
+        # Not a slip surface (found stays False); the centre line of the band, measured the same way.
+        result["classification"] = "diffuse band"
+        result["diffuse_band"] = {**diffuse, **surface}
+        return result
+    result.update({"found": True, "reason": "ok", **surface})
     return result

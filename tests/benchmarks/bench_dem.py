@@ -1,14 +1,15 @@
 """Benchmark (prints, not a test): cost of the translate stage's recording and checks.
 
     /usr/bin/python3 tests/benchmarks/bench_dem.py [--deposit DIR] [--speed M_S]
-        [--displacement M] [--history-every M]
+        [--displacement M] [--history-every M] [--repeat N]
 
 Runs workflow/yade/translate.py on a deposit (default: a fresh smoke deposit in a temporary
 directory), reads the particle-steps per second of its moving phase from meta.json, then
 loads the same deposit, sets the same friction, frozen time step and wall speed, and times
 the same number of steps as a bare YADE loop: once with O.run(n, True) (no Python in the
 loop) and once with O.step() in a Python loop (what the scripts use). Goal: recording
-costs < 10 %.
+costs < 10 %. --repeat N runs each of the three N times and keeps the fastest (the machine is
+shared: the best of a few runs is the least disturbed).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ def main():
     parser.add_argument("--speed", type=float, default=0.002, help="wall speed, m/s")
     parser.add_argument("--displacement", type=float, default=0.004, help="m")
     parser.add_argument("--history-every", type=float, default=1e-4, help="m")
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each loop; the fastest is kept")
     args = parser.parse_args()
     work = Path(tempfile.mkdtemp(prefix="bench_dem_"))
     deposit = Path(args.deposit) if args.deposit else work / "deposit"
@@ -46,17 +48,19 @@ def main():
                 history_every_m=args.history_every, checkpoint_every_s=1e6, max_steps=10**9)
     spec_path = work / "translate.json"
     spec_path.write_text(json.dumps(spec))
-    run = work / "translate"
-    subprocess.run([sys.executable, str(YADE_DIR / "translate.py"), "--spec", str(spec_path),
-                    "--deposit", str(deposit), "--out", str(run)], check=True,
-                   capture_output=True)
-    meta = json.loads((run / "meta.json").read_text())
+    recorded = 0.0
+    for index in range(args.repeat):
+        run = work / f"translate{index}"
+        subprocess.run([sys.executable, str(YADE_DIR / "translate.py"), "--spec", str(spec_path),
+                        "--deposit", str(deposit), "--out", str(run)], check=True,
+                       capture_output=True)
+        meta = json.loads((run / "meta.json").read_text())
+        recorded = max(recorded, meta["timing"]["phases"]["moving"]["particle_steps_per_s"])
     n_steps = meta["steps"]["moving"]
-    recorded = meta["timing"]["phases"]["moving"]["particle_steps_per_s"]
 
     yade, O, W = _scene.import_yade()
     results = {}
-    for mode in ("O.run", "O.step loop"):
+    for mode in [mode for mode in ("O.run", "O.step loop") for _ in range(args.repeat)]:
         O.load(str(deposit / "state.yade.gz"))
         pmat, wmat = _scene.material_ids()
         _scene.set_friction(pmat, wmat, spec["mu_s"], spec["mu_w"])
@@ -71,7 +75,7 @@ def main():
         else:
             _scene.run_steps(n_steps)
         seconds = time.perf_counter() - start
-        results[mode] = n * n_steps / seconds
+        results[mode] = max(results.get(mode, 0.0), n * n_steps / seconds)
     print(f"deposit {deposit}: {meta['n_particles']} discs, {n_steps} moving steps, "
           f"{meta['steps_per_history_row']} steps per history row")
     print(f"{'loop':<32}{'particle-steps/s':>18}")

@@ -97,6 +97,9 @@ def test_meta(smoke_runs):
     assert meta["dt_s"] > 0 and meta["yade_version"]
     assert set(meta["steps"]) == {"compression", "friction", "loading", "total"}
     assert meta["contacts_updated_at_friction_change"] > 0
+    # Table 1 in series at every contact, whatever the radii: 37.5 and 31.25 MN/m
+    assert meta["contact_stiffness_N_m"]["kn"] == pytest.approx([37.5e6, 37.5e6])
+    assert meta["contact_stiffness_N_m"]["ks"] == pytest.approx([31.25e6, 31.25e6])
     assert meta["inertial_number"] == pytest.approx(1e-3)
     peak, res = meta["peak"], meta["residual"]
     assert 0 < peak["q_over_p"] < 1 and peak["phi_deg"] == pytest.approx(
@@ -138,3 +141,23 @@ def test_blow_up_is_detected(tmp_path):
     assert proc.returncode == 3
     assert "blow-up" in proc.stderr
     assert not (tmp_path / "out" / "meta.json").exists()
+
+
+@pytest.mark.skipif(not yade_available(), reason="YADE (Debian package yade) not installed")
+def test_contacts_across_the_periodic_boundary_shear_only_with_relative_motion():
+    """The biaxial's contact law (ViscEl gets the shift velocity's sign wrong in 2023.02a)."""
+    import os
+    import subprocess
+
+    from dem_helpers import YADE_PYTHON
+
+    probe = Path(__file__).with_name("periodic_shear_probe.py")
+    out = subprocess.run([YADE_PYTHON, str(probe)], capture_output=True, text=True, timeout=120,
+                         env={**os.environ, "OMP_NUM_THREADS": "1"})
+    assert out.returncode == 0, out.stderr[-2000:]
+    result = json.loads(out.stdout.strip().splitlines()[-1])
+    expected = result["sliding"]["expected_sliding_N"]  # ks |shiftVel| dt steps = 312.5 N
+    assert result["still"]["shear_N"] < 0.1 * expected
+    assert result["sliding"]["shear_N"] == pytest.approx(expected, rel=0.1)
+    # Table 1 in series at every contact: 37.5 and 31.25 MN/m
+    assert result["still"]["kn"] == pytest.approx(37.5e6) and result["still"]["ks"] == pytest.approx(31.25e6)

@@ -14,6 +14,8 @@ rule analytic_case:
     params:
         parameters=case_parameters,
         points=ANALYTIC["profile_points"],
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_case.py"
 
@@ -31,6 +33,8 @@ rule analytic_sweep:
         study=ANALYTIC["study"],
         values=sweep_values,
         points=ANALYTIC["profile_points"],
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_sweep.py"
 
@@ -47,6 +51,8 @@ rule analytic_location:
     params:
         study=ANALYTIC["study"],
         span=location_range,
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_location.py"
 
@@ -63,5 +69,27 @@ rule analytic_table2:
     params:
         study=ANALYTIC["study"],
         widths=ANALYTIC["table2_widths"],
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_table2.py"
+
+
+# Figures 7 and 8: the block, the layers and the Mohr circle of the study case, to scale.
+rule analytic_schematic:
+    input:
+        solver=SOLVER_SOURCES,
+        code="src/narrowbackfill/schematics.py",
+    output:
+        "results/analytic/schematic.json",
+    log:
+        "logs/analytic/schematic.log",
+    benchmark:
+        "results/benchmarks/analytic_schematic.tsv"
+    params:
+        case=ANALYTIC["study"],
+        points=ANALYTIC["profile_points"],
+    conda:
+        "../envs/narrowbackfill.yaml"
+    script:
+        "../scripts/analytic_schematic.py"

@@ -17,6 +17,11 @@ rule calibration_biaxial:
         spec=biaxial_spec_of,
         yade_python=YADE_PYTHON,
     threads: 1
+    resources:
+        runtime=dem_runtime("calibration_biaxial"),
+        mem_mb=dem_mem_mb("calibration_biaxial"),
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/calibration_biaxial.py"
 
@@ -30,6 +35,8 @@ rule calibration_table:
         "logs/calibration/{fidelity}/table.log",
     benchmark:
         "results/benchmarks/calibration_table/{fidelity}.tsv"
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/calibration_table.py"
 
@@ -48,5 +55,7 @@ rule scene_angles:
     params:
         scenes=DEM["scenes"],
         basis=CALIBRATION["basis"],
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/scene_angles.py"

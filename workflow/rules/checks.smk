@@ -17,6 +17,8 @@ rule checks:
     params:
         runs=dem_runs,
         width_scenes=DEM["figures"]["width_scenes"],
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/checks.py"
 
@@ -31,5 +33,7 @@ rule regression:
         "results/regression.ok",
     log:
         "logs/regression.log",
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/regression.py"

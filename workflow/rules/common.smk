@@ -1,11 +1,7 @@
 # Helpers shared by the rules: config validation, the figure registry, input functions.
-import json
-import os
-import shlex
-import sys
 from pathlib import Path
 
-from narrowbackfill import scenes
+from narrowbackfill import fidelity_study, scenes
 from narrowbackfill.config import ConfigError, validate_config
 
 try:
@@ -13,8 +9,6 @@ try:
 except ConfigError as error:
     raise ValueError(f"config error: {error}") from None
 
-# Shell jobs (papermill) use the tools of the environment Snakemake runs in, activated or not.
-os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"
 
 
 
@@ -34,16 +28,24 @@ SOLVER_SOURCES = [f"src/narrowbackfill/{name}.py" for name in
                   ("_special", "analytic", "classic", "checks", "methods", "parameters", "studies")]
 # DEM: the interpreter that has YADE (Debian's python3), and the engine's sources (a change
 # reruns the DEM jobs).
-YADE_PYTHON = os.environ.get("NARROWBACKFILL_YADE_PYTHON", "/usr/bin/python3")
+YADE_PYTHON = config["yade_python"]
 DEM = canonical(config["dem"])
 FIDELITY = config["fidelity"]
+# Issue 7: the fidelity study's points are fidelities study-<point> and its seeds scenes
+# study-seed<n>; every DEM rule reads FIDELITIES and SCENES (the main workflow's dem_runs()
+# and summary still list DEM["scenes"] only).
+STUDY = canonical(config.get("fidelity_study") or {})
+FIDELITIES = {**DEM["fidelities"], **(fidelity_study.study_fidelities(DEM, STUDY) if STUDY else {})}
+SCENES = {**DEM["scenes"], **(fidelity_study.study_scenes(STUDY) if STUDY else {})}
+
+
 DEM_PACKAGE_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/dem").glob("*.py"))
 DEM_ENGINE_SOURCES = sorted(
     [str(path) for path in Path("workflow/yade").glob("*.py") if path.name != "biaxial.py"]
     + DEM_PACKAGE_SOURCES
 )
 CALIBRATION_ENGINE_SOURCES = sorted(
-    ["workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/calibration.py"]
+    ["workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/biaxial.py"]
     + DEM_PACKAGE_SOURCES
 )
 CALIBRATION = canonical(config["calibration"])
@@ -54,17 +56,19 @@ CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cas
 # Figures 5 and 6 at the paper's stop, and again (b) at the plateau stop.
 FIELD_FIGURES = {"fig05": ("width_scenes", "paper"), "fig05b": ("width_scenes", "plateau"),
                  "fig06": ("phi_scenes", "paper"), "fig06b": ("phi_scenes", "plateau")}
-FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, *FIELD_FIGURES, "fig02", "fig03", "fig04", "fig14", "figS1",
-                  "figS2"])
+# Figures 7 and 8: the free-body diagrams, drawn for the study case.
+SCHEMATIC_FIGURES = {"fig07": "notebooks/fig_arching_element.ipynb", "fig08": "notebooks/fig_trapezoid.ipynb"}
+FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, *FIELD_FIGURES, *SCHEMATIC_FIGURES, "fig02", "fig03", "fig04",
+                  "fig14", "figS1", "figS2"])
 
 
 wildcard_constraints:
     case="|".join(ANALYTIC["cases"]),
     sweep="|".join(SWEEP_FIGURES.values()),
     parameter="phi|delta",
-    figure="fig[0-9][0-9]b?|figS[0-9]+",
-    fidelity="|".join(DEM["fidelities"]),
-    scene="|".join(DEM["scenes"]) or "(?!)",
+    figure="fig[0-9][0-9]b?|figS[0-9]+|figStudy",
+    fidelity="|".join(FIDELITIES),
+    scene="|".join(SCENES) or "(?!)",
     stop="|".join(DEM_STOPS),
     deposit=r"b[0-9.]+_seed[0-9]+",
     test=r"mu[0-9.]+_p[0-9.]+_seed[0-9]+",
@@ -100,6 +104,8 @@ def figure_inputs(wildcards):
     if figure in SWEEP_FIGURES:
         return {"notebook": "notebooks/fig_sweep.ipynb",
                 "sweep": f"results/analytic/sweeps/{SWEEP_FIGURES[figure]}.csv"}
+    if figure in SCHEMATIC_FIGURES:
+        return {"notebook": SCHEMATIC_FIGURES[figure], "schematic": "results/analytic/schematic.json"}
     if figure == "fig14":
         return {"notebook": "notebooks/fig_location.ipynb",
                 "phi": "results/analytic/location/phi.csv",
@@ -124,15 +130,20 @@ def figure_inputs(wildcards):
     if figure in FIELD_FIGURES:
         group, stop = FIELD_FIGURES[figure]
         folders = [scene_run(scene, stop) for scene in DEM["figures"][group]]
+        # Figure 6's theta panel: every wall scene at this stop.
+        others = [scene_run(scene, stop) for scene in DEM["scenes"]] if group == "phi_scenes" else folders
         return {"notebook": "notebooks/fig_dem_fields.ipynb", "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
                 "fields": [f"{folder}/field.npz" for folder in folders],
-                "metas": [f"{folder}/meta.json" for folder in folders],
-                "slips": [f"{folder}/slip.json" for folder in folders]}
+                "metas": sorted({f"{folder}/meta.json" for folder in folders + others}),
+                "slips": sorted({f"{folder}/slip.json" for folder in folders + others})}
     if figure == "figS2":
         folders = [scene_run(scene, stop) for scene in DEM["figures"]["width_scenes"] for stop in DEM_STOPS]
         return {"notebook": "notebooks/fig_dem_theory.ipynb", "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
                 "profiles": [f"{folder}/profile.csv" for folder in folders],
                 "metas": [f"{folder}/meta.json" for folder in folders]}
+    if figure == "figStudy":
+        return {"notebook": "notebooks/fig_study.ipynb", "table": "results/study/table.csv",
+                "points": "results/study/points.csv"}
     if figure == "figS1":
         return {"notebook": "notebooks/fig_dem_history.ipynb",
                 "summary": f"results/dem/{FIDELITY}/summary.csv",
@@ -142,7 +153,7 @@ def figure_inputs(wildcards):
 
 
 def figure_parameters(wildcards, input, output):
-    """Papermill parameters of a figure notebook, as one shell-quoted YAML (JSON) document."""
+    """Papermill parameters of a figure notebook (strings, numbers and booleans)."""
     parameters = {name: " ".join(map(str, path)) if isinstance(path, list) else str(path)
                   for name, path in input.items() if name != "notebook"}
     parameters.update(figure=wildcards.figure, png=output.png, pdf=output.pdf, csv=output.csv)
@@ -155,6 +166,9 @@ def figure_parameters(wildcards, input, output):
             parameters.pop(name)
         parameters.update(runs=" ".join(scene_run(scene, stop) for scene in scenes_shown),
                           labels=" ".join(scenes_shown), theta_panel=group == "phi_scenes")
+        if group == "phi_scenes":
+            parameters.update(theta_runs=" ".join(scene_run(scene, stop) for scene in DEM["scenes"]),
+                              theta_labels=" ".join(DEM["scenes"]))
     if wildcards.figure == "figS2":
         pairs = [(scene, stop) for scene in DEM["figures"]["width_scenes"] for stop in DEM_STOPS]
         for name in ("profiles", "metas"):
@@ -170,7 +184,7 @@ def figure_parameters(wildcards, input, output):
     if wildcards.figure in CASE_FIGURES:
         case = CASE_FIGURES[wildcards.figure]
         parameters.update(case=case, source=ANALYTIC["cases"][case]["source"])
-    return shlex.quote(json.dumps(parameters, sort_keys=True))
+    return canonical(parameters)
 
 
 def report_inputs(wildcards):
@@ -181,11 +195,25 @@ def report_inputs(wildcards):
         "checks": "results/checks.csv",
         "resultants": expand("results/analytic/cases/{case}_resultants.csv", case=ANALYTIC["cases"]),
         "dem_summary": f"results/dem/{FIDELITY}/summary.csv",
+        "scene_angles": f"results/dem/{FIDELITY}/scene_angles.csv",
+        # What the methods section and the DEM cost in the provenance are computed from.
+        "samples": [f"results/dem/{FIDELITY}/deposits/{deposit}/sample.json" for deposit in main_deposits()],
+        "wall_metas": [f"{scene_run(scene, stop)}/meta.json" for scene, stop in dem_runs()],
+        "biaxial_metas": [f"results/calibration/biaxial/{FIDELITY}/{test}/meta.json" for test in biaxial_tests()],
         "benchmarks": benchmark_files(),
         "paper": "config/paper.yaml",
         "captions": "report/captions.yaml",
         "template": "report/template.html.j2",
+        **study_report_inputs(),
     }
+
+
+def study_report_inputs():
+    """The fidelity study's table, recommendation and figure, when fidelity_study.include_in_report."""
+    if not STUDY.get("include_in_report"):
+        return {}
+    return {"study_points": "results/study/points.csv", "study_recommendation": "results/study/recommendation.json",
+            "study_figure": "results/figures/figStudy.png", "study_figure_data": "results/figures/figStudy.csv"}
 
 
 def benchmark_files():
@@ -195,10 +223,11 @@ def benchmark_files():
         *expand("results/benchmarks/analytic_sweep/{sweep}.tsv", sweep=SWEEP_FIGURES.values()),
         *expand("results/benchmarks/analytic_location/{parameter}.tsv", parameter=["phi", "delta"]),
         "results/benchmarks/analytic_table2.tsv",
+        "results/benchmarks/analytic_schematic.tsv",
         *expand("results/benchmarks/figure/{figure}.tsv", figure=FIGURES),
         "results/benchmarks/checks.tsv",
         *expand("results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv", fidelity=FIDELITY,
-                deposit=sorted({deposit_of_scene(scene) for scene in DEM["scenes"]})),
+                deposit=main_deposits()),
         *[f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_{stop}.tsv" for scene, stop in dem_runs()],
         f"results/benchmarks/dem_summary/{FIDELITY}.tsv",
     ]
@@ -209,28 +238,46 @@ def scene_run(scene, stop, fidelity=FIDELITY):
     return f"results/dem/{fidelity}/scenes/{scene}/{stop}"
 
 
+def main_deposits():
+    """The deposits of the main workflow's scenes (one per width and seed)."""
+    return sorted({deposit_of_scene(scene) for scene in DEM["scenes"]})
+
+
 def deposit_of_scene(scene):
-    return scenes.deposit_name(DEM["scenes"][scene]["b"], DEM["seed"])
+    return scenes.deposit_name(SCENES[scene]["b"], SCENES[scene].get("seed", DEM["seed"]))
+
+
+def deposit_fidelity(fidelity, scene):
+    """The fidelity whose deposit a wall run uses: its own, or for a study fidelity the first
+    study fidelity with the same deposit spec (points that differ only in the wall run, e.g. the
+    wall speed, share one deposit)."""
+    if not fidelity.startswith(fidelity_study.PREFIX):
+        return fidelity
+    b, seed = SCENES[scene]["b"], SCENES[scene].get("seed", DEM["seed"])
+    own = scenes.deposit_spec(DEM, FIDELITIES[fidelity], b, seed)
+    return next(name for name in sorted(FIDELITIES) if name.startswith(fidelity_study.PREFIX)
+                and scenes.deposit_spec(DEM, FIDELITIES[name], b, seed) == own)
 
 
 def deposit_spec_of(wildcards):
     """The deposit spec of a deposit name b{b}_seed{seed} at a fidelity."""
     width, seed = wildcards.deposit[1:].split("_seed")
-    return scenes.deposit_spec(DEM, DEM["fidelities"][wildcards.fidelity], float(width), int(seed))
+    return scenes.deposit_spec(DEM, FIDELITIES[wildcards.fidelity], float(width), int(seed))
 
 
 def translate_inputs(wildcards):
-    deposit = f"results/dem/{wildcards.fidelity}/deposits/{deposit_of_scene(wildcards.scene)}"
+    deposit = (f"results/dem/{deposit_fidelity(wildcards.fidelity, wildcards.scene)}/deposits/"
+               f"{deposit_of_scene(wildcards.scene)}")
     inputs = {"engine": DEM_ENGINE_SOURCES, "deposit_spec": f"{deposit}/spec.json",
               "state": f"{deposit}/state.yade.gz", "sample": f"{deposit}/sample.json"}
-    if "phi" in DEM["scenes"][wildcards.scene]:
+    if "phi" in SCENES[wildcards.scene]:
         inputs["calibration"] = f"results/calibration/{wildcards.fidelity}/phi_of_mu.csv"
     return inputs
 
 
 def translate_settings_of(wildcards):
-    return scenes.translate_settings(DEM, DEM["fidelities"][wildcards.fidelity],
-                                     DEM["scenes"][wildcards.scene], wildcards.stop)
+    return scenes.translate_settings(DEM, FIDELITIES[wildcards.fidelity],
+                                     SCENES[wildcards.scene], wildcards.stop)
 
 
 def dem_scene_outputs(fidelity=FIDELITY):
@@ -253,6 +300,41 @@ def slip_files(wildcards=None):
     return [f"{scene_run(scene, stop)}/slip.json" for scene, stop in dem_runs()]
 
 
+def study_run_folders():
+    """(point, seed, stop, folder) of every run of the fidelity study."""
+    return [(point, seed, stop, scene_run(scene, stop, fidelity))
+            for point, fidelity, scene, stop, seed in fidelity_study.study_runs(STUDY)] if STUDY else []
+
+
+def study_run_outputs():
+    return [f"{folder}/{name}.json" for *_, folder in study_run_folders() for name in ("meta", "slip")]
+
+
+def study_table_runs(wildcards=None):
+    """One record per study run: where its outputs and both benchmark TSVs are."""
+    records = []
+    for point, seed, stop, folder in study_run_folders():
+        fidelity, scene = fidelity_study.fidelity_name(point), fidelity_study.scene_name(seed)
+        records.append({
+            "point": point, "seed": seed, "stop": stop, "fidelity": fidelity, "folder": folder,
+            "sample": f"results/dem/{deposit_fidelity(fidelity, scene)}/deposits/{deposit_of_scene(scene)}/sample.json",
+            "deposit_benchmark": f"results/benchmarks/dem_deposit/{deposit_fidelity(fidelity, scene)}_"
+                                 f"{deposit_of_scene(scene)}.tsv",
+            "translate_benchmark": f"results/benchmarks/dem_translate/{fidelity}_{scene}_{stop}.tsv",
+        })
+    return records
+
+
+def study_table_inputs(wildcards):
+    runs = study_table_runs()
+    return {"metas": [f"{run['folder']}/meta.json" for run in runs],
+            "profiles": [f"{run['folder']}/profile.csv" for run in runs],
+            "slips": [f"{run['folder']}/slip.json" for run in runs],
+            "samples": [run["sample"] for run in runs],
+            "benchmarks": [run[key] for run in runs for key in ("deposit_benchmark", "translate_benchmark")],
+            "code": "src/narrowbackfill/fidelity_study.py"}
+
+
 def biaxial_tests():
     return [scenes.biaxial_name(mu, pressure, seed) for mu in CALIBRATION["mu_s"]
             for pressure in CALIBRATION["pressures"] for seed in CALIBRATION["seeds"]]
@@ -261,10 +343,47 @@ def biaxial_tests():
 def biaxial_spec_of(wildcards):
     mu, rest = wildcards.test[2:].split("_p")
     pressure, seed = rest.split("_seed")
-    return scenes.biaxial_spec(DEM, DEM["fidelities"][wildcards.fidelity], float(mu), float(pressure), int(seed))
+    return scenes.biaxial_spec(DEM, FIDELITIES[wildcards.fidelity], float(mu), float(pressure), int(seed))
 
 
 def calibration_inputs(wildcards):
     return {"metas": [f"results/calibration/biaxial/{wildcards.fidelity}/{test}/meta.json"
                       for test in biaxial_tests()],
             "code": "src/narrowbackfill/calibration.py"}
+
+
+# Scheduler resources (issue 8)
+# Run time (minutes) and memory (MB) of each DEM job, for a cluster scheduler
+# (workflow/profiles/slurm): estimated from the job's spec by narrowbackfill.resources, so
+# they follow the scene's particle count and the fidelity. A local run sets no --resources
+# limit on them: there they are hints that change no scheduling.
+from narrowbackfill import resources as scheduler_resources
+
+
+def deposit_job_resources(wildcards):
+    return scheduler_resources.deposit_resources(deposit_spec_of(wildcards))
+
+
+def translate_job_resources(wildcards):
+    scene = SCENES[wildcards.scene]
+    deposit = scenes.deposit_spec(DEM, FIDELITIES[wildcards.fidelity], scene["b"], scene.get("seed", DEM["seed"]))
+    return scheduler_resources.translate_resources(deposit, translate_settings_of(wildcards))
+
+
+def biaxial_job_resources(wildcards):
+    return scheduler_resources.biaxial_resources(biaxial_spec_of(wildcards))
+
+
+# {"runtime", "mem_mb", "particles", "steps"} of one job, by DEM rule.
+DEM_JOB_RESOURCES = {"dem_deposit": deposit_job_resources, "dem_translate": translate_job_resources,
+                     "calibration_biaxial": biaxial_job_resources}
+
+
+def dem_runtime(rule):
+    """Input function of a DEM rule's runtime resource (minutes)."""
+    return lambda wildcards: DEM_JOB_RESOURCES[rule](wildcards)["runtime"]
+
+
+def dem_mem_mb(rule):
+    """Input function of a DEM rule's mem_mb resource (MB)."""
+    return lambda wildcards: DEM_JOB_RESOURCES[rule](wildcards)["mem_mb"]

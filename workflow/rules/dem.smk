@@ -17,6 +17,11 @@ rule dem_deposit:
         spec=deposit_spec_of,
         yade_python=YADE_PYTHON,
     threads: 1
+    resources:
+        runtime=dem_runtime("dem_deposit"),
+        mem_mb=dem_mem_mb("dem_deposit"),
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/dem_deposit.py"
 
@@ -39,6 +44,11 @@ rule dem_translate:
         calibration_basis=CALIBRATION["basis"],
         yade_python=YADE_PYTHON,
     threads: 1
+    resources:
+        runtime=dem_runtime("dem_translate"),
+        mem_mb=dem_mem_mb("dem_translate"),
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/dem_translate.py"
 
@@ -54,6 +64,8 @@ rule dem_summary:
         "results/benchmarks/dem_summary/{fidelity}.tsv"
     params:
         runs=dem_runs,
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/dem_summary.py"
 
@@ -72,5 +84,7 @@ rule slip:
         "results/benchmarks/slip/{fidelity}_{scene}_{stop}.tsv"
     params:
         settings=SLIP,
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/slip.py"

@@ -15,6 +15,7 @@ rule figure:
         "results/benchmarks/figure/{figure}.tsv"
     params:
         parameters=figure_parameters,
-    shell:
-        "papermill {input.notebook:q} {output.notebook:q} --kernel python3 --no-progress-bar "
-        "--parameters_yaml {params.parameters} > {log:q} 2>&1"
+    conda:
+        "../envs/narrowbackfill.yaml"
+    script:
+        "../scripts/figure.py"

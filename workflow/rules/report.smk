@@ -10,5 +10,7 @@ rule report:
         "logs/report.log",
     params:
         config=canonical(config),
+    conda:
+        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/report.py"

@@ -62,6 +62,11 @@ $defs:
       points: {type: integer, minimum: 2, maximum: 10000}
 
 properties:
+  yade_python:
+    type: string
+    minLength: 1
+    default: /usr/bin/python3
+    description: "the Python interpreter that imports YADE (Debian's python3 with the yade package)"
   analytic:
     type: object
     additionalProperties: false
@@ -102,7 +107,7 @@ properties:
           phi: {$ref: "#/$defs/range"}
           delta: {$ref: "#/$defs/range"}
       table2_widths: {type: array, minItems: 1, items: {$ref: "#/$defs/width"}}
-  fidelity: {type: string, pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
+  fidelity: {type: string, pattern: "^[A-Za-z][A-Za-z0-9_-]*$"}
   dem:
     type: object
     additionalProperties: false
@@ -158,6 +163,7 @@ properties:
             b: {type: number, minimum: 0.1, maximum: 20, description: "m"}
             mu_s: {type: number, minimum: 0, maximum: 10, description: "(-)"}
             phi: {$ref: "#/$defs/friction_angle"}
+            seed: {type: integer, minimum: 0, maximum: 20000000}
       figures:
         type: object
         additionalProperties: false
@@ -192,3 +198,47 @@ properties:
       pressures: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, maximum: 100000, description: "kPa"}}
       seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}}
       check_mu_s: {type: number, minimum: 0, maximum: 10}
+  fidelity_study:
+    type: object
+    additionalProperties: false
+    required: [reference_point, points]
+    properties:
+      include_in_report: {type: boolean, default: false}
+      reference_scene:
+        type: object
+        additionalProperties: false
+        required: [b, mu_s]
+        default: {b: 2.0, mu_s: 1.5}
+        properties:
+          b: {type: number, minimum: 0.1, maximum: 20, description: "m"}
+          mu_s: {type: number, minimum: 0, maximum: 10, description: "(-)"}
+      seeds: {type: array, minItems: 1, uniqueItems: true, default: [1, 2, 3], items: {type: integer, minimum: 0, maximum: 20000000}}
+      stops: {type: array, minItems: 1, uniqueItems: true, default: [plateau], items: {enum: [paper, plateau]}}
+      rankine_phi: {$ref: "#/$defs/friction_angle", default: 16.2}
+      reference_point: {type: string}
+      points:
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[a-z][a-z0-9]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [base]
+          properties:
+            base: {type: string}
+            seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}}
+            overrides:
+              type: object
+              default: {}
+              additionalProperties: false
+              properties:
+                radius_scale: {type: number, minimum: 0.1, maximum: 10, description: "(-)"}
+                min_particles_across: {type: number, minimum: 0, maximum: 1000, description: "mean diameters"}
+                n_layers: {type: integer, minimum: 1, maximum: 99}
+                wall_speed: {type: number, exclusiveMinimum: 0, maximum: 10, description: "m/s"}
+                inertial_number: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "(-)"}
+                damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: "(-)"}
+                dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
+                tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+                history_points: {type: integer, minimum: 2, maximum: 100000}
+                max_steps: {type: integer, minimum: 1000, maximum: 10000000000}

@@ -2,6 +2,7 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
+import json
 from pathlib import Path
 
 import jinja2
@@ -9,6 +10,7 @@ import pandas as pd
 import yaml
 
 from narrowbackfill import report
+from narrowbackfill.dem_cost import cost_rows
 from narrowbackfill.io import write_text
 
 config = snakemake.params.config
@@ -49,7 +51,37 @@ table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"
 resultants = pd.concat([pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", ""))
                         for path in snakemake.input.resultants], ignore_index=True)
 runtimes = report.runtime_rows(snakemake.input.benchmarks)
+samples = {}
+for path in snakemake.input.samples:
+    with open(path) as stream:
+        samples[Path(path).parent.name] = json.load(stream)
+records = {}
+for name in ("wall_metas", "biaxial_metas"):
+    records[name] = []
+    for path in snakemake.input[name]:
+        with open(path) as stream:
+            records[name].append(json.load(stream))
+dem_cost = cost_rows(list(samples.values()), records["wall_metas"], records["biaxial_metas"])
+angles = pd.read_csv(snakemake.input.scene_angles)
+scene_table = report.scene_rows(config, angles)
+differences = report.differences_from_paper(config, paper["dem_model"], angles, dem_runs)
 fidelity = {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]}
+
+study = None
+if "study_points" in snakemake.input.keys():  # fidelity_study.include_in_report
+    import json
+
+    from narrowbackfill import fidelity_study
+
+    study_points = pd.read_csv(snakemake.input.study_points, keep_default_na=False, na_values=[""])
+    study_points["named_level"] = study_points["named_level"].fillna("")
+    with open(snakemake.input.study_recommendation) as stream:
+        recommendation = json.load(stream)
+    headings, rows = fidelity_study.report_rows(study_points)
+    study = {"config": config["fidelity_study"], "headings": headings, "rows": rows,
+             "recommendations": fidelity_study.recommendation_text(study_points, recommendation),
+             "noise_k": recommendation["noise_k"], "image": report.data_uri(snakemake.input.study_figure, "image/png"),
+             "csv": report.data_uri(snakemake.input.study_figure_data, "text/csv")}
 
 environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(snakemake.input.template).parent),
                                  autoescape=jinja2.select_autoescape(["html", "j2"]))
@@ -61,5 +93,7 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     total_seconds=float(runtimes["seconds"].sum()),
     packages=report.locked_packages("environment.lock"), debian=report.debian_pins("environment.lock"),
     commit=report.git_commit(), environment=report.environment_summary(),
+    study=study, dem_cost=dem_cost, samples=report.sample_rows(samples), scene_table=scene_table,
+    differences=differences,
 )
 write_text(html, snakemake.output[0])

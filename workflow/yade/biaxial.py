@@ -20,7 +20,7 @@ from pathlib import Path
 
 import _scene
 from _scene import RunError, log
-from narrowbackfill import calibration as cal
+from narrowbackfill import biaxial
 from narrowbackfill.dem import runtime, spec as specmod
 
 PARTICLES = "particles"
@@ -48,14 +48,38 @@ def dt_cap_s(spec):
     return spec["dt_safety"] * math.sqrt(m / k)
 
 
+def disc_material(spec, radius_m, density_kg_m3):
+    """A FrictMat of one disc whose Ip2_FrictMat_FrictMat_FrictPhys contacts have the wall
+    scenes' series stiffnesses: E = kn / (2 R) makes 2 E1 R1 E2 R2 / (E1 R1 + E2 R2) = kn / 2
+    for any radii, and poisson = ks / kn gives ks / 2 (Table 1 in series, as the wall scenes'
+    ViscEl contacts).
+
+    Not ViscElMat: in a periodic cell YADE 2023.02a's Law2_ScGeom_ViscElPhys_Basic adds the
+    shift velocity of a contact across the cell boundary with the wrong sign, so every such
+    contact slips spuriously as the cell deforms (measured: 640 N of shear without relative
+    motion where Cundall-Strack builds 16 N; BIAXIAL.md). The wall scenes are not periodic,
+    and there the two laws agree to 0.1 %."""
+    W = _scene.W
+    return _scene.O.materials.append(W.FrictMat(
+        young=spec["kn_particle_N_m"] / (2.0 * radius_m), poisson=spec["ks_particle_N_m"] / spec["kn_particle_N_m"],
+        frictionAngle=math.atan(spec["mu_deposit"]), density=density_kg_m3, label=PARTICLES))
+
+
+def contact_functors():
+    """(Ig2, Ip2, Law2) of the disc contacts: linear springs with Coulomb friction."""
+    W = _scene.W
+    return (W.Ig2_Sphere_Sphere_ScGeom(), W.Ip2_FrictMat_FrictMat_FrictPhys(),
+            W.Law2_ScGeom_FrictPhys_CundallStrack())
+
+
 def build(spec):
     """Periodic cell with a loose cloud (fixed seed) and the engines. Returns n discs."""
     O, W, U = _scene.O, _scene.W, _scene.U
     from yade._packSpheres import SpherePack
     from yade.minieigenHP import Matrix3
     r_min, r_max = spec["radius_min_m"], spec["radius_max_m"]
-    n = cal.particle_count(spec)
-    solid = n * math.pi * cal.mean_square_radius(r_min, r_max)
+    n = biaxial.particle_count(spec)
+    solid = n * math.pi * biaxial.mean_square_radius(r_min, r_max)
     area = solid / spec["cloud_solid_fraction"]
     aspect = spec["height_m"] / spec["width_m"]
     for attempt in range(20):
@@ -74,19 +98,15 @@ def build(spec):
     O.periodic = True
     O.cell.hSize = Matrix3(w0, 0, 0, 0, h0, 0, 0, 0, 1.0)  # z: 1 m thickness
     rho = spec["density_kg_m3"]
-    pmat = O.materials.append(W.ViscElMat(
-        kn=spec["kn_particle_N_m"], ks=spec["ks_particle_N_m"], cn=0.0, cs=0.0,
-        frictionAngle=math.atan(spec["mu_deposit"]), density=rho, label=PARTICLES))
     for centre, radius in pack:
-        _scene.add_disc(centre[0], centre[1], radius, pmat, rho)
+        _scene.add_disc(centre[0], centre[1], radius, disc_material(spec, radius, rho), rho)
+    geometry, physics, law = contact_functors()
     p_pa = spec["confining_kPa"] * 1000.0
     cap = dt_cap_s(spec)
     O.engines = [
         W.ForceResetter(),
         W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
-        W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()],
-                          [W.Ip2_ViscElMat_ViscElMat_ViscElPhys()],
-                          [W.Law2_ScGeom_ViscElPhys_Basic()]),
+        W.InteractionLoop([geometry], [physics], [law]),
         W.PeriTriaxController(dynCell=True, stressMask=0b011, goal=(-p_pa, -p_pa, 0.0),
                               maxStrainRate=(spec["compression_strain_rate_1_s"],
                                              spec["compression_strain_rate_1_s"], 0.0),
@@ -123,6 +143,16 @@ def disc_area():
 def coordination():
     O = _scene.O
     return 2.0 * O.interactions.countReal() / max(len(_scene.discs()), 1)
+
+
+def contact_stiffness_range():
+    """Smallest and largest normal and shear stiffness (N/m) over the real contacts."""
+    kn, ks = [], []
+    for inter in _scene.O.interactions:
+        if inter.isReal:
+            kn.append(inter.phys.kn)
+            ks.append(inter.phys.ks)
+    return {"kn": [min(kn), max(kn)], "ks": [min(ks), max(ks)]}
 
 
 def set_friction(mu):
@@ -240,7 +270,7 @@ def row_targets(spec, rate, dt):
 
 def main(argv):
     args = parse(argv)
-    spec = cal.validate_biaxial(specmod.load_json(args.spec))
+    spec = biaxial.validate_biaxial(specmod.load_json(args.spec))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     for name in ("meta.json", "curve.csv"):
@@ -252,7 +282,7 @@ def main(argv):
     wall_start = time.time()
     spec_hash = specmod.spec_hash(spec)
     checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
-    rate = cal.strain_rate_of(spec)
+    rate = biaxial.strain_rate_of(spec)
     p = spec["confining_kPa"]
 
     state = checkpointer.load()
@@ -286,6 +316,7 @@ def main(argv):
                     raise RunError("friction: no contact after compression")
                 # the dynamic cell (as in compression) relaxes the new contact forces
                 info["contacts_updated"] = changed
+                info["contact_stiffness_N_m"] = contact_stiffness_range()
                 log(f"[biaxial] friction {spec['mu_deposit']:g} -> {spec['mu_s']:g} on the "
                     f"material and {changed} contacts")
             elif phase == "loading":
@@ -322,6 +353,7 @@ def main(argv):
                       "max_mean_stress_kPa": info["max_mean_stress_kPa"]}
             if phase == "friction":
                 record["contacts_updated"] = info["contacts_updated"]
+                record["contact_stiffness_N_m"] = info["contact_stiffness_N_m"]
         else:
             targets, every = info["targets"], spec["check_every_steps"]
             start = info["start_iter"]
@@ -360,7 +392,7 @@ def main(argv):
     rows = state["rows"]
     columns = {name: np.array([r[i] for r in rows], dtype=float)
                for i, name in enumerate(CURVE_COLUMNS)}
-    summary = cal.curve_summary(columns, spec["axial_strain_max"], spec["residual_from_fraction"])
+    summary = biaxial.curve_summary(columns, spec["axial_strain_max"], spec["residual_from_fraction"])
     sigma3 = columns["sigma_3_kPa"][1:]
     wall_clock = elapsed()
     steps_total = O.iter
@@ -387,11 +419,14 @@ def main(argv):
         "porosity_final": float(columns["porosity"][-1]),
         "coordination_number_at_loading_start": phases["friction"]["coordination_number"],
         "contacts_updated_at_friction_change": phases["friction"]["contacts_updated"],
+        "contact_law": "Law2_ScGeom_FrictPhys_CundallStrack, one FrictMat per disc (E = kn / 2R, "
+                       "poisson = ks / kn: Table 1 in series)",
+        "contact_stiffness_N_m": phases["friction"]["contact_stiffness_N_m"],
         "density_kg_m3": spec["density_kg_m3"],
         "dt_s": phases["loading"]["dt_s"],
         "strain_rate_1_s": rate,
-        "inertial_number": cal.inertial_number(rate, d, spec["density_kg_m3"], p),
-        "inertial_number_definition": cal.INERTIAL_NUMBER_DEFINITION,
+        "inertial_number": biaxial.inertial_number(rate, d, spec["density_kg_m3"], p),
+        "inertial_number_definition": biaxial.INERTIAL_NUMBER_DEFINITION,
         "steps": {**{k: phases[k]["steps"] for k in PHASES}, "total": steps_total},
         "phases": phases,
         "sigma_3_during_loading_kPa": {"mean": float(np.mean(sigma3)),

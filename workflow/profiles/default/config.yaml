@@ -3,7 +3,8 @@
 cores: 2
 # A job killed half-way (power cut, Ctrl-C) is rerun instead of trusted.
 rerun-incomplete: true
-# Show the shell command of each shell job (papermill) in the log.
+# Show the command of any shell job in the log (every rule runs a script at present; the
+# figures run papermill from Python).
 printshellcmds: true
 # Stop scheduling new jobs after a failure, so the first error is the one you read.
 keep-going: false

@@ -1,0 +1,223 @@
+"""The biaxial test's spec and the summary of its curve (calibration stage, engine side).
+
+Importable in Debian's /usr/bin/python3 next to YADE (numpy only): workflow/yade/biaxial.py
+validates its spec with ``BIAXIAL`` / ``validate_biaxial`` and summarises its curve with
+``peak_state``, ``residual_state`` and ``curve_summary``. The table and the interpolation
+of phi(mu_s) are in narrowbackfill.calibration, so that editing them reruns no biaxial test.
+
+Conventions (see workflow/yade/BIAXIAL.md): compression positive; sigma_1 is the axial
+(vertical, strain-controlled) stress and sigma_3 the lateral (servo-controlled) one, both
+per metre of thickness (force / (length x 1 m)), kPa; q = (sigma_1 - sigma_3) / 2,
+p = (sigma_1 + sigma_3) / 2 (2-D Mohr circle: centre p, radius q), so a cohesionless
+failure line through the origin has q / p = sin(phi).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping
+
+import numpy as np
+
+from narrowbackfill.dem import spec as _spec
+
+Param = _spec.Param
+REQUIRED = _spec.REQUIRED
+SpecError = _spec.SpecError
+
+RESIDUAL_DEFINITION = (
+    "mean of q/p (and of q and p) over the curve rows with axial strain in "
+    "[residual_from_fraction x axial_strain_max, axial_strain_max]; phi_deg = asin(mean q/p)")
+PEAK_DEFINITION = (
+    "the curve row (after the start of axial loading) with the largest q/p; at constant "
+    "sigma_3 this is also the row of the largest q; phi_deg = asin(q/p)")
+INERTIAL_NUMBER_DEFINITION = (
+    "I = strain_rate x d x sqrt(density / p), d = radius_min_m + radius_max_m (mean "
+    "diameter), p = confining pressure (Pa), density = particle density (kg/m3)")
+
+
+def _p(kind, lower, upper, lower_open=False, upper_open=False, default=REQUIRED, doc=""):
+    return Param(kind, lower, upper, lower_open, upper_open, default, doc)
+
+
+#: Keys of the biaxial spec (workflow/yade/biaxial.py). Ranges: see describe_range.
+BIAXIAL = {
+    "width_m": _p(float, 0.0, 1000.0, lower_open=True,
+                  doc="target sample width after compression, m (paper 4.2); with "
+                      "height_m and porosity_guess it sets the number of discs"),
+    "height_m": _p(float, 0.0, 1000.0, lower_open=True,
+                   doc="target sample height after compression, m (paper 8.4)"),
+    "radius_min_m": _p(float, 0.0, 1.0, lower_open=True, doc="smallest disc radius, m"),
+    "radius_max_m": _p(float, 0.0, 1.0, lower_open=True, doc="largest disc radius, m"),
+    "seed": _p(int, 0, 20_000_000, doc="random seed of the particle cloud"),
+    "mu_deposit": _p(float, 0.0, 10.0,
+                     doc="grain-grain friction during the isotropic compression (as "
+                         "mu_deposit of the wall deposits)"),
+    "mu_s": _p(float, 0.0, 10.0, doc="grain-grain friction during the axial loading"),
+    "kn_particle_N_m": _p(float, 0.0, 1e12, lower_open=True,
+                          doc="particle normal stiffness (material value), N/m"),
+    "ks_particle_N_m": _p(float, 0.0, 1e12, lower_open=True,
+                          doc="particle shear stiffness (material value), N/m"),
+    "confining_kPa": _p(float, 0.0, 1e5, lower_open=True,
+                        doc="isotropic compression stress and constant lateral stress, kPa"),
+    "axial_strain_max": _p(float, 0.0, 0.5, lower_open=True,
+                           doc="axial (engineering) strain at the end of loading"),
+    "strain_rate_1_s": _p(float, 0.0, 10.0, lower_open=True, default=None,
+                          doc="axial true strain rate, 1/s (give this or inertial_number)"),
+    "inertial_number": _p(float, 0.0, 0.1, lower_open=True, default=None,
+                          doc="inertial number that sets the strain rate (give this or "
+                              "strain_rate_1_s); see INERTIAL_NUMBER_DEFINITION"),
+    "damping": _p(float, 0.0, 1.0, upper_open=True,
+                  doc="local (non-viscous) damping of NewtonIntegrator"),
+    "dt_safety": _p(float, 0.0, 100.0, lower_open=True,
+                    doc="GlobalStiffnessTimeStepper safety factor; > 1 is unstable "
+                        "(allowed so that the blow-up guard can be tested)"),
+    "tolerance": _p(float, 0.0, 1.0, lower_open=True, upper_open=True,
+                    doc="equilibrium: unbalancedForce() at or below this value"),
+    "checkpoint_every_s": _p(float, 0.0, 1e6, lower_open=True,
+                             doc="wall-clock seconds between checkpoints"),
+    "max_steps": _p(int, 1, 1e10, doc="cap on the total number of steps; reaching it is "
+                                      "an error"),
+    "output_points": _p(int, 2, 100_000,
+                        doc="curve rows after the start row, at regular axial strain "
+                            "intervals axial_strain_max / output_points"),
+    "rolling_resistance": _p(float, 0.0, 0.0, default=0.0,
+                             doc="rolling resistance coefficient; only 0 (none) is "
+                                 "implemented (ViscElMat has no rolling law)"),
+    "check_every_steps": _p(int, 1, 1e6, default=200,
+                            doc="steps between equilibrium / blow-up checks"),
+    "density_kg_m3": _p(float, 100.0, 20000.0, default=1900.0,
+                        doc="particle density, kg/m3 (no gravity: it sets the inertia "
+                            "only)"),
+    "porosity_guess": _p(float, 0.05, 0.6, default=0.18,
+                         doc="porosity assumed to size the sample: N = width x height x "
+                             "(1 - porosity_guess) / (pi E[r^2])"),
+    "cloud_solid_fraction": _p(float, 0.05, 0.6, default=0.35,
+                               doc="solid area fraction of the initial (loose) cloud"),
+    "compression_strain_rate_1_s": _p(float, 0.0, 10.0, lower_open=True, default=0.1,
+                                      doc="cap of the cell's strain rate during the "
+                                          "isotropic compression, 1/s (limits the "
+                                          "overshoot of the dynamic cell)"),
+    "stress_tolerance": _p(float, 0.0, 0.5, lower_open=True, default=0.01,
+                           doc="compression / relaxation end: |sigma_ii / p - 1| <= this "
+                               "on both axes (and the unbalanced force criterion)"),
+    "residual_from_fraction": _p(float, 0.0, 1.0, upper_open=True, default=0.8,
+                                 doc="residual window starts at this fraction of "
+                                     "axial_strain_max"),
+}
+
+
+def validate_biaxial(spec) -> dict:
+    """Validated biaxial spec (defaults filled) or SpecError naming key, value and range."""
+    out = _spec.validate(spec, BIAXIAL, "biaxial")
+    r_min, r_max = out["radius_min_m"], out["radius_max_m"]
+    if r_min > r_max:
+        raise SpecError(f"biaxial spec: key 'radius_min_m' = {r_min!r} exceeds radius_max_m "
+                        f"= {r_max!r}; allowed (0, radius_max_m]")
+    for key in ("width_m", "height_m"):
+        if out[key] < 10.0 * r_max:
+            raise SpecError(f"biaxial spec: key '{key}' = {out[key]!r} is below 10 "
+                            f"radius_max_m = {10 * r_max:g}; allowed [10 radius_max_m, 1000]")
+    given = [k for k in ("strain_rate_1_s", "inertial_number") if out[k] is not None]
+    if len(given) != 1:
+        detail = ("neither is given" if not given else
+                  f"both are given (strain_rate_1_s = {out['strain_rate_1_s']!r}, "
+                  f"inertial_number = {out['inertial_number']!r})")
+        raise SpecError(f"biaxial spec: key 'strain_rate_1_s' or 'inertial_number': exactly "
+                        f"one must be given, {detail}; allowed strain_rate_1_s "
+                        f"{_spec.describe_range(BIAXIAL['strain_rate_1_s'])} or "
+                        f"inertial_number {_spec.describe_range(BIAXIAL['inertial_number'])}")
+    rows_in_window = out["output_points"] * (1.0 - out["residual_from_fraction"])
+    if rows_in_window < 1.0 - 1e-9:
+        raise SpecError(f"biaxial spec: key 'output_points' = {out['output_points']!r} "
+                        f"leaves no curve row in the residual window (residual_from_fraction "
+                        f"= {out['residual_from_fraction']!r}); allowed [ceil(1 / (1 - "
+                        f"residual_from_fraction)), 100000]")
+    n = particle_count(out)
+    if n < 20:
+        raise SpecError(f"biaxial spec: keys 'width_m' = {out['width_m']!r}, 'height_m' = "
+                        f"{out['height_m']!r} give {n} discs; allowed at least 20")
+    return out
+
+
+def mean_square_radius(r_min_m: float, r_max_m: float) -> float:
+    """E[r^2] (m2) of radii uniform in [r_min, r_max]."""
+    return (r_min_m ** 2 + r_min_m * r_max_m + r_max_m ** 2) / 3.0
+
+
+def particle_count(spec: Mapping) -> int:
+    """Discs filling width x height at porosity_guess (radii uniform)."""
+    solid = spec["width_m"] * spec["height_m"] * (1.0 - spec["porosity_guess"])
+    return max(1, int(round(solid / (math.pi * mean_square_radius(
+        spec["radius_min_m"], spec["radius_max_m"])))))
+
+
+def strain_rate_of(spec: Mapping) -> float:
+    """Axial true strain rate (1/s): strain_rate_1_s, or the one giving inertial_number."""
+    if spec.get("strain_rate_1_s") is not None:
+        return float(spec["strain_rate_1_s"])
+    d = spec["radius_min_m"] + spec["radius_max_m"]
+    return float(spec["inertial_number"]) / (
+        d * math.sqrt(spec["density_kg_m3"] / (spec["confining_kPa"] * 1000.0)))
+
+
+def inertial_number(strain_rate_1_s, d_m, density_kg_m3, p_kPa) -> float:
+    """I = strain_rate x d x sqrt(rho / p), p in kPa."""
+    return float(strain_rate_1_s) * d_m * math.sqrt(density_kg_m3 / (p_kPa * 1000.0))
+
+
+# --- one test: peak and residual ------------------------------------------------------
+
+def _curve_arrays(curve):
+    if hasattr(curve, "to_dict") and hasattr(curve, "columns"):  # pandas DataFrame
+        curve = {c: curve[c].to_numpy() for c in curve.columns}
+    out = {}
+    for key in ("axial_strain", "q_kPa", "p_kPa"):
+        if key not in curve:
+            raise ValueError(f"curve lacks the column '{key}'")
+        out[key] = np.asarray(curve[key], dtype=float)
+    if not (len(out["axial_strain"]) == len(out["q_kPa"]) == len(out["p_kPa"])):
+        raise ValueError("curve columns differ in length")
+    return out
+
+
+def peak_state(curve) -> dict:
+    """Row of the largest q/p after the start of loading (rows with axial_strain > 0).
+    curve: mapping (or DataFrame) with axial_strain, q_kPa, p_kPa."""
+    c = _curve_arrays(curve)
+    ratio = np.divide(c["q_kPa"], c["p_kPa"], out=np.full_like(c["q_kPa"], np.nan),
+                      where=c["p_kPa"] > 0)
+    loaded = np.flatnonzero((c["axial_strain"] > 0) & np.isfinite(ratio))
+    if loaded.size == 0:
+        raise ValueError("curve has no loaded row (axial_strain > 0 with p > 0)")
+    i = int(loaded[np.argmax(ratio[loaded])])
+    qp = float(ratio[i])
+    return {"row": i, "axial_strain": float(c["axial_strain"][i]), "q_kPa": float(c["q_kPa"][i]),
+            "p_kPa": float(c["p_kPa"][i]), "q_over_p": qp,
+            "phi_deg": math.degrees(math.asin(min(max(qp, -1.0), 1.0))),
+            "definition": PEAK_DEFINITION}
+
+
+def residual_state(curve, axial_strain_max: float, from_fraction: float = 0.8) -> dict:
+    """Mean state over the rows with axial strain in [from_fraction, 1] x axial_strain_max
+    (rows fall on whole time steps: a tolerance of 1e-3 x axial_strain_max admits rows
+    that are one step short of a window edge)."""
+    c = _curve_arrays(curve)
+    lo, hi = from_fraction * axial_strain_max, axial_strain_max
+    eps = 1e-3 * axial_strain_max
+    keep = (c["axial_strain"] >= lo - eps) & (c["axial_strain"] <= hi + eps) & (c["p_kPa"] > 0)
+    if not np.any(keep):
+        raise ValueError(f"no curve row with axial strain in [{lo:g}, {hi:g}]")
+    ratio = c["q_kPa"][keep] / c["p_kPa"][keep]
+    qp = float(np.mean(ratio))
+    return {"window_axial_strain": [lo, hi], "n_rows": int(np.count_nonzero(keep)),
+            "q_over_p": qp, "q_over_p_std": float(np.std(ratio, ddof=1)) if ratio.size > 1
+            else float("nan"), "q_kPa": float(np.mean(c["q_kPa"][keep])),
+            "p_kPa": float(np.mean(c["p_kPa"][keep])),
+            "phi_deg": math.degrees(math.asin(min(max(qp, -1.0), 1.0))),
+            "definition": RESIDUAL_DEFINITION}
+
+
+def curve_summary(curve, axial_strain_max: float, from_fraction: float = 0.8) -> dict:
+    return {"peak": peak_state(curve),
+            "residual": residual_state(curve, axial_strain_max, from_fraction)}

@@ -1,0 +1,45 @@
+"""Cost of DEM jobs in particle-steps (one disc advanced by one time step), from what each
+YADE stage records: sample.json of a deposit, meta.json of a wall run or a biaxial test.
+
+A deposit grows layer by layer, so each phase counts the discs present during it (the fixed
+cushion and the layers already placed), not the final count.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pandas as pd
+
+_LAYER = re.compile(r"layer (\d+)/\d+")
+
+
+def deposit_particle_steps(sample: dict) -> float:
+    """Particle-steps of a deposition: sum over phases of steps x discs present."""
+    total = 0.0
+    for phase in sample["phase_steps"]:
+        match = _LAYER.fullmatch(phase["phase"])
+        present = (sample["n_cushion"] + sum(sample["layer_counts"][:int(match.group(1))])
+                   if match else sample["n_particles"])
+        total += phase["steps"] * present
+    return float(total)
+
+
+def run_particle_steps(meta: dict) -> float:
+    """Particle-steps of a wall run or a biaxial test (a fixed number of discs throughout)."""
+    return float(meta["n_particles"] * meta["steps"]["total"])
+
+
+def cost_rows(samples: list[dict], wall_runs: list[dict], biaxial_tests: list[dict]) -> pd.DataFrame:
+    """One row per stage (calibration, deposition, wall translation) and a total: runs,
+    particle-steps and YADE wall-clock seconds."""
+    stages = [("calibration (biaxial)", biaxial_tests, run_particle_steps),
+              ("deposition", samples, deposit_particle_steps),
+              ("wall translation", wall_runs, run_particle_steps)]
+    rows = [{"stage": name, "runs": len(records), "particle_steps": sum(map(cost, records)),
+             "wall_clock_s": sum(record["timing"]["wall_clock_s"] for record in records)}
+            for name, records, cost in stages]
+    rows.append({"stage": "total", "runs": sum(row["runs"] for row in rows),
+                 "particle_steps": sum(row["particle_steps"] for row in rows),
+                 "wall_clock_s": sum(row["wall_clock_s"] for row in rows)})
+    return pd.DataFrame(rows, columns=["stage", "runs", "particle_steps", "wall_clock_s"])

@@ -1,0 +1,401 @@
+"""The DEM's speed/accuracy trade (issue 7): study fidelities, costs, errors, Pareto front.
+
+A study point is a fidelity: a base level of ``dem.fidelities`` with overrides, run as the
+fidelity ``study-<point>`` on the reference scene at several seeds (scenes
+``study-seed<n>``). The functions here build those fidelities and scenes from the config,
+and turn the runs' outputs (meta.json, profile.csv, slip.json, benchmark TSVs) into one row
+per point and seed, errors against the reference point (mean over its seeds) and a noise
+floor (the reference's seed-to-seed scatter). Pure functions, no YADE.
+
+Units are in the names: s (wall-clock or CPU seconds), kPa, kN/m, m, deg; ``_frac`` is
+dimensionless.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+PREFIX = "study-"
+SCENE_PREFIX = "study-seed"
+# Keys of a fidelity level that a point can override; the speed keys replace each other.
+SPEED_KEYS = ("wall_speed", "inertial_number")
+
+
+def fidelity_name(point: str) -> str:
+    return f"{PREFIX}{point}"
+
+
+def scene_name(seed: int) -> str:
+    return f"{SCENE_PREFIX}{seed}"
+
+
+def point_seeds(study: dict, point: str) -> list[int]:
+    """The seeds a point runs at: its own ``seeds`` or the study's."""
+    return list(study["points"][point].get("seeds", study["seeds"]))
+
+
+def study_fidelities(dem: dict, study: dict) -> dict:
+    """{study-<point>: fidelity level}: the base level with the point's overrides. A speed
+    override (wall_speed or inertial_number) replaces the base's speed choice."""
+    levels = {}
+    for point in sorted(study["points"]):
+        entry = study["points"][point]
+        level = copy.deepcopy(dem["fidelities"][entry["base"]])
+        overrides = entry.get("overrides", {})
+        if any(key in overrides for key in SPEED_KEYS):
+            for key in SPEED_KEYS:
+                level.pop(key, None)
+        level.update(copy.deepcopy(overrides))
+        levels[fidelity_name(point)] = level
+    return levels
+
+
+def study_scenes(study: dict) -> dict:
+    """{study-seed<n>: scene}: the reference scene with each seed of any point."""
+    seeds = sorted({seed for point in study["points"] for seed in point_seeds(study, point)})
+    return {scene_name(seed): {**study["reference_scene"], "seed": int(seed)} for seed in seeds}
+
+
+def study_runs(study: dict) -> list[tuple[str, str, str, str, int]]:
+    """(point, fidelity, scene, stop, seed) of every run of the study, point by point."""
+    return [(point, fidelity_name(point), scene_name(seed), stop, seed)
+            for point in sorted(study["points"]) for seed in point_seeds(study, point)
+            for stop in study["stops"]]
+
+
+# ---------------------------------------------------------------------------------------
+# From the runs' outputs to the study table.
+
+# Scalar results compared with the reference: column -> (label, unit).
+METRICS = {
+    "E_h_kN_per_m": ("E_h", "kN/m"),
+    "h0_over_H": ("h0/H", "-"),
+    "theta_deg": ("theta", "deg"),
+}
+# A point agrees with the reference when every error is at most NOISE_K noise floors (about a
+# 95 % band for normally distributed seed scatter).
+NOISE_K = 2.0
+# Quick look: the cheapest point whose E_h is within QUICK_LOOK_FRAC of the reference's and whose
+# h0/H is within QUICK_LOOK_H0 of it (the zone stresses scatter by tens of percent from seed to
+# seed, so the profile enters the quick look only through E_h and h0).
+QUICK_LOOK_FRAC = 0.10
+QUICK_LOOK_H0 = 0.03
+# The cost the front and the recommendation use: particle-steps (deposit + wall run), which do
+# not depend on what else the machine runs; the seconds are recorded alongside. (Snakemake's
+# benchmark CPU time polls the process tree and misses most of a short child's CPU time.)
+COST = "particle_steps"
+COST_COLUMNS = ["deposit_wall_s", "deposit_cpu_s", "translate_wall_s", "translate_cpu_s", "wall_s", "cpu_s",
+                "deposit_engine_wall_s", "translate_engine_wall_s", "engine_wall_s",
+                "deposit_particle_steps", "translate_particle_steps", "particle_steps"]
+
+
+def read_benchmark(path) -> dict:
+    """Wall-clock and CPU seconds of one Snakemake benchmark TSV (first repeat)."""
+    frame = pd.read_csv(path, sep="\t")
+    return {"wall_s": float(frame["s"].iloc[0]), "cpu_s": float(frame["cpu_time"].iloc[0])}
+
+
+def run_row(meta: dict, sample: dict, slip: dict | None, profile: pd.DataFrame, H_m: float) -> dict:
+    """The measured numbers of one wall run (and its deposit) that the study compares."""
+    retaining = profile[profile["wall"] == "retaining"]
+    fit = (slip or {}).get("fit") or {}
+    theta = fit.get("theta_deg") if (slip or {}).get("found") else None
+    timing = sample["timing"]
+    return {
+        "n_particles": int(meta["n_particles"]),
+        "mu_deposit": float(sample["spec"]["mu_deposit"]) if "spec" in sample else np.nan,
+        "porosity": float(sample["porosity"]) if "porosity" in sample else np.nan,
+        "diameter_mean_m": float(sample["radius_min_m"] + sample["radius_max_m"]),
+        "deposit_steps": int(sample["steps"]),
+        "deposit_particle_steps": deposit_particle_steps(sample),
+        "resumed": bool(timing.get("resumed", 0) or meta["timing"].get("resumed", 0)),
+        "translate_steps": int(meta["steps"]["total"]),
+        "deposit_engine_wall_s": float(timing["wall_clock_s"]),
+        "translate_engine_wall_s": float(meta["timing"]["wall_clock_s"]),
+        "translate_particle_steps": float(meta["n_particles"] * meta["steps"]["total"]),
+        "dt_s": float(meta["dt_s"]),
+        "wall_speed_m_s": float(meta["spec"]["wall_speed_m_s"]),
+        "inertial_number": float(meta["inertial_number"]),
+        "plateau_reached": bool(meta["plateau"]["reached"]),
+        "K0": float(meta["K0"]),
+        "E_h_kN_per_m": float(meta["wall_force_relaxed_kN_per_m"]),
+        "E_h_end_of_motion_kN_per_m": float(meta["wall_force_end_of_motion_kN_per_m"]),
+        "h0_over_H": float(meta["relaxed"]["retaining"]["resultant_height_m"]) / H_m,
+        "theta_deg": float(theta) if theta is not None else np.nan,
+        "contacts_per_zone_mean": float(retaining["contacts"].mean()),
+        "contacts_per_zone_min": int(retaining["contacts"].min()),
+    }
+
+
+def deposit_particle_steps(sample: dict) -> float:
+    """Particle-steps of a deposition: each phase's steps times the discs present then (the
+    cushion and the layers settled so far; every disc while trimming and rescaling). A resumed
+    run counts the steps of the interrupted phase from the resume only: the phases are scaled to
+    the run's total steps."""
+    counts = np.cumsum(sample["layer_counts"]) + sample["n_cushion"]
+    steps, discs = [], []
+    for phase in sample["phase_steps"]:
+        name = phase["phase"]
+        layer = int(name.split()[1].split("/")[0]) if name.startswith("layer ") else None
+        steps.append(phase["steps"])
+        discs.append(counts[layer - 1] if layer is not None else sample["n_particles"])
+    steps = np.asarray(steps, dtype=float)
+    total = float(np.dot(steps, discs))
+    return total * sample["steps"] / steps.sum() if steps.sum() > 0 else 0.0
+
+
+def rankine_sigma_x_kPa(z_m, gamma_kN_m3: float, phi_deg: float):
+    """Rankine's active sigma_x = K_a gamma z, K_a = tan^2(45 - phi/2)."""
+    return np.tan(np.radians(45.0 - 0.5 * phi_deg)) ** 2 * gamma_kN_m3 * np.asarray(z_m, dtype=float)
+
+
+def _rms(values, axis=-1):
+    return np.sqrt(np.nanmean(np.square(values), axis=axis))
+
+
+def run_errors(table: pd.DataFrame, profiles: np.ndarray, reference: str, rankine_kPa: np.ndarray) -> pd.DataFrame:
+    """Errors of every run against the reference point's mean over its seeds.
+
+    table: one row per run (columns point, seed and METRICS); profiles: sigma_x (kPa) of the
+    runs, shape (runs, zones), in the order of table; rankine_kPa: the Rankine profile on the
+    same zones. A reference run is compared with the mean of the other reference seeds
+    (leave one out), so that its error is a sample of the seed scatter, not zero.
+    """
+    is_ref = (table["point"] == reference).to_numpy()
+    n_ref = int(is_ref.sum())
+    if n_ref == 0:
+        raise ValueError(f"reference point {reference!r} has no runs")
+    values = table[list(METRICS)].to_numpy(dtype=float)
+    ref_sum, ref_profile_sum = np.nansum(values[is_ref], axis=0), profiles[is_ref].sum(axis=0)
+    ref_count = np.sum(np.isfinite(values[is_ref]), axis=0).astype(float)
+    # Reference of each run: the mean of all reference seeds, or of the others for a reference run.
+    own = np.where(is_ref[:, None] & np.isfinite(values), values, 0.0)
+    count = ref_count[None, :] - (is_ref[:, None] & np.isfinite(values))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ref_values = np.where(count > 0, (ref_sum[None, :] - own) / count, np.nan)
+    profile_count = n_ref - is_ref.astype(float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ref_profiles = (ref_profile_sum[None, :] - np.where(is_ref[:, None], profiles, 0.0)) / profile_count[:, None]
+    difference = profiles - ref_profiles
+    out = table[["point", "seed"]].copy()
+    rms = _rms(difference)
+    out["sigma_x_rms_kPa"] = rms
+    out["sigma_x_rms_frac_rankine"] = rms / _rms(rankine_kPa)
+    out["sigma_x_rms_frac_reference"] = rms / _rms(ref_profiles)
+    for index, column in enumerate(METRICS):
+        out[f"error_{column}"] = values[:, index] - ref_values[:, index]
+    out["error_E_h_frac"] = out["error_E_h_kN_per_m"] / ref_values[:, list(METRICS).index("E_h_kN_per_m")]
+    return out
+
+
+def noise_floor(sigma_ref, n_point, n_ref):
+    """Standard deviation of the difference of a point's mean over n_point seeds and the
+    reference's mean over n_ref seeds when both scatter like the reference (sigma_ref)."""
+    n_point, n_ref = np.asarray(n_point, dtype=float), np.asarray(n_ref, dtype=float)
+    return np.asarray(sigma_ref, dtype=float) * np.sqrt(1.0 / n_point + 1.0 / n_ref)
+
+
+def pareto_front(cost, error) -> np.ndarray:
+    """True where no other point is at most as costly and at most as wrong, one of them
+    strictly (NaN errors are never on the front)."""
+    cost, error = np.asarray(cost, dtype=float), np.asarray(error, dtype=float)
+    valid = np.isfinite(cost) & np.isfinite(error)
+    c, e = cost[:, None], error[:, None]
+    dominated = ((cost[None, :] <= c) & (error[None, :] <= e)
+                 & ((cost[None, :] < c) | (error[None, :] < e)) & valid[None, :]).any(axis=1)
+    return valid & ~dominated
+
+
+def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, rankine_kPa: np.ndarray) -> pd.DataFrame:
+    """One row per point: mean cost, mean results, errors of the seed mean against the
+    reference's, their noise floors, the score (largest error in noise floors), whether it
+    agrees with the reference (score <= NOISE_K) and whether it is on the Pareto front of
+    CPU seconds against score."""
+    points = list(dict.fromkeys(table["point"]))
+    groups = table.groupby("point", sort=False)
+    cost_columns = [c for c in COST_COLUMNS if c in table.columns]
+    means = groups[cost_columns + list(METRICS) + ["contacts_per_zone_mean", "inertial_number",
+                                                    "n_particles"]].mean().loc[points]
+    out = means.reset_index()
+    out["n_seeds"] = groups.size().loc[points].to_numpy()
+    out["plateau_reached_fraction"] = groups["plateau_reached"].mean().loc[points].to_numpy()
+    labels = np.array([table["point"].iloc[i] for i in range(len(table))])
+    mean_profiles = np.stack([profiles[labels == point].mean(axis=0) for point in points])
+    ref_runs = profiles[labels == reference]
+    n_ref = len(ref_runs)
+    ref_profile = ref_runs.mean(axis=0)
+    ref_values = table.loc[table["point"] == reference, list(METRICS)]
+    ref_mean, ref_std = ref_values.mean(), ref_values.std(ddof=1)
+    out["sigma_x_rms_kPa"] = _rms(mean_profiles - ref_profile[None, :])
+    out["sigma_x_rms_frac_rankine"] = out["sigma_x_rms_kPa"] / _rms(rankine_kPa)
+    out["sigma_x_rms_frac_reference"] = out["sigma_x_rms_kPa"] / _rms(ref_profile)
+    profile_std = _rms(ref_runs.std(axis=0, ddof=1)) if n_ref > 1 else np.nan
+    out["noise_sigma_x_rms_kPa"] = noise_floor(profile_std, out["n_seeds"], n_ref)
+    ratios = [out["sigma_x_rms_kPa"] / out["noise_sigma_x_rms_kPa"]]
+    for column in METRICS:
+        out[f"error_{column}"] = out[column] - ref_mean[column]
+        out[f"noise_{column}"] = noise_floor(ref_std[column], out["n_seeds"], n_ref)
+        ratios.append(out[f"error_{column}"].abs() / out[f"noise_{column}"])
+    out["error_E_h_frac"] = out["error_E_h_kN_per_m"] / ref_mean["E_h_kN_per_m"]
+    out["noise_E_h_frac"] = out["noise_E_h_kN_per_m"] / ref_mean["E_h_kN_per_m"]
+    ratio = np.column_stack([np.asarray(r, dtype=float) for r in ratios])
+    with np.errstate(invalid="ignore"):
+        out["score"] = np.where(np.isfinite(ratio).any(axis=1), np.nanmax(np.where(np.isfinite(ratio), ratio, -np.inf),
+                                                                          axis=1), np.nan)
+    out.loc[out["point"] == reference, "score"] = 0.0
+    out["within_noise"] = out["score"] <= NOISE_K
+    out["pareto"] = pareto_front(out[COST], out["score"])
+    return out
+
+
+def recommend(points: pd.DataFrame, reference: str) -> dict:
+    """The level for each use, from the point summary: 'figures' is the cheapest point that
+    agrees with the reference within NOISE_K noise floors (the candidate default), 'quick_look'
+    the cheapest whose E_h is within QUICK_LOOK_FRAC of the reference's and whose h0/H is within
+    QUICK_LOOK_H0 of it, 'publication' the reference (the finest fidelity measured). Only points
+    with at least as many seeds as the reference qualify."""
+    # Only points with as many seeds as the reference can show that they are within its scatter
+    # (a one-seed point's noise floor is wider, not its accuracy better).
+    n_ref = int(points.set_index("point").loc[reference, "n_seeds"])
+    by_cost = points[points["n_seeds"] >= n_ref].sort_values(COST)
+    agree = by_cost[by_cost["within_noise"]]
+    quick = by_cost[(by_cost["error_E_h_frac"].abs() <= QUICK_LOOK_FRAC)
+                    & (by_cost["error_h0_over_H"].abs() <= QUICK_LOOK_H0)]
+
+    def entry(row, why):
+        return {"point": row["point"], "particle_steps": float(row["particle_steps"]),
+                "engine_wall_s": float(row["engine_wall_s"]), "wall_s": float(row["wall_s"]),
+                "score": float(row["score"]), "error_E_h_frac": float(row["error_E_h_frac"]),
+                "sigma_x_rms_frac_rankine": float(row["sigma_x_rms_frac_rankine"]), "why": why}
+
+    ref_row = points.set_index("point").loc[reference].to_dict()
+    ref_row["point"] = reference
+    return {
+        "quick_look": entry(quick.iloc[0], f"cheapest with |E_h error| <= {QUICK_LOOK_FRAC:.0%} and |h0/H error| "
+                                           f"<= {QUICK_LOOK_H0:g}") if len(quick) else None,
+        "figures": entry(agree.iloc[0], f"cheapest within {NOISE_K:g} noise floors of the reference "
+                                        "in every metric") if len(agree) else None,
+        "publication": entry(ref_row, "the reference: the finest fidelity measured"),
+        "noise_k": NOISE_K, "quick_look_frac": QUICK_LOOK_FRAC, "quick_look_h0": QUICK_LOOK_H0, "min_seeds": n_ref,
+    }
+
+
+def describe_point(level: dict, base: str, overrides: dict) -> str:
+    """A short label of a point: its base level and what it overrides."""
+    short = {"radius_scale": "radii x", "inertial_number": "I", "wall_speed": "v", "tolerance": "tol",
+             "n_layers": "layers", "damping": "damping", "dt_safety": "dt safety", "min_particles_across": "min across"}
+    parts = [f"{short.get(key, key)} {value:g}" for key, value in sorted(overrides.items())
+             if key in short and isinstance(value, (int, float))]
+    return base + (f" ({', '.join(parts)})" if parts else "")
+
+
+def named_levels(study_levels: dict, levels: dict) -> dict:
+    """{point: name of the dem.fidelities level it equals} for the points that equal one."""
+    out = {}
+    for name, level in study_levels.items():
+        for level_name, other in levels.items():
+            if not level_name.startswith(PREFIX) and other == level:
+                out[name[len(PREFIX):]] = level_name
+    return out
+
+
+def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gamma_kN_m3: float):
+    """(runs table, point summary, recommendation) from the run records of the workflow:
+    each record has point, seed, stop and the paths meta, sample, slip, profile,
+    deposit_benchmark, translate_benchmark. Only the first stop of study.stops is compared."""
+    stop = study["stops"][-1] if "plateau" not in study["stops"] else "plateau"
+    rows, profiles = [], []
+    for record in records:
+        if record["stop"] != stop:
+            continue
+        meta = json.loads(Path(record["meta"]).read_text())
+        sample = json.loads(Path(record["sample"]).read_text())
+        slip = json.loads(Path(record["slip"]).read_text()) if Path(record["slip"]).exists() else None
+        profile = pd.read_csv(record["profile"])
+        deposit, translate = read_benchmark(record["deposit_benchmark"]), read_benchmark(record["translate_benchmark"])
+        row = {"point": record["point"], "seed": int(record["seed"]), "stop": stop,
+               "deposit_wall_s": deposit["wall_s"], "deposit_cpu_s": deposit["cpu_s"],
+               "translate_wall_s": translate["wall_s"], "translate_cpu_s": translate["cpu_s"],
+               "wall_s": deposit["wall_s"] + translate["wall_s"], "cpu_s": deposit["cpu_s"] + translate["cpu_s"],
+               **run_row(meta, sample, slip, profile, H_m)}
+        row["particle_steps"] = row["deposit_particle_steps"] + row["translate_particle_steps"]
+        row["engine_wall_s"] = row["deposit_engine_wall_s"] + row["translate_engine_wall_s"]
+        rows.append(row)
+        retaining = profile[profile["wall"] == "retaining"].sort_values("zone")
+        profiles.append(retaining["sigma_x_kPa"].to_numpy(dtype=float))
+        z_centre = retaining["z_centre_m"].to_numpy(dtype=float)
+    table = pd.DataFrame(rows)
+    profiles = np.stack(profiles)
+    rankine = rankine_sigma_x_kPa(z_centre, gamma_kN_m3, study["rankine_phi"])
+    reference = study["reference_point"]
+    table = table.merge(run_errors(table, profiles, reference, rankine), on=["point", "seed"])
+    points = point_summary(table, profiles, reference, rankine)
+    study_levels = {fidelity_name(point): levels[fidelity_name(point)] for point in study["points"]}
+    names = named_levels(study_levels, levels)
+    points.insert(1, "label", [describe_point(levels[fidelity_name(p)], study["points"][p]["base"],
+                                              study["points"][p].get("overrides", {})) for p in points["point"]])
+    points.insert(2, "named_level", [names.get(p, "") for p in points["point"]])
+    return table, points, recommend(points, reference)
+
+
+# ---------------------------------------------------------------------------------------
+# The report's section, written from the numbers.
+
+TABLE_COLUMNS = {  # column of the point summary -> (heading, format)
+    "point": ("Point", "{}"), "label": ("Fidelity", "{}"), "named_level": ("Named level", "{}"),
+    "n_seeds": ("Seeds", "{:.0f}"), "n_particles": ("Discs", "{:.0f}"),
+    "contacts_per_zone_mean": ("Contacts per zone", "{:.1f}"), "inertial_number": ("I", "{:.2g}"),
+    "particle_steps": ("Particle-steps", "{:.3g}"), "wall_s": ("Wall-clock (s)", "{:.0f}"),
+    "E_h_kN_per_m": ("E_h (kN/m)", "{:.1f}"), "error_E_h_frac": ("E_h error", "{:+.1%}"),
+    "noise_E_h_frac": ("noise", "{:.1%}"), "sigma_x_rms_frac_rankine": ("sigma_x RMS / Rankine", "{:.2f}"),
+    "error_h0_over_H": ("h0/H error", "{:+.3f}"), "noise_h0_over_H": ("noise", "{:.3f}"),
+    "error_theta_deg": ("theta error (deg)", "{:+.1f}"), "score": ("Score", "{:.2f}"),
+    "within_noise": ("Within noise", "{}"), "pareto": ("Pareto", "{}"),
+}
+
+
+def report_rows(points: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
+    """Headings and formatted cells of the study table of the report, cheapest point first."""
+    columns = [c for c in TABLE_COLUMNS if c in points.columns]
+
+    def cell(value, fmt):
+        if isinstance(value, float) and not np.isfinite(value):
+            return "–"
+        if isinstance(value, (bool, np.bool_)):
+            return "yes" if value else "no"
+        return fmt.format(value)
+
+    rows = [[cell(row[c], TABLE_COLUMNS[c][1]) for c in columns]
+            for _, row in points.sort_values(COST).iterrows()]
+    return [TABLE_COLUMNS[c][0] for c in columns], rows
+
+
+def recommendation_text(points: pd.DataFrame, recommendation: dict) -> list[str]:
+    """One sentence per use (quick look, figures, publication), every number from the table."""
+    by_point = points.set_index("point")
+    reference = recommendation["publication"]["point"]
+    ref_cost = by_point.loc[reference, COST]
+    named = by_point[by_point["named_level"] == "default"] if "named_level" in by_point else by_point.iloc[:0]
+    default_cost = float(named[COST].iloc[0]) if len(named) else None
+    lines = []
+    for use, title in (("quick_look", "A quick look"), ("figures", "The figures (the workflow default)"),
+                       ("publication", "A publication")):
+        entry = recommendation.get(use)
+        if entry is None:
+            lines.append(f"{title}: no study point qualifies ({'within %g noise floors' % recommendation['noise_k'] if use == 'figures' else 'criterion not met'}).")
+            continue
+        row = by_point.loc[entry["point"]]
+        level = f", equal to the level '{row['named_level']}'" if row.get("named_level") else ""
+        lines.append(
+            f"{title}: point '{entry['point']}' ({row['label']}{level}); {entry['why']}. "
+            f"Cost {row[COST]:.3g} particle-steps ({row[COST] / ref_cost:.2g} x the reference"
+            + (f", {row[COST] / default_cost:.2g} x the default level" if default_cost else "") + ", "
+            f"{row['wall_s']:.0f} s wall-clock per seed), E_h error {row['error_E_h_frac']:+.1%} "
+            f"(noise floor {row['noise_E_h_frac']:.1%}), sigma_x RMS error {row['sigma_x_rms_frac_rankine']:.2f} "
+            f"of the Rankine profile, h0/H error {row['error_h0_over_H']:+.3f}, score {row['score']:.2f}.")
+    return lines

@@ -1,0 +1,27 @@
+"""Particle-steps of the DEM stages, the cost measure of the report and the fidelity study."""
+
+import pytest
+
+from narrowbackfill import dem_cost
+
+SAMPLE = {"n_cushion": 10, "layer_counts": [20, 30], "n_particles": 60,
+          "phase_steps": [{"phase": "layer 1/2", "steps": 100}, {"phase": "layer 2/2", "steps": 50},
+                          {"phase": "trim", "steps": 4}, {"phase": "rescale", "steps": 6}],
+          "timing": {"wall_clock_s": 2.0}}
+
+
+def test_deposition_counts_only_the_discs_already_placed():
+    # 100 steps with cushion + layer 1 (30 discs), 50 with both layers (60), 10 with all 60
+    assert dem_cost.deposit_particle_steps(SAMPLE) == 100 * 30 + 50 * 60 + 10 * 60
+
+
+def test_a_run_counts_all_its_discs_at_every_step():
+    assert dem_cost.run_particle_steps({"n_particles": 7, "steps": {"total": 11}}) == 77
+
+
+def test_cost_rows_add_up_to_the_total():
+    run = {"n_particles": 5, "steps": {"total": 10}, "timing": {"wall_clock_s": 1.5}}
+    rows = dem_cost.cost_rows([SAMPLE], [run, run], [run]).set_index("stage")
+    assert rows.loc["wall translation", "particle_steps"] == 100 and rows.loc["wall translation", "runs"] == 2
+    assert rows.loc["total", "particle_steps"] == pytest.approx(6600 + 100 + 50)
+    assert rows.loc["total", "wall_clock_s"] == pytest.approx(2.0 + 3.0 + 1.5)

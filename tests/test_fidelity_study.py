@@ -1,0 +1,193 @@
+"""The fidelity study's pure functions (narrowbackfill.fidelity_study) on synthetic data."""
+
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from narrowbackfill import fidelity_study as fs
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+
+
+def test_study_fidelities_apply_overrides_and_swap_the_speed_choice():
+    dem, study = copy.deepcopy(DEFAULT["dem"]), copy.deepcopy(DEFAULT["fidelity_study"])
+    study["points"] = {"a": {"base": "paper", "overrides": {"inertial_number": 5e-6, "radius_scale": 1.2}},
+                       "b": {"base": "default", "overrides": {}}, "c": {"base": "default", "overrides": {"wall_speed": 1e-3}}}
+    levels = fs.study_fidelities(dem, study)
+    assert set(levels) == {"study-a", "study-b", "study-c"}
+    assert levels["study-a"]["inertial_number"] == 5e-6 and "wall_speed" not in levels["study-a"]
+    assert levels["study-a"]["radius_scale"] == 1.2 and levels["study-a"]["n_layers"] == dem["fidelities"]["paper"]["n_layers"]
+    assert levels["study-b"] == dem["fidelities"]["default"]
+    assert levels["study-c"]["wall_speed"] == 1e-3 and "inertial_number" not in levels["study-c"]
+    assert dem["fidelities"]["paper"]["wall_speed"] == 1e-4  # the base is not modified
+    assert fs.named_levels(levels, {**dem["fidelities"], **levels}) == {"b": "default"}
+
+
+def test_study_scenes_and_runs_cover_every_point_and_seed():
+    study = {"reference_scene": {"b": 2.0, "mu_s": 1.5}, "seeds": [1, 2], "stops": ["plateau"],
+             "points": {"x": {"base": "default"}, "y": {"base": "default", "seeds": [3]}}}
+    assert fs.study_scenes(study) == {f"study-seed{n}": {"b": 2.0, "mu_s": 1.5, "seed": n} for n in (1, 2, 3)}
+    assert fs.study_runs(study) == [("x", "study-x", "study-seed1", "plateau", 1),
+                                    ("x", "study-x", "study-seed2", "plateau", 2),
+                                    ("y", "study-y", "study-seed3", "plateau", 3)]
+
+
+def test_pareto_front_against_brute_force():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        n = int(rng.integers(1, 12))
+        cost = rng.integers(1, 6, n).astype(float)  # ties on purpose
+        error = rng.integers(1, 6, n).astype(float)
+        error[rng.random(n) < 0.1] = np.nan
+        front = fs.pareto_front(cost, error)
+        for i in range(n):
+            dominated = any(np.isfinite(error[j]) and cost[j] <= cost[i] and error[j] <= error[i]
+                            and (cost[j] < cost[i] or error[j] < error[i]) for j in range(n))
+            assert front[i] == (np.isfinite(error[i]) and not dominated)
+
+
+def test_pareto_front_simple_case():
+    front = fs.pareto_front([1, 2, 3, 4, 2], [5, 3, 4, 1, 3])
+    assert front.tolist() == [True, True, False, True, True]  # equal points do not dominate each other
+
+
+def test_noise_floor_is_the_scatter_of_a_difference_of_means():
+    assert fs.noise_floor(2.0, 3, 3) == pytest.approx(2.0 * np.sqrt(2 / 3))
+    # Monte Carlo: the difference of two 3-seed means of N(0, 1) has that standard deviation.
+    rng = np.random.default_rng(1)
+    samples = rng.normal(size=(200_000, 3)).mean(axis=1) - rng.normal(size=(200_000, 3)).mean(axis=1)
+    assert samples.std() == pytest.approx(fs.noise_floor(1.0, 3, 3), rel=0.01)
+
+
+def test_rankine_profile():
+    assert fs.rankine_sigma_x_kPa([0.0, 2.0], 15.0, 30.0) == pytest.approx([0.0, 10.0])
+
+
+def _synthetic(reference_scatter=1.0, offset=0.0, n_zones=10, seed=2):
+    """Three points x three seeds: the reference, a copy with the same scatter, and a biased one."""
+    rng = np.random.default_rng(seed)
+    z = np.linspace(0.25, 8.25, n_zones)
+    truth = 0.4 * 15.0 * z
+    rows, profiles = [], []
+    for point, bias in (("ref", 0.0), ("same", 0.0), ("biased", offset)):
+        for s in (1, 2, 3):
+            noise = rng.normal(scale=reference_scatter)
+            rows.append({"point": point, "seed": s, "E_h_kN_per_m": 200.0 + bias * 10 + noise,
+                         "h0_over_H": 0.4 + 0.01 * noise, "theta_deg": 60.0 + noise,
+                         "particle_steps": {"ref": 9e8, "same": 3e8, "biased": 1e8}[point] * (1 + 0.01 * s),
+                         "wall_s": 10.0, "cpu_s": 9.0, "engine_wall_s": 8.0, "contacts_per_zone_mean": 3.0,
+                         "inertial_number": 1e-5, "n_particles": 1000, "plateau_reached": True})
+            profiles.append(truth + bias + rng.normal(scale=reference_scatter, size=n_zones))
+    return pd.DataFrame(rows), np.stack(profiles), fs.rankine_sigma_x_kPa(z, 15.0, 30.0)
+
+
+def test_run_errors_exact_values():
+    table = pd.DataFrame({"point": ["ref", "ref", "p"], "seed": [1, 2, 1], "E_h_kN_per_m": [100.0, 110.0, 120.0],
+                          "h0_over_H": [0.4, 0.5, 0.3], "theta_deg": [60.0, np.nan, 50.0]})
+    profiles = np.array([[1.0, 3.0], [3.0, 5.0], [5.0, 4.0]])
+    rankine = np.array([3.0, 4.0])
+    errors = fs.run_errors(table, profiles, "ref", rankine)
+    # Reference runs against the other reference seed (leave one out), p against the mean.
+    assert errors["error_E_h_kN_per_m"].tolist() == pytest.approx([-10.0, 10.0, 15.0])
+    assert errors["error_E_h_frac"].tolist() == pytest.approx([-10 / 110, 10 / 100, 15 / 105])
+    assert errors["error_h0_over_H"].tolist() == pytest.approx([-0.1, 0.1, -0.15])
+    theta = errors["error_theta_deg"].to_numpy()
+    assert np.isnan(theta[0]) and np.isnan(theta[1]) and theta[2] == pytest.approx(-10.0)
+    # p: mean reference profile (2, 4): difference (3, 0) -> RMS sqrt(4.5)
+    assert errors["sigma_x_rms_kPa"].iloc[2] == pytest.approx(np.sqrt(4.5))
+    assert errors["sigma_x_rms_kPa"].iloc[0] == pytest.approx(2.0)
+    assert errors["sigma_x_rms_frac_rankine"].iloc[2] == pytest.approx(np.sqrt(4.5) / np.sqrt(12.5))
+    assert errors["sigma_x_rms_frac_reference"].iloc[2] == pytest.approx(np.sqrt(4.5) / np.sqrt(10.0))
+
+
+def test_point_summary_scores_a_biased_point_and_accepts_an_unbiased_one():
+    table, profiles, rankine = _synthetic(offset=20.0)
+    points = fs.point_summary(table, profiles, "ref", rankine).set_index("point")
+    assert points.loc["ref", "score"] == 0.0 and points.loc["ref", "within_noise"]
+    assert points.loc["same", "within_noise"]
+    assert not points.loc["biased", "within_noise"] and points.loc["biased", "score"] > 10
+    assert points.loc["biased", "error_E_h_kN_per_m"] == pytest.approx(200.0, abs=5)
+    assert (points["n_seeds"] == 3).all()
+    ref_std = table.loc[table["point"] == "ref", "E_h_kN_per_m"].std(ddof=1)
+    assert points.loc["same", "noise_E_h_kN_per_m"] == pytest.approx(ref_std * np.sqrt(2 / 3))
+    # Pareto on particle-steps against score: the cheap biased point and the unbiased ones.
+    assert points["pareto"].to_dict() == {"ref": True, "same": True, "biased": True}
+    recommendation = fs.recommend(points.reset_index(), "ref")
+    assert recommendation["figures"]["point"] == "same"
+    assert recommendation["publication"]["point"] == "ref"
+
+
+def test_recommendation_picks_the_cheapest_agreeing_point():
+    table, profiles, rankine = _synthetic(offset=0.0)
+    points = fs.point_summary(table, profiles, "ref", rankine)
+    recommendation = fs.recommend(points, "ref")
+    agreeing = points[points["within_noise"]].sort_values("particle_steps")
+    assert recommendation["figures"]["point"] == agreeing["point"].iloc[0]
+
+
+def test_study_tables_from_files(tmp_path):
+    """study_tables reads the workflow's files (meta.json, sample.json, slip.json, profile.csv,
+    benchmark TSVs) of a synthetic study."""
+    rng = np.random.default_rng(3)
+    study = {"reference_scene": {"b": 2.0, "mu_s": 1.5}, "seeds": [1, 2], "stops": ["plateau"],
+             "rankine_phi": 16.2, "reference_point": "ref",
+             "points": {"ref": {"base": "paper", "overrides": {"inertial_number": 5e-6}},
+                        "cheap": {"base": "default", "overrides": {}}}}
+    levels = {**DEFAULT["dem"]["fidelities"], **fs.study_fidelities(DEFAULT["dem"], study)}
+    records = []
+    for point, force in (("ref", 200.0), ("cheap", 205.0)):
+        for seed in (1, 2):
+            folder = tmp_path / point / str(seed)
+            folder.mkdir(parents=True)
+            meta = {"n_particles": 1000, "steps": {"total": 10_000}, "dt_s": 1e-4, "spec": {"wall_speed_m_s": 1e-3},
+                    "inertial_number": 1e-5, "plateau": {"reached": True}, "K0": 0.7,
+                    "wall_force_relaxed_kN_per_m": force + rng.normal(), "wall_force_end_of_motion_kN_per_m": force,
+                    "relaxed": {"retaining": {"resultant_height_m": 3.4}}, "timing": {"wall_clock_s": 20.0}}
+            sample = {"radius_min_m": 0.03, "radius_max_m": 0.05, "steps": 5000, "n_particles": 1000,
+                      "n_cushion": 100, "layer_counts": [900],
+                      "phase_steps": [{"phase": "layer 1/1", "steps": 5000}],
+                      "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": 10.0}}
+            (folder / "meta.json").write_text(json.dumps(meta))
+            (folder / "sample.json").write_text(json.dumps(sample))
+            (folder / "slip.json").write_text(json.dumps({"found": seed == 1, "fit": {"theta_deg": 60.0 + seed}}))
+            zones = np.arange(4)
+            pd.DataFrame({"wall": "retaining", "zone": zones, "z_centre_m": 1.0 + 2 * zones,
+                          "sigma_x_kPa": 5.0 * (1 + zones) + rng.normal(size=4), "contacts": 3}).to_csv(
+                folder / "profile.csv", index=False)
+            for name in ("deposit", "translate"):
+                (folder / f"{name}.tsv").write_text("s\th:m:s\tcpu_time\n12.5\t0:00:12\t11.0\n")
+            records.append({"point": point, "seed": seed, "stop": "plateau", "meta": folder / "meta.json",
+                            "sample": folder / "sample.json", "slip": folder / "slip.json",
+                            "profile": folder / "profile.csv", "deposit_benchmark": folder / "deposit.tsv",
+                            "translate_benchmark": folder / "translate.tsv"})
+    table, points, recommendation = fs.study_tables(records, study, levels, 8.5, 15.2)
+    assert len(table) == 4 and table["wall_s"].tolist() == [25.0] * 4
+    assert table["particle_steps"].tolist() == [1000 * 10_000 + 1000 * 5000] * 4
+    assert table["h0_over_H"].tolist() == pytest.approx([3.4 / 8.5] * 4)
+    assert table["theta_deg"].isna().tolist() == [False, True, False, True]
+    assert points.set_index("point").loc["cheap", "named_level"] == "default"
+    assert set(recommendation) >= {"quick_look", "figures", "publication"}
+
+
+def test_deposit_particle_steps_count_the_discs_present_in_each_phase():
+    sample = {"n_cushion": 10, "layer_counts": [20, 30], "n_particles": 60, "steps": 600,
+              "phase_steps": [{"phase": "layer 1/2", "steps": 100}, {"phase": "layer 2/2", "steps": 200},
+                              {"phase": "trim", "steps": 100}, {"phase": "rescale", "steps": 200}]}
+    assert fs.deposit_particle_steps(sample) == 100 * 30 + 200 * 60 + 100 * 60 + 200 * 60
+    # A resumed run: the phases hold fewer steps than the run; scaled to its total.
+    resumed = {**sample, "steps": 1200}
+    assert fs.deposit_particle_steps(resumed) == 2 * fs.deposit_particle_steps(sample)
+
+
+def test_recommendation_ignores_points_with_fewer_seeds_than_the_reference():
+    table, profiles, rankine = _synthetic(offset=0.0)
+    keep = ~((table["point"] == "same") & (table["seed"] > 1)).to_numpy()
+    points = fs.point_summary(table[keep].reset_index(drop=True), profiles[keep], "ref", rankine)
+    assert points.set_index("point").loc["same", "n_seeds"] == 1
+    assert fs.recommend(points, "ref")["figures"]["point"] != "same"

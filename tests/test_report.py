@@ -1,0 +1,46 @@
+"""Pieces of the HTML report that are computed: the methods section's tables and list."""
+
+import copy
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from narrowbackfill import report
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+PUBLISHED = yaml.safe_load((ROOT / "config/paper.yaml").read_text())["dem_model"]
+ANGLES = pd.DataFrame({"scene": ["fig4_b1", "b3_phi20"], "b_m": [1.0, 3.0], "mu_s": [1.2, 0.1],
+                       "phi_deg": [36.0, 20.0], "phi_source": ["declared"] * 2})
+RUNS = pd.DataFrame({"stop": ["paper", "plateau", "paper"], "plateau_reached": [False, True, True]})
+
+
+def items(rows):
+    return {row["item"]: row for row in rows}
+
+
+def test_differences_follow_the_configured_fidelity():
+    default = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
+    assert "radius scale 1.5" in default["disc radii"]["here"]
+    assert "geometry" not in default
+    smoke = copy.deepcopy(CONFIG)
+    smoke["fidelity"] = "smoke"
+    assert "scaled by 0.25" in items(report.differences_from_paper(smoke, PUBLISHED, ANGLES, RUNS))["geometry"]["here"]
+    paper = copy.deepcopy(CONFIG)
+    paper["fidelity"] = "paper"
+    assert "disc radii" not in items(report.differences_from_paper(paper, PUBLISHED, ANGLES, RUNS))
+
+
+def test_differences_state_the_measured_friction_angles_and_plateaus():
+    rows = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
+    assert "declare phi = 20.0-36.0 deg" in rows["friction angle of the fill"]["here"]
+    assert "mu_s = 0.1-1.2" in rows["friction angle of the fill"]["here"]
+    assert "in 1 of 2 runs" in rows["wall stop"]["why"]
+
+
+def test_scene_rows_name_the_figures_that_show_each_scene():
+    rows = report.scene_rows(CONFIG, ANGLES).set_index("scene")
+    assert rows.loc["fig4_b1", "shown_in"] == "Figure 2, Figure 4"
+    assert rows.loc["b3_phi20", "declared"] == "phi = 20 deg" and rows.loc["b3_phi20", "seed"] == CONFIG["dem"]["seed"]
+    assert rows.loc["b3_phi20", "shown_in"] == "Figure 6"

@@ -1,0 +1,39 @@
+# Issue 7: the DEM's speed/accuracy trade. Each study point is a fidelity study-<point> run by
+# the ordinary DEM rules on the reference scene at every seed (scenes study-seed<n>); nothing
+# here runs YADE. `snakemake study` builds the table and its figure; the default target does
+# not depend on them unless fidelity_study.include_in_report is true.
+
+
+rule study_table:
+    input:
+        unpack(study_table_inputs),
+    output:
+        table="results/study/table.csv",
+        points="results/study/points.csv",
+        recommendation="results/study/recommendation.json",
+    log:
+        "logs/study/table.log",
+    benchmark:
+        "results/benchmarks/study_table.tsv"
+    params:
+        runs=study_table_runs,
+        study=STUDY,
+        fidelities={name: FIDELITIES[name] for name in FIDELITIES},
+        H_m=DEM["geometry"]["H"],
+        gamma_kN_m3=DEM["material"]["gamma"],
+    conda:
+        "../envs/narrowbackfill.yaml"
+    script:
+        "../scripts/study_table.py"
+
+
+# The DEM runs of the study only (their meta.json and slip.json): to launch them early.
+rule study_dem:
+    input:
+        study_run_outputs(),
+
+
+rule study:
+    input:
+        "results/study/table.csv",
+        expand("results/figures/figStudy.{ext}", ext=["png", "pdf", "csv"]),
