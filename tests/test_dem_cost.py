@@ -7,12 +7,16 @@ from narrowbackfill import dem_cost
 SAMPLE = {"n_cushion": 10, "layer_counts": [20, 30], "n_particles": 60,
           "phase_steps": [{"phase": "layer 1/2", "steps": 100}, {"phase": "layer 2/2", "steps": 50},
                           {"phase": "trim", "steps": 4}, {"phase": "rescale", "steps": 6}],
-          "timing": {"wall_clock_s": 2.0}}
+          "steps": 160, "timing": {"wall_clock_s": 2.0}}
 
 
 def test_deposition_counts_only_the_discs_already_placed():
     # 100 steps with cushion + layer 1 (30 discs), 50 with both layers (60), 10 with all 60
     assert dem_cost.deposit_particle_steps(SAMPLE) == 100 * 30 + 50 * 60 + 10 * 60
+
+
+def test_a_resumed_deposition_is_scaled_to_its_total_steps():
+    assert dem_cost.deposit_particle_steps({**SAMPLE, "steps": 320}) == 2 * dem_cost.deposit_particle_steps(SAMPLE)
 
 
 def test_a_run_counts_all_its_discs_at_every_step():

@@ -175,16 +175,6 @@ def test_study_tables_from_files(tmp_path):
     assert set(recommendation) >= {"quick_look", "figures", "publication"}
 
 
-def test_deposit_particle_steps_count_the_discs_present_in_each_phase():
-    sample = {"n_cushion": 10, "layer_counts": [20, 30], "n_particles": 60, "steps": 600,
-              "phase_steps": [{"phase": "layer 1/2", "steps": 100}, {"phase": "layer 2/2", "steps": 200},
-                              {"phase": "trim", "steps": 100}, {"phase": "rescale", "steps": 200}]}
-    assert fs.deposit_particle_steps(sample) == 100 * 30 + 200 * 60 + 100 * 60 + 200 * 60
-    # A resumed run: the phases hold fewer steps than the run; scaled to its total.
-    resumed = {**sample, "steps": 1200}
-    assert fs.deposit_particle_steps(resumed) == 2 * fs.deposit_particle_steps(sample)
-
-
 def test_recommendation_ignores_points_with_fewer_seeds_than_the_reference():
     table, profiles, rankine = _synthetic(offset=0.0)
     keep = ~((table["point"] == "same") & (table["seed"] > 1)).to_numpy()

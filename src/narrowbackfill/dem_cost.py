@@ -15,14 +15,17 @@ _LAYER = re.compile(r"layer (\d+)/\d+")
 
 
 def deposit_particle_steps(sample: dict) -> float:
-    """Particle-steps of a deposition: sum over phases of steps x discs present."""
-    total = 0.0
+    """Particle-steps of a deposition: sum over phases of steps x discs present. A resumed run
+    records the interrupted phase's steps from the resume only: the phases are then scaled to
+    the run's total steps."""
+    total, phase_steps = 0.0, 0
     for phase in sample["phase_steps"]:
         match = _LAYER.fullmatch(phase["phase"])
         present = (sample["n_cushion"] + sum(sample["layer_counts"][:int(match.group(1))])
                    if match else sample["n_particles"])
         total += phase["steps"] * present
-    return float(total)
+        phase_steps += phase["steps"]
+    return float(total * sample["steps"] / phase_steps) if phase_steps else 0.0
 
 
 def run_particle_steps(meta: dict) -> float:

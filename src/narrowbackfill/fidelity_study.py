@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .dem_cost import deposit_particle_steps, run_particle_steps
+
 PREFIX = "study-"
 SCENE_PREFIX = "study-seed"
 # Keys of a fidelity level that a point can override; the speed keys replace each other.
@@ -117,7 +119,7 @@ def run_row(meta: dict, sample: dict, slip: dict | None, profile: pd.DataFrame, 
         "translate_steps": int(meta["steps"]["total"]),
         "deposit_engine_wall_s": float(timing["wall_clock_s"]),
         "translate_engine_wall_s": float(meta["timing"]["wall_clock_s"]),
-        "translate_particle_steps": float(meta["n_particles"] * meta["steps"]["total"]),
+        "translate_particle_steps": run_particle_steps(meta),
         "dt_s": float(meta["dt_s"]),
         "wall_speed_m_s": float(meta["spec"]["wall_speed_m_s"]),
         "inertial_number": float(meta["inertial_number"]),
@@ -130,23 +132,6 @@ def run_row(meta: dict, sample: dict, slip: dict | None, profile: pd.DataFrame, 
         "contacts_per_zone_mean": float(retaining["contacts"].mean()),
         "contacts_per_zone_min": int(retaining["contacts"].min()),
     }
-
-
-def deposit_particle_steps(sample: dict) -> float:
-    """Particle-steps of a deposition: each phase's steps times the discs present then (the
-    cushion and the layers settled so far; every disc while trimming and rescaling). A resumed
-    run counts the steps of the interrupted phase from the resume only: the phases are scaled to
-    the run's total steps."""
-    counts = np.cumsum(sample["layer_counts"]) + sample["n_cushion"]
-    steps, discs = [], []
-    for phase in sample["phase_steps"]:
-        name = phase["phase"]
-        layer = int(name.split()[1].split("/")[0]) if name.startswith("layer ") else None
-        steps.append(phase["steps"])
-        discs.append(counts[layer - 1] if layer is not None else sample["n_particles"])
-    steps = np.asarray(steps, dtype=float)
-    total = float(np.dot(steps, discs))
-    return total * sample["steps"] / steps.sum() if steps.sum() > 0 else 0.0
 
 
 def rankine_sigma_x_kPa(z_m, gamma_kN_m3: float, phi_deg: float):

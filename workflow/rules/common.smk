@@ -208,6 +208,12 @@ def report_inputs(wildcards):
     }
 
 
+# The configuration the report shows: the fidelity study's block only when the report includes
+# the study, so that editing an excluded study reruns no report.
+REPORT_CONFIG = canonical({key: value for key, value in config.items()
+                           if key != "fidelity_study" or STUDY.get("include_in_report")})
+
+
 def study_report_inputs():
     """The fidelity study's table, recommendation and figure, when fidelity_study.include_in_report."""
     if not STUDY.get("include_in_report"):
@@ -230,6 +236,10 @@ def benchmark_files():
                 deposit=main_deposits()),
         *[f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_{stop}.tsv" for scene, stop in dem_runs()],
         f"results/benchmarks/dem_summary/{FIDELITY}.tsv",
+        *[f"results/benchmarks/slip/{FIDELITY}_{scene}_{stop}.tsv" for scene, stop in dem_runs()],
+        *[f"results/benchmarks/calibration_biaxial/{FIDELITY}_{test}.tsv" for test in biaxial_tests()],
+        f"results/benchmarks/calibration_table/{FIDELITY}.tsv",
+        f"results/benchmarks/scene_angles/{FIDELITY}.tsv",
     ]
 
 

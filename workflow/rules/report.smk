@@ -8,8 +8,10 @@ rule report:
         "results/report/index.html",
     log:
         "logs/report.log",
+    benchmark:
+        "results/benchmarks/report.tsv"
     params:
-        config=canonical(config),
+        config=REPORT_CONFIG,
     conda:
         "../envs/narrowbackfill.yaml"
     script:
