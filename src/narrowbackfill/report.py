@@ -164,7 +164,8 @@ def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, 
                  "here": f"grain friction {material['mu_deposit']:g} while the layers settle and in the biaxial "
                          "compression, then mu_s",
                  "why": "a frictionless preparation is dense (as the calibration's samples) and reaches the paper's "
-                        "friction angles; its at-rest K is near 1, so no at-rest result is drawn from it"})
+                        "friction angles; its at-rest K (the DEM table's K0) is near 1, the preparation's, not a "
+                        "soil's at-rest coefficient"})
     if len(angles):
         declared = angles[angles["phi_source"] == "declared"]
         calibrated = angles[angles["phi_source"] != "declared"]
