@@ -107,4 +107,6 @@ dem_model:
   biaxial_sample: "4.2 m x 8.4 m between walls, 3,422 discs"
   figure5_scenes: "b = 2, 3, 4, 5, 6, 7, 8 m at phi = 30 deg"
   figure6_scenes: "phi = 20, 25, 30, 35 deg at b = 3 m"
+  figure5_widths: [2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]
+  figure6_phis: [20.0, 25.0, 30.0, 35.0]
   friction_angle_at_mu_s_1_5: 36.0

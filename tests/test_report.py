@@ -39,6 +39,12 @@ def test_differences_state_the_measured_friction_angles_and_plateaus():
     assert "in 1 of 2 runs" in rows["wall stop"]["why"]
 
 
+def test_differences_name_the_paper_widths_left_out_of_figure_5():
+    rows = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
+    assert rows["Figure 5 widths"]["here"] == "2, 3, 4, 6, 8 m" and "b = 5, 7 m left out" in rows["Figure 5 widths"]["why"]
+    assert "Figure 6 friction angles" not in rows
+
+
 def test_scene_rows_name_the_figures_that_show_each_scene():
     rows = report.scene_rows(CONFIG, ANGLES).set_index("scene")
     assert rows.loc["fig4_b1", "shown_in"] == "Figure 2, Figure 4"

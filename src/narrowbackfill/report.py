@@ -166,6 +166,19 @@ def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, 
                  "why": "a frictionless preparation is dense (as the calibration's samples) and reaches the paper's "
                         "friction angles; its at-rest K (the DEM table's K0) is near 1, the preparation's, not a "
                         "soil's at-rest coefficient"})
+    figures, scenes = dem["figures"], dem["scenes"]
+    widths = sorted({float(scenes[name]["b"]) for name in figures["width_scenes"]})
+    missing = [b for b in published["figure5_widths"] if b not in widths]
+    if missing:
+        rows.append({"item": "Figure 5 widths", "paper": ", ".join(f"{b:g}" for b in published["figure5_widths"]) + " m",
+                     "here": ", ".join(f"{b:g}" for b in widths) + " m",
+                     "why": f"b = {', '.join(f'{b:g}' for b in missing)} m left out of the default build for its "
+                            "run time; add scenes to dem.scenes and dem.figures.width_scenes to run them"})
+    phis = sorted({float(scenes[name]["phi"]) for name in figures["phi_scenes"] if "phi" in scenes[name]})
+    if phis != sorted(published["figure6_phis"]):
+        rows.append({"item": "Figure 6 friction angles", "paper": ", ".join(f"{p:g}" for p in published["figure6_phis"])
+                     + " deg", "here": (", ".join(f"{p:g}" for p in phis) + " deg declared") if phis else
+                     "scenes state mu_s", "why": "as configured in dem.figures.phi_scenes"})
     if len(angles):
         declared = angles[angles["phi_source"] == "declared"]
         calibrated = angles[angles["phi_source"] != "declared"]
