@@ -7,7 +7,7 @@ daemons it started and leave no trace.
 
 The build is the smoke fidelity's DAG cut to one job or a few of every kind of DEM and
 analytical job: the analytical cases, sweeps, locations and Table 2, Figure 14 (papermill),
-a calibration of 2 biaxial tests (mu_s 0.3 and 1.5 at 20 kPa, through a config file merged
+a calibration of 2 biaxial tests (mu_s 0 and 1.5 at 20 kPa, through a config file merged
 over the embedded one), its table and the scene angles, and the deposit, both wall runs and
 both slip surfaces of the b = 1 m scene. Each SLURM job starts two Snakemake processes
 (about 8 s of CPU) on the 2 cores, so the whole smoke report (about 90 jobs) would take
@@ -46,7 +46,8 @@ pytestmark = [pytest.mark.workflow, pytest.mark.dem,
 
 PARTITION = "nbfill"
 SMOKE = ("--config", "fidelity=smoke")
-OVERRIDE = {"calibration": {"mu_s": [0.3, 1.5], "pressures": [20]}}
+# mu_s 0 and 1.5 span every scene's declared phi (20-36 deg) at the smoke fidelity.
+OVERRIDE = {"calibration": {"mu_s": [0.0, 1.5], "pressures": [20]}}
 SCENE = "fig4_b1"
 TARGETS = (
     "results/analytic/table2.csv",
