@@ -19,10 +19,8 @@ from typing import Mapping
 
 import numpy as np
 
-from narrowbackfill.dem import spec as _spec
+from narrowbackfill.dem import analysis as _analysis, spec as _spec
 
-Param = _spec.Param
-REQUIRED = _spec.REQUIRED
 SpecError = _spec.SpecError
 
 RESIDUAL_DEFINITION = (
@@ -36,72 +34,56 @@ INERTIAL_NUMBER_DEFINITION = (
     "diameter), p = confining pressure (Pa), density = particle density (kg/m3)")
 
 
-def _p(kind, lower, upper, lower_open=False, upper_open=False, default=REQUIRED, doc=""):
-    return Param(kind, lower, upper, lower_open, upper_open, default, doc)
-
-
 #: Keys of the biaxial spec (workflow/yade/biaxial.py). Ranges: see describe_range.
 BIAXIAL = {
-    "width_m": _p(float, 0.0, 1000.0, lower_open=True,
+    "width_m": _spec.param(float, 0.0, 1000.0, lower_open=True,
                   doc="target sample width after compression, m (paper 4.2); with "
                       "height_m and porosity_guess it sets the number of discs"),
-    "height_m": _p(float, 0.0, 1000.0, lower_open=True,
+    "height_m": _spec.param(float, 0.0, 1000.0, lower_open=True,
                    doc="target sample height after compression, m (paper 8.4)"),
-    "radius_min_m": _p(float, 0.0, 1.0, lower_open=True, doc="smallest disc radius, m"),
-    "radius_max_m": _p(float, 0.0, 1.0, lower_open=True, doc="largest disc radius, m"),
-    "seed": _p(int, 0, 20_000_000, doc="random seed of the particle cloud"),
-    "mu_deposit": _p(float, 0.0, 10.0,
+    "radius_min_m": _spec.param(float, 0.0, 1.0, lower_open=True, doc="smallest disc radius, m"),
+    "radius_max_m": _spec.param(float, 0.0, 1.0, lower_open=True, doc="largest disc radius, m"),
+    "seed": _spec.param(int, 0, 20_000_000, doc="random seed of the particle cloud"),
+    "mu_deposit": _spec.param(float, 0.0, 10.0,
                      doc="grain-grain friction during the isotropic compression (as "
                          "mu_deposit of the wall deposits)"),
-    "mu_s": _p(float, 0.0, 10.0, doc="grain-grain friction during the axial loading"),
-    "kn_particle_N_m": _p(float, 0.0, 1e12, lower_open=True,
+    "mu_s": _spec.param(float, 0.0, 10.0, doc="grain-grain friction during the axial loading"),
+    "kn_particle_N_m": _spec.param(float, 0.0, 1e12, lower_open=True,
                           doc="particle normal stiffness (material value), N/m"),
-    "ks_particle_N_m": _p(float, 0.0, 1e12, lower_open=True,
+    "ks_particle_N_m": _spec.param(float, 0.0, 1e12, lower_open=True,
                           doc="particle shear stiffness (material value), N/m"),
-    "confining_kPa": _p(float, 0.0, 1e5, lower_open=True,
+    "confining_kPa": _spec.param(float, 0.0, 1e5, lower_open=True,
                         doc="isotropic compression stress and constant lateral stress, kPa"),
-    "axial_strain_max": _p(float, 0.0, 0.5, lower_open=True,
+    "axial_strain_max": _spec.param(float, 0.0, 0.5, lower_open=True,
                            doc="axial (engineering) strain at the end of loading"),
-    "strain_rate_1_s": _p(float, 0.0, 10.0, lower_open=True, default=None,
+    "strain_rate_1_s": _spec.param(float, 0.0, 10.0, lower_open=True, default=None,
                           doc="axial true strain rate, 1/s (give this or inertial_number)"),
-    "inertial_number": _p(float, 0.0, 0.1, lower_open=True, default=None,
+    "inertial_number": _spec.param(float, 0.0, 0.1, lower_open=True, default=None,
                           doc="inertial number that sets the strain rate (give this or "
                               "strain_rate_1_s); see INERTIAL_NUMBER_DEFINITION"),
-    "damping": _p(float, 0.0, 1.0, upper_open=True,
-                  doc="local (non-viscous) damping of NewtonIntegrator"),
-    "dt_safety": _p(float, 0.0, 100.0, lower_open=True,
-                    doc="GlobalStiffnessTimeStepper safety factor; > 1 is unstable "
-                        "(allowed so that the blow-up guard can be tested)"),
-    "tolerance": _p(float, 0.0, 1.0, lower_open=True, upper_open=True,
-                    doc="equilibrium: unbalancedForce() at or below this value"),
-    "checkpoint_every_s": _p(float, 0.0, 1e6, lower_open=True,
-                             doc="wall-clock seconds between checkpoints"),
-    "max_steps": _p(int, 1, 1e10, doc="cap on the total number of steps; reaching it is "
-                                      "an error"),
-    "output_points": _p(int, 2, 100_000,
+    **_spec.RUN_CONTROL,
+    "output_points": _spec.param(int, 2, 100_000,
                         doc="curve rows after the start row, at regular axial strain "
                             "intervals axial_strain_max / output_points"),
-    "rolling_resistance": _p(float, 0.0, 0.0, default=0.0,
+    "rolling_resistance": _spec.param(float, 0.0, 0.0, default=0.0,
                              doc="rolling resistance coefficient; only 0 (none) is "
-                                 "implemented (ViscElMat has no rolling law)"),
-    "check_every_steps": _p(int, 1, 1e6, default=200,
-                            doc="steps between equilibrium / blow-up checks"),
-    "density_kg_m3": _p(float, 100.0, 20000.0, default=1900.0,
+                                 "implemented (the Cundall-Strack contacts have no rolling law)"),
+    "density_kg_m3": _spec.param(float, 100.0, 20000.0, default=1900.0,
                         doc="particle density, kg/m3 (no gravity: it sets the inertia "
                             "only)"),
-    "porosity_guess": _p(float, 0.05, 0.6, default=0.18,
+    "porosity_guess": _spec.param(float, 0.05, 0.6, default=0.18,
                          doc="porosity assumed to size the sample: N = width x height x "
                              "(1 - porosity_guess) / (pi E[r^2])"),
-    "cloud_solid_fraction": _p(float, 0.05, 0.6, default=0.35,
+    "cloud_solid_fraction": _spec.param(float, 0.05, 0.6, default=0.35,
                                doc="solid area fraction of the initial (loose) cloud"),
-    "compression_strain_rate_1_s": _p(float, 0.0, 10.0, lower_open=True, default=0.1,
+    "compression_strain_rate_1_s": _spec.param(float, 0.0, 10.0, lower_open=True, default=0.1,
                                       doc="cap of the cell's strain rate during the "
                                           "isotropic compression, 1/s (limits the "
                                           "overshoot of the dynamic cell)"),
-    "stress_tolerance": _p(float, 0.0, 0.5, lower_open=True, default=0.01,
+    "stress_tolerance": _spec.param(float, 0.0, 0.5, lower_open=True, default=0.01,
                            doc="compression / relaxation end: |sigma_ii / p - 1| <= this "
                                "on both axes (and the unbalanced force criterion)"),
-    "residual_from_fraction": _p(float, 0.0, 1.0, upper_open=True, default=0.8,
+    "residual_from_fraction": _spec.param(float, 0.0, 1.0, upper_open=True, default=0.8,
                                  doc="residual window starts at this fraction of "
                                      "axial_strain_max"),
 }
@@ -140,16 +122,10 @@ def validate_biaxial(spec) -> dict:
     return out
 
 
-def mean_square_radius(r_min_m: float, r_max_m: float) -> float:
-    """E[r^2] (m2) of radii uniform in [r_min, r_max]."""
-    return (r_min_m ** 2 + r_min_m * r_max_m + r_max_m ** 2) / 3.0
-
-
 def particle_count(spec: Mapping) -> int:
     """Discs filling width x height at porosity_guess (radii uniform)."""
-    solid = spec["width_m"] * spec["height_m"] * (1.0 - spec["porosity_guess"])
-    return max(1, int(round(solid / (math.pi * mean_square_radius(
-        spec["radius_min_m"], spec["radius_max_m"])))))
+    return _analysis.layer_particle_count(spec["width_m"], spec["height_m"], spec["porosity_guess"],
+                                          spec["radius_min_m"], spec["radius_max_m"])
 
 
 def strain_rate_of(spec: Mapping) -> float:

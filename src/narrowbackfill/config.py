@@ -8,6 +8,7 @@ is allowed.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import jsonschema
@@ -158,8 +159,9 @@ GRAVITY_M_S2 = 9.81
 def estimated_particles(deposit: dict) -> float:
     """Disc count of a deposit spec: the fill and cushion area at the porosity guess over the
     mean disc area (radii uniform between radius_min_m and radius_max_m)."""
-    r_min, r_max = deposit["radius_min_m"], deposit["radius_max_m"]
-    mean_area = 3.141592653589793 * (r_min ** 2 + r_min * r_max + r_max ** 2) / 3.0
+    from .dem import analysis
+
+    mean_area = math.pi * analysis.mean_square_radius_uniform(deposit["radius_min_m"], deposit["radius_max_m"])
     area = deposit["b_m"] * (deposit["H_m"] + deposit["cushion_m"])
     return area * (1.0 - deposit.get("porosity_guess", 0.18)) / mean_area
 

@@ -52,6 +52,8 @@ from __future__ import annotations
 
 import math
 
+from .dem import analysis
+
 G = 9.81  # m/s2
 DEPOSIT_SOLID_FRACTION = 0.758
 BIAXIAL_FILL_FRACTION = 0.82
@@ -76,7 +78,7 @@ def mean_disc_area(radius_min_m: float, radius_max_m: float) -> float:
     """Mean area (m2) of a disc whose radius is uniform in [radius_min_m, radius_max_m]."""
     if not 0 < radius_min_m <= radius_max_m:
         raise ValueError(f"radii = ({radius_min_m!r}, {radius_max_m!r}) m: need 0 < radius_min <= radius_max")
-    return math.pi * (radius_min_m ** 2 + radius_min_m * radius_max_m + radius_max_m ** 2) / 3.0
+    return math.pi * analysis.mean_square_radius_uniform(radius_min_m, radius_max_m)
 
 
 def particle_count(area_m2: float, solid_fraction: float, radius_min_m: float, radius_max_m: float) -> int:

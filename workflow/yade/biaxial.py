@@ -21,7 +21,7 @@ from pathlib import Path
 import _scene
 from _scene import RunError, log
 from narrowbackfill import biaxial
-from narrowbackfill.dem import runtime, spec as specmod
+from narrowbackfill.dem import analysis, runtime, spec as specmod
 
 PARTICLES = "particles"
 PHASES = ("compression", "friction", "loading")
@@ -79,7 +79,7 @@ def build(spec):
     from yade.minieigenHP import Matrix3
     r_min, r_max = spec["radius_min_m"], spec["radius_max_m"]
     n = biaxial.particle_count(spec)
-    solid = n * math.pi * biaxial.mean_square_radius(r_min, r_max)
+    solid = n * math.pi * analysis.mean_square_radius_uniform(r_min, r_max)
     area = solid / spec["cloud_solid_fraction"]
     aspect = spec["height_m"] / spec["width_m"]
     for attempt in range(20):

@@ -29,76 +29,77 @@ class Param(NamedTuple):
     doc: str
 
 
-def _p(kind, lower, upper, lower_open=False, upper_open=False, default=REQUIRED, doc=""):
+def param(kind, lower, upper, lower_open=False, upper_open=False, default=REQUIRED, doc=""):
     return Param(kind, lower, upper, lower_open, upper_open, default, doc)
 
 
-_SHARED = {
-    "damping": _p(float, 0.0, 1.0, upper_open=True,
+#: Run-control keys shared by every DEM stage (deposit, translate and the biaxial test).
+RUN_CONTROL = {
+    "damping": param(float, 0.0, 1.0, upper_open=True,
                   doc="local (non-viscous) damping of NewtonIntegrator, dimensionless"),
-    "dt_safety": _p(float, 0.0, 100.0, lower_open=True,
+    "dt_safety": param(float, 0.0, 100.0, lower_open=True,
                     doc="GlobalStiffnessTimeStepper safety factor; > 1 is unstable "
                         "(kept allowed so the blow-up detector can be tested)"),
-    "tolerance": _p(float, 0.0, 1.0, lower_open=True, upper_open=True,
+    "tolerance": param(float, 0.0, 1.0, lower_open=True, upper_open=True,
                     doc="equilibrium criterion: YADE unbalancedForce() (mean residual force "
                         "over mean contact force) at or below this value"),
-    "checkpoint_every_s": _p(float, 0.0, 1e6, lower_open=True,
+    "checkpoint_every_s": param(float, 0.0, 1e6, lower_open=True,
                              doc="wall-clock seconds between checkpoints"),
-    "max_steps": _p(int, 1, 1e10,
+    "max_steps": param(int, 1, 1e10,
                     doc="safety cap on the total number of time steps of the run; "
                         "reaching it is an error"),
-    "check_every_steps": _p(int, 1, 1e6, default=200,
+    "check_every_steps": param(int, 1, 1e6, default=200,
                             doc="steps between equilibrium / blow-up checks"),
 }
 
 DEPOSIT = {
-    "b_m": _p(float, 0.0, 100.0, lower_open=True, doc="backfill width between the walls, m"),
-    "H_m": _p(float, 0.0, 100.0, lower_open=True, doc="fill height above the cushion, m"),
-    "cushion_m": _p(float, 0.0, 10.0, lower_open=True,
+    "b_m": param(float, 0.0, 100.0, lower_open=True, doc="backfill width between the walls, m"),
+    "H_m": param(float, 0.0, 100.0, lower_open=True, doc="fill height above the cushion, m"),
+    "cushion_m": param(float, 0.0, 10.0, lower_open=True,
                     doc="height of the fixed cushion layer under the fill, m"),
-    "radius_min_m": _p(float, 0.0, 1.0, lower_open=True, doc="smallest disc radius, m"),
-    "radius_max_m": _p(float, 0.0, 1.0, lower_open=True, doc="largest disc radius, m"),
-    "seed": _p(int, 0, 20_000_000, doc="random seed; layer k uses seed*100 + k + 1"),
-    "n_layers": _p(int, 1, 99, doc="number of horizontal layers deposited one after another"),
-    "gamma_target_kN_m3": _p(float, 1.0, 30.0,
+    "radius_min_m": param(float, 0.0, 1.0, lower_open=True, doc="smallest disc radius, m"),
+    "radius_max_m": param(float, 0.0, 1.0, lower_open=True, doc="largest disc radius, m"),
+    "seed": param(int, 0, 20_000_000, doc="random seed; layer k uses seed*100 + k + 1"),
+    "n_layers": param(int, 1, 99, doc="number of horizontal layers deposited one after another"),
+    "gamma_target_kN_m3": param(float, 1.0, 30.0,
                              doc="unit weight the particle density is scaled to, kN/m3"),
-    "mu_deposit": _p(float, 0.0, 10.0,
+    "mu_deposit": param(float, 0.0, 10.0,
                      doc="grain-grain friction coefficient during deposition "
                          "(walls are frictionless during deposition)"),
-    "kn_particle_N_m": _p(float, 0.0, 1e12, lower_open=True,
+    "kn_particle_N_m": param(float, 0.0, 1e12, lower_open=True,
                           doc="particle normal stiffness (material value), N/m"),
-    "ks_particle_N_m": _p(float, 0.0, 1e12, lower_open=True,
+    "ks_particle_N_m": param(float, 0.0, 1e12, lower_open=True,
                           doc="particle shear stiffness (material value), N/m"),
-    "kn_wall_N_m": _p(float, 0.0, 1e13, lower_open=True,
+    "kn_wall_N_m": param(float, 0.0, 1e13, lower_open=True,
                       doc="wall normal stiffness (material value), N/m"),
-    "ks_wall_N_m": _p(float, 0.0, 1e13, lower_open=True,
+    "ks_wall_N_m": param(float, 0.0, 1e13, lower_open=True,
                       doc="wall shear stiffness (material value), N/m"),
-    **_SHARED,
-    "density_nominal_kg_m3": _p(float, 100.0, 20000.0, default=1900.0,
+    **RUN_CONTROL,
+    "density_nominal_kg_m3": param(float, 100.0, 20000.0, default=1900.0,
                                 doc="particle density during deposition before the "
                                     "rescaling to gamma_target, kg/m3"),
-    "porosity_guess": _p(float, 0.05, 0.6, default=0.18,
+    "porosity_guess": param(float, 0.05, 0.6, default=0.18,
                          doc="first guess of the settled porosity, used to size layer 1 "
                              "(later layers use the porosity measured so far)"),
-    "cloud_solid_fraction": _p(float, 0.05, 0.5, default=0.35,
+    "cloud_solid_fraction": param(float, 0.05, 0.5, default=0.35,
                                doc="solid area fraction of each generated (loose) layer cloud"),
 }
 
 TRANSLATE = {
-    "mu_s": _p(float, 0.0, 10.0, doc="grain-grain friction coefficient during loading"),
-    "mu_w": _p(float, 0.0, 10.0, doc="grain-wall friction coefficient (both walls)"),
-    "wall_speed_m_s": _p(float, 0.0, 10.0, lower_open=True,
+    "mu_s": param(float, 0.0, 10.0, doc="grain-grain friction coefficient during loading"),
+    "mu_w": param(float, 0.0, 10.0, doc="grain-wall friction coefficient (both walls)"),
+    "wall_speed_m_s": param(float, 0.0, 10.0, lower_open=True,
                          doc="speed of the retaining wall moving away from the fill, m/s"),
-    "displacement_m": _p(float, 0.0, 1.0, lower_open=True,
+    "displacement_m": param(float, 0.0, 1.0, lower_open=True,
                          doc="total wall displacement, m (paper: 0.001 H)"),
-    "n_zones": _p(int, 1, 1000, doc="number of equal measurement zones over the fill height"),
-    "history_every_m": _p(float, 0.0, 1.0, lower_open=True,
+    "n_zones": param(int, 1, 1000, doc="number of equal measurement zones over the fill height"),
+    "history_every_m": param(float, 0.0, 1.0, lower_open=True,
                           doc="wall displacement between history rows while moving, m"),
-    **_SHARED,
-    "plateau_window_fraction": _p(float, 0.0, 0.5, lower_open=True, default=0.15,
+    **RUN_CONTROL,
+    "plateau_window_fraction": param(float, 0.0, 0.5, lower_open=True, default=0.15,
                                   doc="each of the two trailing windows of the plateau test, "
                                       "as a fraction of the total displacement"),
-    "plateau_rel_change": _p(float, 0.0, 1.0, lower_open=True, default=0.05,
+    "plateau_rel_change": param(float, 0.0, 1.0, lower_open=True, default=0.05,
                              doc="plateau reached when the mean retaining-wall force of "
                                  "the last window differs from that of the window before "
                                  "by at most this fraction"),
