@@ -253,8 +253,18 @@ def main_deposits():
     return sorted({deposit_of_scene(scene) for scene in DEM["scenes"]})
 
 
+def scene_seed(scene):
+    """The seed of a scene's deposit: its own, or dem.seed."""
+    return SCENES[scene].get("seed", DEM["seed"])
+
+
+def scene_deposit_spec(fidelity, scene):
+    """The spec of the deposit a scene's wall runs start from, at a fidelity."""
+    return scenes.deposit_spec(DEM, FIDELITIES[fidelity], SCENES[scene]["b"], scene_seed(scene))
+
+
 def deposit_of_scene(scene):
-    return scenes.deposit_name(SCENES[scene]["b"], SCENES[scene].get("seed", DEM["seed"]))
+    return scenes.deposit_name(SCENES[scene]["b"], scene_seed(scene))
 
 
 def deposit_fidelity(fidelity, scene):
@@ -263,10 +273,9 @@ def deposit_fidelity(fidelity, scene):
     wall speed, share one deposit)."""
     if not fidelity.startswith(fidelity_study.PREFIX):
         return fidelity
-    b, seed = SCENES[scene]["b"], SCENES[scene].get("seed", DEM["seed"])
-    own = scenes.deposit_spec(DEM, FIDELITIES[fidelity], b, seed)
+    own = scene_deposit_spec(fidelity, scene)
     return next(name for name in sorted(FIDELITIES) if name.startswith(fidelity_study.PREFIX)
-                and scenes.deposit_spec(DEM, FIDELITIES[name], b, seed) == own)
+                and scene_deposit_spec(name, scene) == own)
 
 
 def deposit_spec_of(wildcards):
@@ -375,8 +384,7 @@ def deposit_job_resources(wildcards):
 
 
 def translate_job_resources(wildcards):
-    scene = SCENES[wildcards.scene]
-    deposit = scenes.deposit_spec(DEM, FIDELITIES[wildcards.fidelity], scene["b"], scene.get("seed", DEM["seed"]))
+    deposit = scene_deposit_spec(wildcards.fidelity, wildcards.scene)
     return scheduler_resources.translate_resources(deposit, translate_settings_of(wildcards))
 
 
