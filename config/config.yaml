@@ -93,7 +93,9 @@ dem:
     b2_phi30: {b: 2.0, phi: 30.0}
     b3_phi30: {b: 3.0, phi: 30.0}
     b4_phi30: {b: 4.0, phi: 30.0}
+    b5_phi30: {b: 5.0, phi: 30.0}
     b6_phi30: {b: 6.0, phi: 30.0}
+    b7_phi30: {b: 7.0, phi: 30.0}
     b8_phi30: {b: 8.0, phi: 30.0}
     b3_phi20: {b: 3.0, phi: 20.0}
     b3_phi25: {b: 3.0, phi: 25.0}
@@ -107,7 +109,7 @@ dem:
     profile_phi: 36.0
     profile_delta: 25.0
     # Figure 5 (widths at one phi) and Figure 6 (friction angles at one width).
-    width_scenes: [b2_phi30, b3_phi30, b4_phi30, b6_phi30, b8_phi30]
+    width_scenes: [b2_phi30, b3_phi30, b4_phi30, b5_phi30, b6_phi30, b7_phi30, b8_phi30]
     phi_scenes: [b3_phi20, b3_phi25, b3_phi30, b3_phi35]
   # Named sets of numerical choices. geometry_scale scales H, the cushion and every b
   # (smoke only); radius_scale scales the radii of Table 1, capped so that at least
@@ -137,6 +139,9 @@ dem:
       damping: 0.7
       dt_safety: 0.8
       tolerance: 1.0e-3
+      # The layers before the last settle to 1e-2 only (the last one brings the whole column
+      # to 1e-3): 47 % fewer deposition steps, porosity 0.1653 against 0.1647 (b = 3 m).
+      layer_tolerance: 1.0e-2
       history_points: 100
       max_steps: 50000000
       biaxial: {width: 2.7, height: 5.4, inertial_number: 2.5e-4, axial_strain_max: 0.10, output_points: 100}
@@ -204,3 +209,4 @@ fidelity_study:
     layers5: {base: default, seeds: [3], overrides: {n_layers: 5}}
     damp03: {base: default, seeds: [3], overrides: {damping: 0.3}}
     dt05: {base: default, seeds: [1], overrides: {dt_safety: 0.5}}
+    layertol1e3: {base: default, seeds: [1], overrides: {layer_tolerance: 1.0e-3}}

@@ -29,3 +29,15 @@ def test_cost_rows_add_up_to_the_total():
     assert rows.loc["wall translation", "particle_steps"] == 100 and rows.loc["wall translation", "runs"] == 2
     assert rows.loc["total", "particle_steps"] == pytest.approx(6600 + 100 + 50)
     assert rows.loc["total", "wall_clock_s"] == pytest.approx(2.0 + 3.0 + 1.5)
+
+
+def test_a_biaxial_test_from_a_shared_sample_counts_only_its_own_steps():
+    test = {"n_particles": 4, "steps": {"compression": 90, "friction": 2, "loading": 8, "total": 100,
+                                        "this_job": 10}, "timing": {"wall_clock_s": 1.0}}
+    sample = {"n_particles": 4, "steps": 90, "timing": {"wall_clock_s": 3.0}}
+    rows = dem_cost.cost_rows([], [], [test, test], [sample]).set_index("stage")
+    assert rows.loc["calibration (biaxial tests)", "particle_steps"] == 2 * 40
+    assert rows.loc["calibration (compressed samples)", "particle_steps"] == 360
+    # the compression is counted once, not once per test
+    assert rows.loc["total", "particle_steps"] == 4 * (90 + 2 * 10)
+    assert rows.loc["total", "wall_clock_s"] == pytest.approx(5.0)

@@ -39,10 +39,16 @@ def test_differences_state_the_measured_friction_angles_and_plateaus():
     assert "in 1 of 2 runs" in rows["wall stop"]["why"]
 
 
-def test_differences_name_the_paper_widths_left_out_of_figure_5():
+def test_the_default_build_has_the_paper_widths_and_friction_angles():
     rows = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
+    assert "Figure 5 widths" not in rows and "Figure 6 friction angles" not in rows
+
+
+def test_differences_name_the_paper_widths_left_out_of_figure_5():
+    fewer = copy.deepcopy(CONFIG)
+    fewer["dem"]["figures"]["width_scenes"] = ["b2_phi30", "b3_phi30", "b4_phi30", "b6_phi30", "b8_phi30"]
+    rows = items(report.differences_from_paper(fewer, PUBLISHED, ANGLES, RUNS))
     assert rows["Figure 5 widths"]["here"] == "2, 3, 4, 6, 8 m" and "b = 5, 7 m left out" in rows["Figure 5 widths"]["why"]
-    assert "Figure 6 friction angles" not in rows
 
 
 def test_scene_rows_name_the_figures_that_show_each_scene():

@@ -195,7 +195,8 @@ def test_the_dem_rules_ask_for_the_estimates(tmp_path):
     seen = set()
     for block in blocks:
         rule = re.match(r"rule (\w+):", block)
-        if rule is None or rule.group(1) not in ("dem_deposit", "dem_translate", "calibration_biaxial"):
+        if rule is None or rule.group(1) not in ("dem_deposit", "dem_translate", "calibration_biaxial",
+                                                 "calibration_sample"):
             continue
         wildcards = dict(re.findall(r"(\w+)=([^,\s]+)", re.search(r"wildcards: (.*)", block).group(1)))
         runtime = int(re.search(r"\bruntime=(\d+)", block).group(1))
@@ -209,9 +210,13 @@ def test_the_dem_rules_ask_for_the_estimates(tmp_path):
             expected = resources.translate_resources(
                 deposit("default", scene["b"]), scenes.translate_settings(DEM, fidelity("default"), scene,
                                                                           wildcards["stop"]))
+        elif name == "calibration_sample":
+            pressure = float(wildcards["sample"][1:].split("_seed")[0])
+            expected = resources.biaxial_sample_resources(
+                scenes.biaxial_sample_spec(DEM, fidelity("default"), pressure, 1))
         else:
             mu, rest = wildcards["test"][2:].split("_p")
             expected = resources.biaxial_resources(biaxial("default", float(mu), float(rest.split("_seed")[0])))
         assert (runtime, mem_mb) == (expected["runtime"], expected["mem_mb"]), block
         seen.add(name)
-    assert seen == {"dem_deposit", "dem_translate", "calibration_biaxial"}
+    assert seen == {"dem_deposit", "dem_translate", "calibration_biaxial", "calibration_sample"}

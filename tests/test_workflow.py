@@ -79,6 +79,8 @@ def test_dry_run_builds_the_whole_dag(tmp_path):
     assert jobs["dem_translate"] == jobs["slip"] == 2 * len(scenes) and jobs["dem_summary"] == 1
     assert jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(
         calibration["seeds"])
+    # one compressed sample per pressure and seed serves the tests of every mu_s
+    assert jobs["calibration_sample"] == len(calibration["pressures"]) * len(calibration["seeds"])
     assert jobs["calibration_table"] == 1 and jobs["scene_angles"] == 1
 
 
@@ -157,7 +159,7 @@ def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
     # The friction angle changes that scene's translations (its mu_s from the calibration),
     # not its deposit, not the calibration, not the other scenes and not the analytical stage.
     assert jobs["dem_translate"] == 2 and jobs["slip"] == 2
-    assert not {"dem_deposit", "calibration_biaxial", "calibration_table", "analytic_case", "analytic_sweep",
+    assert not {"dem_deposit", "calibration_sample", "calibration_biaxial", "calibration_table", "analytic_case", "analytic_sweep",
                 "analytic_location", "analytic_table2"} & set(jobs)
 
 

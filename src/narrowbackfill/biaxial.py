@@ -89,17 +89,61 @@ BIAXIAL = {
 }
 
 
-def validate_biaxial(spec) -> dict:
-    """Validated biaxial spec (defaults filled) or SpecError naming key, value and range."""
-    out = _spec.validate(spec, BIAXIAL, "biaxial")
+#: Keys of a test that act only after the isotropic compression: the friction change, the
+#: loading and the summary of its curve. The compression runs at mu_deposit whatever mu_s,
+#: so every other key shapes a compressed sample that the tests of every mu_s share: one
+#: sample per (confining pressure, seed) (workflow/yade/BIAXIAL.md, "Shared samples").
+LOADING_KEYS = ("mu_s", "axial_strain_max", "strain_rate_1_s", "inertial_number",
+                "output_points", "residual_from_fraction")
+#: Keys of the spec of a compressed sample.
+BIAXIAL_SAMPLE = {key: param for key, param in BIAXIAL.items() if key not in LOADING_KEYS}
+#: Sample keys that change no result (a test may differ from its sample in them).
+SAMPLE_KEYS_WITHOUT_EFFECT = ("checkpoint_every_s",)
+
+
+def _check_geometry(out: dict, name: str) -> None:
     r_min, r_max = out["radius_min_m"], out["radius_max_m"]
     if r_min > r_max:
-        raise SpecError(f"biaxial spec: key 'radius_min_m' = {r_min!r} exceeds radius_max_m "
+        raise SpecError(f"{name} spec: key 'radius_min_m' = {r_min!r} exceeds radius_max_m "
                         f"= {r_max!r}; allowed (0, radius_max_m]")
     for key in ("width_m", "height_m"):
         if out[key] < 10.0 * r_max:
-            raise SpecError(f"biaxial spec: key '{key}' = {out[key]!r} is below 10 "
+            raise SpecError(f"{name} spec: key '{key}' = {out[key]!r} is below 10 "
                             f"radius_max_m = {10 * r_max:g}; allowed [10 radius_max_m, 1000]")
+    n = particle_count(out)
+    if n < 20:
+        raise SpecError(f"{name} spec: keys 'width_m' = {out['width_m']!r}, 'height_m' = "
+                        f"{out['height_m']!r} give {n} discs; allowed at least 20")
+
+
+def validate_biaxial_sample(spec) -> dict:
+    """Validated spec of a compressed sample (BIAXIAL_SAMPLE) or SpecError."""
+    out = _spec.validate(spec, BIAXIAL_SAMPLE, "biaxial sample")
+    _check_geometry(out, "biaxial sample")
+    return out
+
+
+def sample_spec(spec: Mapping) -> dict:
+    """The sample part of a validated test spec: the spec of the sample it starts from."""
+    return {key: spec[key] for key in BIAXIAL_SAMPLE}
+
+
+def sample_mismatch(test_spec: Mapping, sample_spec_used: Mapping) -> str | None:
+    """None when a compressed sample of spec sample_spec_used is the one a test of the
+    validated test_spec starts from; otherwise the first differing key, as a sentence."""
+    for key in BIAXIAL_SAMPLE:
+        if key in SAMPLE_KEYS_WITHOUT_EFFECT:
+            continue
+        if sample_spec_used.get(key) != test_spec[key]:
+            return (f"key '{key}' is {sample_spec_used.get(key)!r} in the sample, "
+                    f"{test_spec[key]!r} in the test")
+    return None
+
+
+def validate_biaxial(spec) -> dict:
+    """Validated biaxial spec (defaults filled) or SpecError naming key, value and range."""
+    out = _spec.validate(spec, BIAXIAL, "biaxial")
+    _check_geometry(out, "biaxial")
     given = [k for k in ("strain_rate_1_s", "inertial_number") if out[k] is not None]
     if len(given) != 1:
         detail = ("neither is given" if not given else
@@ -115,10 +159,6 @@ def validate_biaxial(spec) -> dict:
                         f"leaves no curve row in the residual window (residual_from_fraction "
                         f"= {out['residual_from_fraction']!r}); allowed [ceil(1 / (1 - "
                         f"residual_from_fraction)), 100000]")
-    n = particle_count(out)
-    if n < 20:
-        raise SpecError(f"biaxial spec: keys 'width_m' = {out['width_m']!r}, 'height_m' = "
-                        f"{out['height_m']!r} give {n} discs; allowed at least 20")
     return out
 
 

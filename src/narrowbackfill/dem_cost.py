@@ -29,14 +29,24 @@ def deposit_particle_steps(sample: dict) -> float:
 
 
 def run_particle_steps(meta: dict) -> float:
-    """Particle-steps of a wall run or a biaxial test (a fixed number of discs throughout)."""
-    return float(meta["n_particles"] * meta["steps"]["total"])
+    """Particle-steps of a wall run or a biaxial test (a fixed number of discs throughout).
+    A biaxial test started from a shared compressed sample counts only the steps it ran
+    (steps.this_job): the compression is the sample's."""
+    steps = meta["steps"]
+    return float(meta["n_particles"] * steps.get("this_job", steps["total"]))
 
 
-def cost_rows(samples: list[dict], wall_runs: list[dict], biaxial_tests: list[dict]) -> pd.DataFrame:
-    """One row per stage (calibration, deposition, wall translation) and a total: runs,
-    particle-steps and YADE wall-clock seconds."""
-    stages = [("calibration (biaxial)", biaxial_tests, run_particle_steps),
+def sample_particle_steps(sample: dict) -> float:
+    """Particle-steps of the compression of a shared biaxial sample."""
+    return float(sample["n_particles"] * sample["steps"])
+
+
+def cost_rows(samples: list[dict], wall_runs: list[dict], biaxial_tests: list[dict],
+              biaxial_samples: list[dict] = ()) -> pd.DataFrame:
+    """One row per stage (calibration: the compressed samples and the tests; deposition; wall
+    translation) and a total: runs, particle-steps and YADE wall-clock seconds."""
+    stages = [("calibration (compressed samples)", list(biaxial_samples), sample_particle_steps),
+              ("calibration (biaxial tests)", biaxial_tests, run_particle_steps),
               ("deposition", samples, deposit_particle_steps),
               ("wall translation", wall_runs, run_particle_steps)]
     rows = [{"stage": name, "runs": len(records), "particle_steps": sum(map(cost, records)),

@@ -273,6 +273,7 @@ def recommend(points: pd.DataFrame, reference: str) -> dict:
 def describe_point(level: dict, base: str, overrides: dict) -> str:
     """A short label of a point: its base level and what it overrides."""
     short = {"radius_scale": "radii x", "inertial_number": "I", "wall_speed": "v", "tolerance": "tol",
+             "layer_tolerance": "layer tol",
              "n_layers": "layers", "damping": "damping", "dt_safety": "dt safety", "min_particles_across": "min across"}
     parts = [f"{short.get(key, key)} {value:g}" for key, value in sorted(overrides.items())
              if key in short and isinstance(value, (int, float))]

@@ -172,8 +172,8 @@ def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, 
     if missing:
         rows.append({"item": "Figure 5 widths", "paper": ", ".join(f"{b:g}" for b in published["figure5_widths"]) + " m",
                      "here": ", ".join(f"{b:g}" for b in widths) + " m",
-                     "why": f"b = {', '.join(f'{b:g}' for b in missing)} m left out of the default build for its "
-                            "run time; add scenes to dem.scenes and dem.figures.width_scenes to run them"})
+                     "why": f"b = {', '.join(f'{b:g}' for b in missing)} m left out of dem.figures.width_scenes; "
+                            "add scenes to dem.scenes and dem.figures.width_scenes to run them"})
     phis = sorted({float(scenes[name]["phi"]) for name in figures["phi_scenes"] if "phi" in scenes[name]})
     if phis != sorted(published["figure6_phis"]):
         rows.append({"item": "Figure 6 friction angles", "paper": ", ".join(f"{p:g}" for p in published["figure6_phis"])

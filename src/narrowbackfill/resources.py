@@ -134,13 +134,28 @@ def translate_steps(deposit: dict, settings: dict) -> int:
     return math.ceil((travel_s + TRANSLATE_SETTLE_S) / dt)
 
 
-def biaxial_steps(spec: dict) -> int:
+def _biaxial_time_step(spec: dict) -> float:
     density = spec.get("density_kg_m3", BIAXIAL_DENSITY_KG_M3)
-    dt = time_step(spec["radius_min_m"], density, spec["kn_particle_N_m"], spec["dt_safety"])
+    return time_step(spec["radius_min_m"], density, spec["kn_particle_N_m"], spec["dt_safety"])
+
+
+def _biaxial_preparation_s(spec: dict) -> float:
+    return BIAXIAL_PREPARATION_S + BIAXIAL_PREPARATION_KPA_S / spec["confining_kPa"]
+
+
+def biaxial_sample_steps(spec: dict) -> int:
+    """Steps of the compression of a shared biaxial sample (the preparation)."""
+    return math.ceil(_biaxial_preparation_s(spec) / _biaxial_time_step(spec))
+
+
+def biaxial_steps(spec: dict) -> int:
+    """Steps of a biaxial test: the axial loading, plus the preparation's time as the allowance
+    for the relaxation after the friction change (a test from a shared sample runs no
+    compression; the friction relaxation took at most 15,800 steps, mu_s = 0 at 10 kPa)."""
+    density = spec.get("density_kg_m3", BIAXIAL_DENSITY_KG_M3)
     diameter = spec["radius_min_m"] + spec["radius_max_m"]
     rate = spec["inertial_number"] / (diameter * math.sqrt(density / (spec["confining_kPa"] * 1000.0)))
-    preparation_s = BIAXIAL_PREPARATION_S + BIAXIAL_PREPARATION_KPA_S / spec["confining_kPa"]
-    return math.ceil((preparation_s + spec["axial_strain_max"] / rate) / dt)
+    return math.ceil((_biaxial_preparation_s(spec) + spec["axial_strain_max"] / rate) / _biaxial_time_step(spec))
 
 
 def runtime_minutes(particle_steps: float, stage: str) -> int:
@@ -168,6 +183,13 @@ def translate_resources(deposit: dict, settings: dict) -> dict:
     """The same for a dem_translate job: the deposit's particles, the wall run's steps."""
     particles, steps = deposit_particles(deposit), translate_steps(deposit, settings)
     return {"runtime": runtime_minutes(particles * steps, "translate"), "mem_mb": memory_mb(particles),
+            "particles": particles, "steps": steps}
+
+
+def biaxial_sample_resources(spec: dict) -> dict:
+    """The same for a calibration_sample job (the compression of a shared sample)."""
+    particles, steps = biaxial_particles(spec), biaxial_sample_steps(spec)
+    return {"runtime": runtime_minutes(particles * steps, "biaxial"), "mem_mb": memory_mb(particles),
             "particles": particles, "steps": steps}
 
 

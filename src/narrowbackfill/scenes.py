@@ -7,6 +7,7 @@ scripts validate again. Units: m, m/s, N/m, kN/m3; friction as coefficients.
 
 from __future__ import annotations
 
+from . import biaxial
 from .dem import analysis
 
 CHECKPOINT_EVERY_S = 60.0
@@ -51,6 +52,7 @@ def deposit_spec(dem: dict, fidelity: dict, b_m: float, seed: int) -> dict:
         "damping": fidelity["damping"],
         "dt_safety": fidelity["dt_safety"],
         "tolerance": fidelity["tolerance"],
+        **({"layer_tolerance": fidelity["layer_tolerance"]} if fidelity.get("layer_tolerance") is not None else {}),
         "checkpoint_every_s": CHECKPOINT_EVERY_S,
         "max_steps": fidelity["max_steps"],
     }
@@ -111,6 +113,19 @@ def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | No
 def biaxial_name(mu_s: float, pressure_kPa: float, seed: int) -> str:
     """Name of one biaxial test, e.g. 'mu1.5_p20_seed1'."""
     return f"mu{mu_s:g}_p{pressure_kPa:g}_seed{seed}"
+
+
+def biaxial_sample_name(pressure_kPa: float, seed: int) -> str:
+    """Name of one compressed biaxial sample, shared by the tests of every mu_s: 'p20_seed1'."""
+    return f"p{pressure_kPa:g}_seed{seed}"
+
+
+def biaxial_sample_spec(dem: dict, fidelity: dict, pressure_kPa: float, seed: int) -> dict:
+    """Spec of the compressed sample of the biaxial tests at this pressure and seed: a test's
+    spec without the keys that act after the compression (biaxial.LOADING_KEYS)."""
+    any_mu_s = 0.0  # the compression runs at mu_deposit: mu_s does not enter the sample
+    test = biaxial_spec(dem, fidelity, any_mu_s, pressure_kPa, seed)
+    return {key: value for key, value in test.items() if key not in biaxial.LOADING_KEYS}
 
 
 def biaxial_spec(dem: dict, fidelity: dict, mu_s: float, pressure_kPa: float, seed: int) -> dict:

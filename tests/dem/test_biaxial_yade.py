@@ -95,7 +95,8 @@ def test_meta(smoke_runs):
     assert 250 < meta["n_particles"] < 400
     assert 0.1 < meta["porosity_after_compression"] < 0.3
     assert meta["dt_s"] > 0 and meta["yade_version"]
-    assert set(meta["steps"]) == {"compression", "friction", "loading", "total"}
+    assert set(meta["steps"]) == {"compression", "friction", "loading", "total", "this_job"}
+    assert meta["steps"]["this_job"] == meta["steps"]["total"] and meta["sample"] is None  # one process
     assert meta["contacts_updated_at_friction_change"] > 0
     # Table 1 in series at every contact, whatever the radii: 37.5 and 31.25 MN/m
     assert meta["contact_stiffness_N_m"]["kn"] == pytest.approx([37.5e6, 37.5e6])
@@ -116,6 +117,53 @@ def test_deterministic_for_a_seed(smoke_runs):
     meta_a = json.loads((a / "meta.json").read_text())
     meta_b = json.loads((b / "meta.json").read_text())
     assert without_timing(meta_a) == without_timing(meta_b)
+
+
+SAMPLE_KEYS = [key for key in SMOKE_BIAXIAL if key not in (
+    "mu_s", "axial_strain_max", "strain_rate_1_s", "inertial_number", "output_points", "residual_from_fraction")]
+
+
+@pytest.fixture(scope="module")
+def shared_sample(tmp_path_factory):
+    """One compressed sample and two tests (mu_s 1.5 and 0.3) started from it."""
+    if not yade_available():
+        pytest.skip("YADE (Debian package) not installed")
+    root = tmp_path_factory.mktemp("shared")
+    sample = root / "sample"
+    spec = write(root / "sample.json", {key: SMOKE_BIAXIAL[key] for key in SAMPLE_KEYS})
+    run_script("biaxial.py", "--spec", spec, "--out", sample, "--compress-only", timeout=120)
+    tests = {}
+    for mu_s in (1.5, 0.3):
+        out = root / f"mu{mu_s:g}"
+        test_spec = write(root / f"test_{mu_s:g}.json", {**SMOKE_BIAXIAL, "mu_s": mu_s})
+        run_script("biaxial.py", "--spec", test_spec, "--sample", sample, "--out", out, timeout=120)
+        tests[mu_s] = json.loads((out / "meta.json").read_text())
+    return {"dir": sample, "meta": json.loads((sample / "sample.json").read_text()), "tests": tests}
+
+
+def test_a_shared_sample_is_compressed_once_for_every_mu_s(shared_sample, smoke_runs):
+    sample, tests = shared_sample["meta"], shared_sample["tests"]
+    assert sample["complete"] and sample["stage"] == "biaxial_sample"
+    assert sorted(p.name for p in shared_sample["dir"].iterdir()) == ["sample.json", "state.yade.gz"]
+    one_run = json.loads((smoke_runs[0]["dir"] / "meta.json").read_text())
+    # the same compression as a test run in one process: same steps, same porosity
+    assert sample["steps"] == one_run["steps"]["compression"]
+    assert sample["porosity"] == pytest.approx(one_run["porosity_after_compression"], abs=1e-9)
+    for mu_s, meta in tests.items():
+        assert meta["mu_s"] == mu_s and meta["sample"]["steps"] == sample["steps"]
+        assert meta["steps"]["this_job"] == meta["steps"]["friction"] + meta["steps"]["loading"]
+        assert meta["steps"]["total"] == sample["steps"] + meta["steps"]["this_job"]
+    # friction still orders the strength
+    assert tests[1.5]["peak"]["q_over_p"] > tests[0.3]["peak"]["q_over_p"]
+
+
+def test_a_test_refuses_a_sample_of_another_spec(shared_sample, tmp_path):
+    spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, "confining_kPa": 40.0})
+    proc = run_script("biaxial.py", "--spec", spec, "--sample", shared_sample["dir"], "--out", tmp_path / "out",
+                      check=False, timeout=60)
+    assert proc.returncode == 2
+    assert "'confining_kPa'" in proc.stderr and "compressed for another test" in proc.stderr
+    assert not (tmp_path / "out" / "meta.json").exists()
 
 
 @pytest.mark.parametrize("change, key", [({"mu_s": -0.5}, "mu_s"), ({"shape": "disc"}, "shape"),

@@ -44,6 +44,7 @@ def test_valid_specs_get_defaults_and_types():
     ("tolerance", float("nan"), ["tolerance", "nan"]),
     ("radius_min_m", 0.06, ["radius_min_m", "0.06", "radius_max_m"]),
     ("b_m", 0.1, ["b_m", "0.1", "4 radius_max_m"]),
+    ("layer_tolerance", 1e-4, ["layer_tolerance", "0.0001", "below tolerance", "[tolerance, 1)"]),
 ])
 def test_deposit_spec_errors_name_key_value_range(key, value, words):
     with pytest.raises(specmod.SpecError) as info:

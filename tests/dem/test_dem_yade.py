@@ -273,6 +273,23 @@ def test_resume_after_kill_and_no_listening_socket(deposit_copy, tmp_path):
     assert not list(out.glob("checkpoint*"))
 
 
+def test_layers_before_the_last_settle_to_layer_tolerance(smoke_deposit, tmp_path):
+    strict = load_json(Path(smoke_deposit["dir"]) / "sample.json")
+    spec = write_spec(tmp_path / "loose_layers.json", SMOKE_DEPOSIT, layer_tolerance=0.01)
+    out = tmp_path / "deposit"
+    run_script("deposit.py", "--spec", spec, "--out", out)
+    loose = load_json(out / "sample.json")
+    phases = {phase["phase"]: phase for phase in loose["phase_steps"]}
+    tolerance = loose["spec"]["tolerance"]
+    assert phases["layer 1/3"]["unbalanced_force"] <= 0.01 and phases["layer 2/3"]["unbalanced_force"] <= 0.01
+    assert max(phases["layer 1/3"]["unbalanced_force"], phases["layer 2/3"]["unbalanced_force"]) > tolerance
+    for name in ("layer 3/3", "trim", "rescale"):  # the last layer brings the column to tolerance
+        assert phases[name]["unbalanced_force"] <= tolerance
+    assert loose["steps"] < strict["steps"]
+    assert loose["porosity"] == pytest.approx(strict["porosity"], abs=0.02)
+    assert loose["highest_disc_top_m"] >= loose["fill_top_m"]
+
+
 def test_blow_up_is_detected(deposit_copy, tmp_path):
     spec = write_spec(tmp_path / "absurd.json", SMOKE_TRANSLATE, dt_safety=50)
     out = tmp_path / "translate"

@@ -154,7 +154,8 @@ def test_every_job_went_through_the_scheduler(slurm_build):
     log, queue = slurm_build["log"], slurm_build["queue"]
     planned = job_stats(log)
     total = sum(planned.values())
-    assert {"dem_deposit", "dem_translate", "calibration_biaxial", "slip", "figure", "analytic_case"} <= set(planned)
+    assert {"dem_deposit", "dem_translate", "calibration_sample", "calibration_biaxial", "slip", "figure",
+            "analytic_case"} <= set(planned)
     submitted = re.findall(r"Job (\d+) has been submitted with SLURM jobid (\d+)", log)
     assert len(submitted) == total and len({job for job, _ in submitted}) == total
     slurm_ids = {slurm_id for _, slurm_id in submitted}
@@ -196,7 +197,9 @@ def test_dem_jobs_asked_for_their_estimated_resources(slurm_build):
                 "rule_dem_translate": resources.translate_resources(
                     deposit, scenes.translate_settings(dem, fidelity, dem["scenes"][SCENE], "plateau")),
                 "rule_calibration_biaxial": resources.biaxial_resources(
-                    scenes.biaxial_spec(dem, fidelity, 1.5, 20, 1))}
+                    scenes.biaxial_spec(dem, fidelity, 1.5, 20, 1)),
+                "rule_calibration_sample": resources.biaxial_sample_resources(
+                    scenes.biaxial_sample_spec(dem, fidelity, 20, 1))}
     seen = set()
     for job in slurm_build["queue"].values():
         assert job["cpus"] == "1"
@@ -207,6 +210,8 @@ def test_dem_jobs_asked_for_their_estimated_resources(slurm_build):
         if rule == "rule_dem_translate" and "plateau" not in job["comment"]:
             continue
         if rule == "rule_calibration_biaxial" and "mu1.5" not in job["comment"]:
+            continue
+        if rule == "rule_calibration_sample" and "p20" not in job["comment"]:
             continue
         seen.add(rule)
         assert parse_limit_minutes(job["limit"]) == expected[rule]["runtime"], job

@@ -1,10 +1,35 @@
 # Stage 1 of DESIGN.md: biaxial tests over a grid of mu_s and confining pressures, then the
-# phi(mu_s) table that turns a scene's phi into its mu_s.
+# phi(mu_s) table that turns a scene's phi into its mu_s. The isotropic compression runs at
+# mu_deposit whatever mu_s, so one compressed sample per pressure and seed serves every mu_s.
+
+
+rule calibration_sample:
+    input:
+        engine=CALIBRATION_ENGINE_SOURCES,
+    output:
+        spec="results/calibration/samples/{fidelity}/{sample}/spec.json",
+        state="results/calibration/samples/{fidelity}/{sample}/state.yade.gz",
+        sample="results/calibration/samples/{fidelity}/{sample}/sample.json",
+    log:
+        "logs/calibration/{fidelity}/sample_{sample}.log",
+    benchmark:
+        "results/benchmarks/calibration_sample/{fidelity}_{sample}.tsv"
+    params:
+        spec=biaxial_sample_spec_of,
+        yade_python=YADE_PYTHON,
+    threads: 1
+    resources:
+        runtime=dem_runtime("calibration_sample"),
+        mem_mb=dem_mem_mb("calibration_sample"),
+    conda:
+        "../envs/narrowbackfill.yaml"
+    script:
+        "../scripts/calibration_sample.py"
 
 
 rule calibration_biaxial:
     input:
-        engine=CALIBRATION_ENGINE_SOURCES,
+        unpack(biaxial_inputs),
     output:
         spec="results/calibration/biaxial/{fidelity}/{test}/spec.json",
         curve="results/calibration/biaxial/{fidelity}/{test}/curve.csv",

@@ -200,6 +200,8 @@ def report_inputs(wildcards):
         "samples": [f"results/dem/{FIDELITY}/deposits/{deposit}/sample.json" for deposit in main_deposits()],
         "wall_metas": [f"{scene_run(scene, stop)}/meta.json" for scene, stop in dem_runs()],
         "biaxial_metas": [f"results/calibration/biaxial/{FIDELITY}/{test}/meta.json" for test in biaxial_tests()],
+        "biaxial_samples": [f"results/calibration/samples/{FIDELITY}/{sample}/sample.json"
+                            for sample in biaxial_samples()],
         "benchmarks": benchmark_files(),
         "paper": "config/paper.yaml",
         "captions": "report/captions.yaml",
@@ -237,6 +239,7 @@ def benchmark_files():
         *[f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_{stop}.tsv" for scene, stop in dem_runs()],
         f"results/benchmarks/dem_summary/{FIDELITY}.tsv",
         *[f"results/benchmarks/slip/{FIDELITY}_{scene}_{stop}.tsv" for scene, stop in dem_runs()],
+        *[f"results/benchmarks/calibration_sample/{FIDELITY}_{sample}.tsv" for sample in biaxial_samples()],
         *[f"results/benchmarks/calibration_biaxial/{FIDELITY}_{test}.tsv" for test in biaxial_tests()],
         f"results/benchmarks/calibration_table/{FIDELITY}.tsv",
         f"results/benchmarks/scene_angles/{FIDELITY}.tsv",
@@ -359,10 +362,32 @@ def biaxial_tests():
             for pressure in CALIBRATION["pressures"] for seed in CALIBRATION["seeds"]]
 
 
-def biaxial_spec_of(wildcards):
-    mu, rest = wildcards.test[2:].split("_p")
+def biaxial_samples():
+    return [scenes.biaxial_sample_name(pressure, seed) for pressure in CALIBRATION["pressures"]
+            for seed in CALIBRATION["seeds"]]
+
+
+def biaxial_test_grid(test):
+    """(mu_s, pressure kPa, seed) of a test name mu<mu>_p<pressure>_seed<seed>."""
+    mu, rest = test[2:].split("_p")
     pressure, seed = rest.split("_seed")
-    return scenes.biaxial_spec(DEM, FIDELITIES[wildcards.fidelity], float(mu), float(pressure), int(seed))
+    return float(mu), float(pressure), int(seed)
+
+
+def biaxial_spec_of(wildcards):
+    return scenes.biaxial_spec(DEM, FIDELITIES[wildcards.fidelity], *biaxial_test_grid(wildcards.test))
+
+
+def biaxial_sample_spec_of(wildcards):
+    pressure, seed = wildcards.sample[1:].split("_seed")
+    return scenes.biaxial_sample_spec(DEM, FIDELITIES[wildcards.fidelity], float(pressure), int(seed))
+
+
+def biaxial_inputs(wildcards):
+    _, pressure, seed = biaxial_test_grid(wildcards.test)
+    folder = f"results/calibration/samples/{wildcards.fidelity}/{scenes.biaxial_sample_name(pressure, seed)}"
+    return {"engine": CALIBRATION_ENGINE_SOURCES, "sample": f"{folder}/sample.json",
+            "sample_state": f"{folder}/state.yade.gz"}
 
 
 def calibration_inputs(wildcards):
@@ -392,9 +417,14 @@ def biaxial_job_resources(wildcards):
     return scheduler_resources.biaxial_resources(biaxial_spec_of(wildcards))
 
 
+def biaxial_sample_job_resources(wildcards):
+    return scheduler_resources.biaxial_sample_resources(biaxial_sample_spec_of(wildcards))
+
+
 # {"runtime", "mem_mb", "particles", "steps"} of one job, by DEM rule.
 DEM_JOB_RESOURCES = {"dem_deposit": deposit_job_resources, "dem_translate": translate_job_resources,
-                     "calibration_biaxial": biaxial_job_resources}
+                     "calibration_biaxial": biaxial_job_resources,
+                     "calibration_sample": biaxial_sample_job_resources}
 
 
 def dem_runtime(rule):

@@ -40,6 +40,7 @@ $defs:
       damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: "(-)"}
       dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
       tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+      layer_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
       history_points: {type: integer, minimum: 2, maximum: 100000}
       max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
       biaxial:
@@ -240,5 +241,6 @@ properties:
                 damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: "(-)"}
                 dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
                 tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+                layer_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
                 history_points: {type: integer, minimum: 2, maximum: 100000}
                 max_steps: {type: integer, minimum: 1000, maximum: 10000000000}

@@ -10,5 +10,6 @@ from narrowbackfill.io import write_text
 
 write_text(json_text(snakemake.params.spec), snakemake.output.spec)
 run_yade_stage(snakemake.params.yade_python, "workflow/yade/biaxial.py",
-               ["--spec", snakemake.output.spec, "--out", str(Path(snakemake.output.meta).parent)],
+               ["--spec", snakemake.output.spec, "--sample", str(Path(snakemake.input.sample).parent),
+                "--out", str(Path(snakemake.output.meta).parent)],
                snakemake.log[0])

@@ -56,12 +56,13 @@ for path in snakemake.input.samples:
     with open(path) as stream:
         samples[Path(path).parent.name] = json.load(stream)
 records = {}
-for name in ("wall_metas", "biaxial_metas"):
+for name in ("wall_metas", "biaxial_metas", "biaxial_samples"):
     records[name] = []
     for path in snakemake.input[name]:
         with open(path) as stream:
             records[name].append(json.load(stream))
-dem_cost = cost_rows(list(samples.values()), records["wall_metas"], records["biaxial_metas"])
+dem_cost = cost_rows(list(samples.values()), records["wall_metas"], records["biaxial_metas"],
+                     records["biaxial_samples"])
 angles = pd.read_csv(snakemake.input.scene_angles)
 scene_table = report.scene_rows(config, angles)
 differences = report.differences_from_paper(config, paper["dem_model"], angles, dem_runs)

@@ -1,19 +1,25 @@
 """2-D biaxial test of the wall scenes' disc material in a periodic cell (calibration stage).
 
-    /usr/bin/python3 workflow/yade/biaxial.py --spec SPEC.json --out DIR
+    /usr/bin/python3 workflow/yade/biaxial.py --spec SAMPLE_SPEC.json --out DIR --compress-only
+    /usr/bin/python3 workflow/yade/biaxial.py --spec SPEC.json --sample DIR --out DIR2
+    /usr/bin/python3 workflow/yade/biaxial.py --spec SPEC.json --out DIR2
 
 Phases: compression (loose periodic cloud, grain friction mu_deposit, isotropic
 compression to confining_kPa by a dynamic cell), friction (friction raised to mu_s on the
 material and on every existing contact, relaxed at the confining stress by a stiffness
 servo), loading (axial true strain rate constant, lateral stress servo-controlled at
-confining_kPa, to axial_strain_max). Writes DIR/curve.csv and, last, DIR/meta.json (the
-completion marker). See workflow/yade/BIAXIAL.md for the method, the conventions and every
+confining_kPa, to axial_strain_max). --compress-only runs the compression alone and writes
+the compressed sample, DIR/state.yade.gz and, last, DIR/sample.json; --sample starts a test
+from such a sample (the compression runs at mu_deposit, so the tests of every mu_s share
+it); without either the test runs all three phases. A test writes DIR2/curve.csv and, last,
+DIR2/meta.json (the completion marker). See workflow/yade/BIAXIAL.md for the method, the conventions and every
 output key. Exit codes: 0 done, 2 refused spec, 3 run failed.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import time
 from pathlib import Path
@@ -36,7 +42,27 @@ def parse(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--spec", required=True, help="biaxial spec JSON")
     parser.add_argument("--out", required=True, help="output directory")
-    return parser.parse_args(argv)
+    parser.add_argument("--compress-only", action="store_true",
+                        help="run the compression only and save the sample (spec: a sample spec)")
+    parser.add_argument("--sample", help="directory of a compressed sample to start the test from")
+    args = parser.parse_args(argv)
+    if args.compress_only and args.sample:
+        parser.error("--compress-only and --sample exclude each other")
+    return args
+
+
+def load_sample(directory, spec):
+    """sample.json of a compressed sample, checked against the test's spec."""
+    path = Path(directory) / "sample.json"
+    if not path.exists():
+        raise specmod.SpecError(f"sample {directory}: no sample.json (compression not finished)")
+    sample = json.loads(path.read_text())
+    if not sample.get("complete") or not (Path(directory) / "state.yade.gz").exists():
+        raise specmod.SpecError(f"sample {directory}: not complete (sample.json or state.yade.gz)")
+    mismatch = biaxial.sample_mismatch(spec, sample["spec"])
+    if mismatch:
+        raise specmod.SpecError(f"sample {directory} was compressed for another test: {mismatch}")
+    return sample
 
 
 # --- scene ----------------------------------------------------------------------------
@@ -215,6 +241,36 @@ def step_n(n, where):
 
 # --- phases ---------------------------------------------------------------------------
 
+def write_sample(out, spec, spec_hash, state, wall_clock_s, wall_clock_this_run_s):
+    """The compressed sample: state.yade.gz, then sample.json (the completion marker)."""
+    O = _scene.O
+    record = state["phases"]["compression"]
+    _scene.save_state_atomic(out / "state.yade.gz")
+    sample = {
+        "complete": True,
+        "stage": "biaxial_sample",
+        "spec": spec,
+        "spec_hash": spec_hash,
+        "seed": spec["seed"],
+        "confining_kPa": spec["confining_kPa"],
+        "yade_version": _scene.yade_version(),
+        "n_particles": state["n_particles"],
+        "disc_area_m2": state["disc_area_m2"],
+        "steps": O.iter,
+        "compression": record,
+        "porosity": record["porosity"],
+        "cell_m": record["cell_m"],
+        "state_digest": _scene.state_digest(),
+        "timing": {"wall_clock_s": wall_clock_s,
+                   "particle_steps_per_s": state["n_particles"] * O.iter / max(wall_clock_s, 1e-9),
+                   "resumed": state["resumed"],
+                   "total_wall_clock_s_this_run": wall_clock_this_run_s},
+    }
+    runtime.atomic_write_json(out / "sample.json", sample)
+    log(f"[biaxial] sample done: {state['n_particles']} discs at {spec['confining_kPa']:g} kPa, "
+        f"porosity {record['porosity']:.4f}, {O.iter} steps, {runtime.format_duration(wall_clock_s)}")
+
+
 def equilibrate(spec, state, guard, checkpointer, progress, label, elapsed):
     """Run until both axis stresses are within stress_tolerance of the confining stress
     and unbalancedForce() <= tolerance (at least two checks)."""
@@ -270,10 +326,15 @@ def row_targets(spec, rate, dt):
 
 def main(argv):
     args = parse(argv)
-    spec = biaxial.validate_biaxial(specmod.load_json(args.spec))
+    raw = specmod.load_json(args.spec)
+    spec = (biaxial.validate_biaxial_sample(raw) if args.compress_only
+            else biaxial.validate_biaxial(raw))
+    sample = load_sample(args.sample, spec) if args.sample else None
+    phases_run = PHASES[:1] if args.compress_only else PHASES
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    for name in ("meta.json", "curve.csv"):
+    markers = ("sample.json", "state.yade.gz") if args.compress_only else ("meta.json", "curve.csv")
+    for name in markers:
         if (out / name).exists():
             (out / name).unlink()  # an old completion marker must not survive a rerun
     yade, O, W = _scene.import_yade()
@@ -281,28 +342,37 @@ def main(argv):
 
     wall_start = time.time()
     spec_hash = specmod.spec_hash(spec)
-    checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
-    rate = biaxial.strain_rate_of(spec)
+    run_hash = specmod.spec_hash({"spec": spec, "sample_spec_hash": sample["spec_hash"]}) if sample else spec_hash
+    checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], run_hash)
     p = spec["confining_kPa"]
+    rate = None if args.compress_only else biaxial.strain_rate_of(spec)
 
     state = checkpointer.load()
-    if state is None:
+    if state is None and sample is not None:
+        O.load(str(Path(args.sample) / "state.yade.gz"))
+        state = {"phase": 1, "phase_info": {}, "phases": {"compression": sample["compression"]},
+                 "rows": [], "resumed": 0, "wall_clock_s": 0.0, "first_iter": O.iter,
+                 "n_particles": sample["n_particles"], "disc_area_m2": sample["disc_area_m2"]}
+        log(f"[biaxial] started from the compressed sample {args.sample} ({state['n_particles']} "
+            f"discs, step {O.iter})")
+    elif state is None:
         n = build(spec)
         _scene.fix_tags(spec_hash[:16])
         state = {"phase": 0, "phase_info": {}, "phases": {}, "rows": [], "resumed": 0,
-                 "wall_clock_s": 0.0, "n_particles": n, "disc_area_m2": disc_area()}
+                 "wall_clock_s": 0.0, "first_iter": 0, "n_particles": n, "disc_area_m2": disc_area()}
         log(f"[biaxial] {n} discs in a periodic cell {O.cell.size[0]:.4g} x "
             f"{O.cell.size[1]:.4g} x 1 m (loose cloud, solid fraction "
             f"{spec['cloud_solid_fraction']:g})")
     else:
         state["resumed"] += 1
+        state.setdefault("first_iter", 0)
     run_start, clock_base = time.time(), state["wall_clock_s"]
 
     def elapsed():
         return clock_base + (time.time() - run_start)
 
     guard = Guard(p)
-    while state["phase"] < len(PHASES):
+    while state["phase"] < len(phases_run):
         phase = PHASES[state["phase"]]
         info = state["phase_info"]
         progress = runtime.Progress(phase, log, step_fraction=0.05, max_silence_s=30.0)
@@ -388,6 +458,10 @@ def main(argv):
         state["phase"] += 1
         state["phase_info"] = {}
 
+    if args.compress_only:
+        write_sample(out, spec, spec_hash, state, elapsed(), time.time() - wall_start)
+        checkpointer.remove()
+        return
     # --- outputs ------------------------------------------------------------------------
     rows = state["rows"]
     columns = {name: np.array([r[i] for r in rows], dtype=float)
@@ -427,8 +501,11 @@ def main(argv):
         "strain_rate_1_s": rate,
         "inertial_number": biaxial.inertial_number(rate, d, spec["density_kg_m3"], p),
         "inertial_number_definition": biaxial.INERTIAL_NUMBER_DEFINITION,
-        "steps": {**{k: phases[k]["steps"] for k in PHASES}, "total": steps_total},
+        "steps": {**{k: phases[k]["steps"] for k in PHASES}, "total": steps_total,
+                  "this_job": steps_total - state["first_iter"]},
         "phases": phases,
+        "sample": ({"dir": str(Path(args.sample).resolve()), "spec_hash": sample["spec_hash"],
+                    "steps": sample["steps"]} if sample else None),
         "sigma_3_during_loading_kPa": {"mean": float(np.mean(sigma3)),
                                        "min": float(np.min(sigma3)),
                                        "max": float(np.max(sigma3)),
@@ -445,7 +522,8 @@ def main(argv):
                        "(dilation negative), from the start of loading",
         "curve_columns": CURVE_COLUMNS,
         "timing": {"wall_clock_s": wall_clock,
-                   "particle_steps_per_s": state["n_particles"] * steps_total / max(wall_clock, 1e-9),
+                   "particle_steps_per_s": state["n_particles"] * (steps_total - state["first_iter"])
+                   / max(wall_clock, 1e-9),
                    "resumed": state["resumed"],
                    "phases": {k: {"wall_clock_s": phases[k]["wall_clock_s"],
                                   "particle_steps_per_s": phases[k]["particle_steps_per_s"]}

@@ -84,7 +84,16 @@ def measured_porosity(spec, low_m, high_m):
     return analysis.porosity_in_strip(ys, rs, spec["b_m"], low_m, high_m)
 
 
-def settle(spec, guard, checkpointer, progress, state, label, phase_fraction, elapsed):
+def phase_tolerance(spec, kind, k):
+    """Equilibrium criterion of a phase: layer_tolerance for the layers before the last (the
+    next layer only needs a landed surface; the last settle brings the whole column to
+    tolerance), tolerance for the rest."""
+    if kind == "layer" and k < spec["n_layers"] - 1 and spec["layer_tolerance"] is not None:
+        return spec["layer_tolerance"]
+    return spec["tolerance"]
+
+
+def settle(spec, tolerance, guard, checkpointer, progress, state, label, phase_fraction, elapsed):
     """Run to unbalancedForce() <= tolerance; checks, checkpoints, progress lines."""
     O = _scene.O
     start = O.iter
@@ -98,7 +107,7 @@ def settle(spec, guard, checkpointer, progress, state, label, phase_fraction, el
         unbalanced = _scene.U.unbalancedForce()
         progress.update(phase_fraction, f"{label} step {O.iter} dt {O.dt:.3g}s "
                                         f"unbalanced {unbalanced:.3g}")
-        if O.iter - start >= 2 * every and unbalanced <= spec["tolerance"]:
+        if O.iter - start >= 2 * every and unbalanced <= tolerance:
             return O.iter - start, unbalanced
         if checkpointer.due():
             state["wall_clock_s"] = elapsed()
@@ -170,6 +179,12 @@ def main(argv):
                     f"porosity estimate {state['porosity_est']:.4f}")
             elif kind == "trim":
                 top = cushion + H
+                reached = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
+                if reached < top:  # layers sized from a packing that kept settling afterwards
+                    raise RunError(f"the settled fill reaches {reached:.4g} m, below its top "
+                                   f"cushion_m + H_m = {top:g} m: the layers were sized from a "
+                                   f"packing that was not settled; lower layer_tolerance "
+                                   f"(now {spec['layer_tolerance']})")
                 doomed = [body.id for body in _scene.discs() if body.state.pos[1] > top]
                 for body_id in doomed:
                     O.bodies.erase(body_id)
@@ -195,8 +210,8 @@ def main(argv):
             state["initialised"] = True
             state["layer_of"] = {str(key): value for key, value in layer_of.items()}
             guard.reset_energy()
-        steps, unbalanced = settle(spec, guard, checkpointer, progress, state, label, fraction,
-                                   elapsed)
+        steps, unbalanced = settle(spec, phase_tolerance(spec, kind, k), guard, checkpointer,
+                                   progress, state, label, fraction, elapsed)
         state["phase_steps"].append({"phase": label, "steps": steps, "dt_s": O.dt,
                                      "unbalanced_force": unbalanced})
         state["phase"] += 1

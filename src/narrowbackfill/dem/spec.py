@@ -75,6 +75,11 @@ DEPOSIT = {
     "ks_wall_N_m": param(float, 0.0, 1e13, lower_open=True,
                       doc="wall shear stiffness (material value), N/m"),
     **RUN_CONTROL,
+    "layer_tolerance": param(float, 0.0, 1.0, lower_open=True, upper_open=True, default=None,
+                          doc="equilibrium criterion of the layers before the last: the next "
+                              "layer is placed once unbalancedForce() <= this value; the last "
+                              "layer, the trim and the rescale settle to tolerance (none: "
+                              "tolerance for every layer)"),
     "density_nominal_kg_m3": param(float, 100.0, 20000.0, default=1900.0,
                                 doc="particle density during deposition before the "
                                     "rescaling to gamma_target, kg/m3"),
@@ -175,6 +180,9 @@ def validate_deposit(spec) -> dict:
         raise SpecError(f"deposit spec: key 'n_layers' = {out['n_layers']!r} gives layers of "
                         f"{layer:g} m, thinner than 4 radius_max_m = {4 * r_max:g} m; allowed "
                         f"[1, (H_m + cushion_m) / (4 radius_max_m)]")
+    if out["layer_tolerance"] is not None and out["layer_tolerance"] < out["tolerance"]:
+        raise SpecError(f"deposit spec: key 'layer_tolerance' = {out['layer_tolerance']!r} is "
+                        f"below tolerance = {out['tolerance']!r}; allowed [tolerance, 1)")
     if out["H_m"] < 4.0 * r_max:
         raise SpecError(f"deposit spec: key 'H_m' = {out['H_m']!r} is below 4 radius_max_m "
                         f"= {4 * r_max!r}; allowed [4 radius_max_m, 100]")
