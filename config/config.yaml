@@ -182,14 +182,16 @@ calibration:
 # points (each a base level of dem.fidelities with overrides, run as fidelity study-<point>)
 # and seeds; errors against reference_point (mean over its seeds), judged against the
 # reference's seed-to-seed scatter. Outside the default build: `make study` builds it and
-# puts it in the report (include_in_report). rankine_phi: the friction angle (deg) of the
-# Rankine normalisation of the profile error (peak phi of the calibration at mu_s = 1.5).
+# puts it in the report (include_in_report). The reference scene states mu_s (each study point
+# is a fidelity without a calibration of its own): 0.5 gives about 30 deg, the paper's Figure 5
+# angle, by the default calibration. rankine_phi: the friction angle (deg) of the Rankine
+# normalisation of the profile error; null takes the calibration's phi at the scene's mu_s.
 fidelity_study:
   include_in_report: false
-  reference_scene: {b: 2.0, mu_s: 1.5}
+  reference_scene: {b: 2.0, mu_s: 0.5}
   seeds: [1, 2, 3]
   stops: [plateau]
-  rankine_phi: 16.2
+  rankine_phi: null
   # The reference: the paper's radii, layers, tolerance, damping and time step at the default's
   # inertial number (the paper's 1e-4 m/s, I about 7e-7 here, costs about 20 times more; a
   # run at I = 5e-6, r10i05, costs 2.5 times r10's wall run). One-at-a-time variations around the

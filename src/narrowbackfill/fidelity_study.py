@@ -290,10 +290,13 @@ def named_levels(study_levels: dict, levels: dict) -> dict:
     return out
 
 
-def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gamma_kN_m3: float):
+def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gamma_kN_m3: float,
+                 rankine_phi_deg: float | None = None):
     """(runs table, point summary, recommendation) from the run records of the workflow:
     each record has point, seed, stop and the paths meta, sample, slip, profile,
-    deposit_benchmark, translate_benchmark. Only the first stop of study.stops is compared."""
+    deposit_benchmark, translate_benchmark. Only the first stop of study.stops is compared.
+    rankine_phi_deg (deg): the friction angle of the Rankine normalisation when
+    study.rankine_phi is not given (the calibration's phi at the reference scene's mu_s)."""
     stop = study["stops"][-1] if "plateau" not in study["stops"] else "plateau"
     rows, profiles = [], []
     for record in records:
@@ -317,7 +320,11 @@ def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gam
         z_centre = retaining["z_centre_m"].to_numpy(dtype=float)
     table = pd.DataFrame(rows)
     profiles = np.stack(profiles)
-    rankine = rankine_sigma_x_kPa(z_centre, gamma_kN_m3, study["rankine_phi"])
+    phi = study.get("rankine_phi")
+    phi = rankine_phi_deg if phi is None else phi
+    if phi is None:
+        raise ValueError("fidelity_study.rankine_phi is not set and no calibrated angle was given")
+    rankine = rankine_sigma_x_kPa(z_centre, gamma_kN_m3, phi)
     reference = study["reference_point"]
     table = table.merge(run_errors(table, profiles, reference, rankine), on=["point", "seed"])
     points = point_summary(table, profiles, reference, rankine)
@@ -326,7 +333,9 @@ def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gam
     points.insert(1, "label", [describe_point(levels[fidelity_name(p)], study["points"][p]["base"],
                                               study["points"][p].get("overrides", {})) for p in points["point"]])
     points.insert(2, "named_level", [names.get(p, "") for p in points["point"]])
-    return table, points, recommend(points, reference)
+    recommendation = recommend(points, reference)
+    recommendation["rankine_phi_deg"] = float(phi)
+    return table, points, recommendation
 
 
 # ---------------------------------------------------------------------------------------

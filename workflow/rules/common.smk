@@ -354,7 +354,9 @@ def study_table_inputs(wildcards):
             "slips": [f"{run['folder']}/slip.json" for run in runs],
             "samples": [run["sample"] for run in runs],
             "benchmarks": [run[key] for run in runs for key in ("deposit_benchmark", "translate_benchmark")],
-            "code": "src/narrowbackfill/fidelity_study.py"}
+            "code": "src/narrowbackfill/fidelity_study.py",
+            **({"calibration": f"results/calibration/{FIDELITY}/phi_of_mu.csv"}
+               if STUDY.get("rankine_phi") is None else {})}
 
 
 def biaxial_tests():

@@ -21,6 +21,7 @@ rule study_table:
         fidelities={name: FIDELITIES[name] for name in FIDELITIES},
         H_m=DEM["geometry"]["H"],
         gamma_kN_m3=DEM["material"]["gamma"],
+        basis=CALIBRATION["basis"],
     conda:
         "../envs/narrowbackfill.yaml"
     script:

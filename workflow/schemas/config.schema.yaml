@@ -209,13 +209,17 @@ properties:
         type: object
         additionalProperties: false
         required: [b, mu_s]
-        default: {b: 2.0, mu_s: 1.5}
+        default: {b: 2.0, mu_s: 0.5}
         properties:
           b: {type: number, minimum: 0.1, maximum: 20, description: "m"}
           mu_s: {type: number, minimum: 0, maximum: 10, description: "(-)"}
       seeds: {type: array, minItems: 1, uniqueItems: true, default: [1, 2, 3], items: {type: integer, minimum: 0, maximum: 20000000}}
       stops: {type: array, minItems: 1, uniqueItems: true, default: [plateau], items: {enum: [paper, plateau]}}
-      rankine_phi: {$ref: "#/$defs/friction_angle", default: 16.2}
+      rankine_phi:
+        default: null
+        oneOf:
+          - {$ref: "#/$defs/friction_angle"}
+          - {type: "null"}
       reference_point: {type: string}
       points:
         type: object

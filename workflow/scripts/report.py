@@ -81,7 +81,8 @@ if "study_points" in snakemake.input.keys():  # fidelity_study.include_in_report
     headings, rows = fidelity_study.report_rows(study_points)
     study = {"config": config["fidelity_study"], "headings": headings, "rows": rows,
              "recommendations": fidelity_study.recommendation_text(study_points, recommendation),
-             "noise_k": recommendation["noise_k"], "image": report.data_uri(snakemake.input.study_figure, "image/png"),
+             "noise_k": recommendation["noise_k"], "rankine_phi_deg": recommendation.get("rankine_phi_deg"),
+             "image": report.data_uri(snakemake.input.study_figure, "image/png"),
              "csv": report.data_uri(snakemake.input.study_figure_data, "text/csv")}
 
 environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(snakemake.input.template).parent),
