@@ -139,9 +139,11 @@ dem:
       damping: 0.7
       dt_safety: 0.8
       tolerance: 1.0e-3
-      # The layers before the last settle to 1e-2 only (the last one brings the whole column
-      # to 1e-3): 47 % fewer deposition steps, porosity 0.1653 against 0.1647 (b = 3 m).
+      # The layers before the last two settle to 1e-2 only (the last two bring the whole column
+      # to 1e-3), from clouds of solid fraction 0.5 (0.35: a longer fall): at b = 3 m about half
+      # the deposition steps for the same porosity (0.165).
       layer_tolerance: 1.0e-2
+      cloud_solid_fraction: 0.5
       history_points: 100
       max_steps: 50000000
       biaxial: {width: 2.7, height: 5.4, inertial_number: 2.5e-4, axial_strain_max: 0.10, output_points: 100}

@@ -173,6 +173,17 @@ def test_study_tables_from_files(tmp_path):
     assert table["theta_deg"].isna().tolist() == [False, True, False, True]
     assert points.set_index("point").loc["cheap", "named_level"] == "default"
     assert set(recommendation) >= {"quick_look", "figures", "publication"}
+    assert recommendation["rankine_phi_deg"] == 16.2
+    # without rankine_phi the calibrated angle normalises the profile error; one of them is needed
+    calibrated = {**study, "rankine_phi": None}
+    _, points_30, recommendation_30 = fs.study_tables(records, calibrated, levels, 8.5, 15.2, rankine_phi_deg=30.0)
+    assert recommendation_30["rankine_phi_deg"] == 30.0
+    fraction = {name: frame.set_index("point").loc["cheap", "sigma_x_rms_frac_rankine"]
+                for name, frame in (("16.2", points), ("30", points_30))}
+    ratio = fraction["30"] / fraction["16.2"]
+    assert ratio == pytest.approx(fs.rankine_sigma_x_kPa(9.0, 1.0, 16.2) / fs.rankine_sigma_x_kPa(9.0, 1.0, 30.0))
+    with pytest.raises(ValueError, match="rankine_phi"):
+        fs.study_tables(records, calibrated, levels, 8.5, 15.2)
 
 
 def test_recommendation_ignores_points_with_fewer_seeds_than_the_reference():

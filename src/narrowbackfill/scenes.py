@@ -52,7 +52,7 @@ def deposit_spec(dem: dict, fidelity: dict, b_m: float, seed: int) -> dict:
         "damping": fidelity["damping"],
         "dt_safety": fidelity["dt_safety"],
         "tolerance": fidelity["tolerance"],
-        **({"layer_tolerance": fidelity["layer_tolerance"]} if fidelity.get("layer_tolerance") is not None else {}),
+        **{key: fidelity[key] for key in ("layer_tolerance", "cloud_solid_fraction") if fidelity.get(key) is not None},
         "checkpoint_every_s": CHECKPOINT_EVERY_S,
         "max_steps": fidelity["max_steps"],
     }

@@ -273,7 +273,7 @@ def test_resume_after_kill_and_no_listening_socket(deposit_copy, tmp_path):
     assert not list(out.glob("checkpoint*"))
 
 
-def test_layers_before_the_last_settle_to_layer_tolerance(smoke_deposit, tmp_path):
+def test_layers_before_the_last_two_settle_to_layer_tolerance(smoke_deposit, tmp_path):
     strict = load_json(Path(smoke_deposit["dir"]) / "sample.json")
     spec = write_spec(tmp_path / "loose_layers.json", SMOKE_DEPOSIT, layer_tolerance=0.01)
     out = tmp_path / "deposit"
@@ -281,9 +281,9 @@ def test_layers_before_the_last_settle_to_layer_tolerance(smoke_deposit, tmp_pat
     loose = load_json(out / "sample.json")
     phases = {phase["phase"]: phase for phase in loose["phase_steps"]}
     tolerance = loose["spec"]["tolerance"]
-    assert phases["layer 1/3"]["unbalanced_force"] <= 0.01 and phases["layer 2/3"]["unbalanced_force"] <= 0.01
-    assert max(phases["layer 1/3"]["unbalanced_force"], phases["layer 2/3"]["unbalanced_force"]) > tolerance
-    for name in ("layer 3/3", "trim", "rescale"):  # the last layer brings the column to tolerance
+    assert tolerance < phases["layer 1/3"]["unbalanced_force"] <= 0.01
+    # the last layer is sized from a settled column, and brings the whole column to tolerance
+    for name in ("layer 2/3", "layer 3/3", "trim", "rescale"):
         assert phases[name]["unbalanced_force"] <= tolerance
     assert loose["steps"] < strict["steps"]
     assert loose["porosity"] == pytest.approx(strict["porosity"], abs=0.02)

@@ -20,6 +20,8 @@ rule dem_deposit:
     resources:
         runtime=dem_runtime("dem_deposit"),
         mem_mb=dem_mem_mb("dem_deposit"),
+    # The deposits first: they are the longest jobs, and each one gates its scenes' wall runs.
+    priority: 10
     conda:
         "../envs/narrowbackfill.yaml"
     script:

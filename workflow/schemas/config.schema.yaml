@@ -41,6 +41,7 @@ $defs:
       dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
       tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
       layer_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+      cloud_solid_fraction: {type: number, minimum: 0.05, maximum: 0.5, description: "(-)"}
       history_points: {type: integer, minimum: 2, maximum: 100000}
       max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
       biaxial:
@@ -246,5 +247,6 @@ properties:
                 dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
                 tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
                 layer_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+                cloud_solid_fraction: {type: number, minimum: 0.05, maximum: 0.5, description: "(-)"}
                 history_points: {type: integer, minimum: 2, maximum: 100000}
                 max_steps: {type: integer, minimum: 1000, maximum: 10000000000}

@@ -85,10 +85,11 @@ def measured_porosity(spec, low_m, high_m):
 
 
 def phase_tolerance(spec, kind, k):
-    """Equilibrium criterion of a phase: layer_tolerance for the layers before the last (the
-    next layer only needs a landed surface; the last settle brings the whole column to
-    tolerance), tolerance for the rest."""
-    if kind == "layer" and k < spec["n_layers"] - 1 and spec["layer_tolerance"] is not None:
+    """Equilibrium criterion of a phase: layer_tolerance for the layers before the last two
+    (the next layer only needs a landed surface), tolerance for the rest: the last layer is
+    sized from the porosity of a settled column (sized from one that keeps settling, the fill
+    stays short of its top), and its settle brings the whole column to tolerance."""
+    if kind == "layer" and k < spec["n_layers"] - 2 and spec["layer_tolerance"] is not None:
         return spec["layer_tolerance"]
     return spec["tolerance"]
 

@@ -76,10 +76,10 @@ DEPOSIT = {
                       doc="wall shear stiffness (material value), N/m"),
     **RUN_CONTROL,
     "layer_tolerance": param(float, 0.0, 1.0, lower_open=True, upper_open=True, default=None,
-                          doc="equilibrium criterion of the layers before the last: the next "
-                              "layer is placed once unbalancedForce() <= this value; the last "
-                              "layer, the trim and the rescale settle to tolerance (none: "
-                              "tolerance for every layer)"),
+                          doc="equilibrium criterion of the layers before the last two: the "
+                              "next layer is placed once unbalancedForce() <= this value; the "
+                              "last two layers, the trim and the rescale settle to tolerance "
+                              "(none: tolerance for every layer)"),
     "density_nominal_kg_m3": param(float, 100.0, 20000.0, default=1900.0,
                                 doc="particle density during deposition before the "
                                     "rescaling to gamma_target, kg/m3"),
