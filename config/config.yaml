@@ -75,12 +75,15 @@ dem:
     mu_wall: 1.0
     mu_deposit: 0.0
   # Wall translation: zones of the wall stress profile, and where the wall stops, as a
-  # fraction of H (paper: 0.1 % of H; plateau: far enough for the active plateau).
+  # fraction of H (paper: 0.1 % of H; plateau: far enough for the active plateau). 0.4 % H:
+  # in a build to 0.5 % H every run met the plateau criterion by 0.4 % H, and the force of
+  # its last window at 0.4 % H was within 2.5 % of the one at 0.5 % H for b <= 5 m, 3-5 %
+  # higher for b = 6-8 m (the seed scatter of E_h is about 6 %); 20 % less wall-run time.
   loading:
     zones: 20
     stops:
       paper: 0.001
-      plateau: 0.005
+      plateau: 0.004
   # Seeds of the deposits (one deposit per width, seed and fidelity).
   seed: 1
   # Wall scenes: width b (m) and either the grain friction mu_s, or the friction angle phi

@@ -191,7 +191,7 @@ def test_dem_rules_write_every_documented_output(built):
         assert set(history["phase"]) == {"at_rest", "moving", "relaxing"}
         meta = yaml.safe_load((run / stop / "meta.json").read_text())
         assert meta["complete"] and meta["n_particles"] > 100
-        assert meta["wall_displacement_m"] == pytest.approx({"paper": 0.001, "plateau": 0.005}[stop] * 8.5 * 0.25)
+        assert meta["wall_displacement_m"] == pytest.approx({"paper": 0.001, "plateau": 0.004}[stop] * 8.5 * 0.25)
         assert meta["wall_force_relaxed_kN_per_m"] < meta["at_rest"]["retaining"]["normal_force_kN_per_m"]
     summary = pd.read_csv(built / "results/dem/smoke/summary.csv")
     assert list(summary.loc[summary["scene"] == "fig4_b1", "stop"]) == ["paper", "plateau"]
