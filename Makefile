@@ -62,8 +62,7 @@ debian-test-packages:
 $(STAMP): environment.lock pyproject.toml
 	@test -x $(PYTHON) || python3 -m venv $(VENV)
 	@# pip warns about every configured local index that lacks a package: keep the log readable.
-	@# --no-compile: the modules a job imports are compiled on first use, not all of them now.
-	$(PYTHON) -m pip install --quiet --no-compile --require-hashes --no-deps -r environment.lock 2>&1 \
+	$(PYTHON) -m pip install --quiet --require-hashes --no-deps -r environment.lock 2>&1 \
 	  | { grep -v 'is neither a file nor a directory' || true; }
 	@# The package is used in place from src/ (a .pth file): no build step, nothing unpinned fetched.
 	$(PYTHON) -c 'import pathlib, sysconfig; pathlib.Path(sysconfig.get_paths()["purelib"], "narrowbackfill.pth").write_text(str(pathlib.Path("src").resolve()) + "\n")'
