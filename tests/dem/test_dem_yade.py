@@ -285,7 +285,9 @@ def test_layers_before_the_last_two_settle_to_layer_tolerance(smoke_deposit, tmp
     # the last layer is sized from a settled column, and brings the whole column to tolerance
     for name in ("layer 2/3", "layer 3/3", "trim", "rescale"):
         assert phases[name]["unbalanced_force"] <= tolerance
-    assert loose["steps"] < strict["steps"]
+    # the same first layer, stopped at the looser criterion: never later than the strict one
+    strict_layer_1 = next(phase for phase in strict["phase_steps"] if phase["phase"] == "layer 1/3")
+    assert phases["layer 1/3"]["steps"] < strict_layer_1["steps"]
     assert loose["porosity"] == pytest.approx(strict["porosity"], abs=0.02)
     assert loose["highest_disc_top_m"] >= loose["fill_top_m"]
 
