@@ -52,12 +52,13 @@ from __future__ import annotations
 
 import math
 
+from . import biaxial
 from .dem import analysis
 
 G = 9.81  # m/s2
 DEPOSIT_SOLID_FRACTION = 0.758
 BIAXIAL_FILL_FRACTION = 0.82
-BIAXIAL_DENSITY_KG_M3 = 1900.0  # the biaxial script's particle density (workflow/yade/BIAXIAL.md)
+BIAXIAL_DENSITY_KG_M3 = biaxial.BIAXIAL["density_kg_m3"].default  # the biaxial spec's default
 DT_FACTOR = 0.69
 LAYER_SETTLE_S = 7.5
 TRANSLATE_SETTLE_S = 2.5
@@ -134,9 +135,14 @@ def translate_steps(deposit: dict, settings: dict) -> int:
     return math.ceil((travel_s + TRANSLATE_SETTLE_S) / dt)
 
 
+def _with_density(spec: dict) -> dict:
+    """The spec with the biaxial script's particle density filled in when it is not given."""
+    return {"density_kg_m3": BIAXIAL_DENSITY_KG_M3, **spec}
+
+
 def _biaxial_time_step(spec: dict) -> float:
-    density = spec.get("density_kg_m3", BIAXIAL_DENSITY_KG_M3)
-    return time_step(spec["radius_min_m"], density, spec["kn_particle_N_m"], spec["dt_safety"])
+    return time_step(spec["radius_min_m"], _with_density(spec)["density_kg_m3"], spec["kn_particle_N_m"],
+                     spec["dt_safety"])
 
 
 def _biaxial_preparation_s(spec: dict) -> float:
@@ -152,9 +158,7 @@ def biaxial_steps(spec: dict) -> int:
     """Steps of a biaxial test: the axial loading, plus the preparation's time as the allowance
     for the relaxation after the friction change (a test from a shared sample runs no
     compression; the friction relaxation took at most 15,800 steps, mu_s = 0 at 10 kPa)."""
-    density = spec.get("density_kg_m3", BIAXIAL_DENSITY_KG_M3)
-    diameter = spec["radius_min_m"] + spec["radius_max_m"]
-    rate = spec["inertial_number"] / (diameter * math.sqrt(density / (spec["confining_kPa"] * 1000.0)))
+    rate = biaxial.strain_rate_of(_with_density(spec))  # the script's rate from the inertial number
     return math.ceil((_biaxial_preparation_s(spec) + spec["axial_strain_max"] / rate) / _biaxial_time_step(spec))
 
 
