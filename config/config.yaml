@@ -138,7 +138,9 @@ dem:
       radius_scale: 1.5
       min_particles_across: 8
       n_layers: 9
-      inertial_number: 1.5e-5
+      # From the fidelity study (README "Speed and accuracy"): at these radii I = 5e-5 gives the
+      # results of 1.5e-5 (the former default) within their seed scatter at 0.3 x the wall run's steps.
+      inertial_number: 5.0e-5
       damping: 0.7
       dt_safety: 0.8
       tolerance: 1.0e-3
@@ -186,10 +188,11 @@ calibration:
 # Issue 7: the DEM's speed/accuracy trade. One reference scene run at a set of fidelity
 # points (each a base level of dem.fidelities with overrides, run as fidelity study-<point>)
 # and seeds; errors against reference_point (mean over its seeds), judged against the
-# reference's seed-to-seed scatter. Outside the default build: `make study` builds it and
-# puts it in the report (include_in_report). The reference scene states mu_s (each study point
-# is a fidelity without a calibration of its own): 0.5 gives about 30 deg, the paper's Figure 5
-# angle, by the default calibration. rankine_phi: the friction angle (deg) of the Rankine
+# seed-to-seed scatter of both (the standard error of the difference of the two means).
+# Outside the default build: `make study` builds it and puts it in the report
+# (include_in_report). The reference scene states mu_s (each study point is a fidelity
+# without a calibration of its own): 0.5 gives about 30 deg, the paper's Figure 5 angle, by
+# the default calibration. rankine_phi: the friction angle (deg) of the Rankine
 # normalisation of the profile error; null takes the calibration's phi at the scene's mu_s.
 fidelity_study:
   include_in_report: false
@@ -197,11 +200,11 @@ fidelity_study:
   seeds: [1, 2, 3]
   stops: [plateau]
   rankine_phi: null
-  # The reference: the paper's radii, layers, tolerance, damping and time step at the default's
-  # inertial number (the paper's 1e-4 m/s, I about 7e-7 here, costs about 20 times more; a
-  # run at I = 5e-6, r10i05, costs 2.5 times r10's wall run). One-at-a-time variations around the
-  # default and the reference; points with one seed check a choice (their noise floor is wider
-  # and the recommendation ignores them).
+  # The reference: the paper's radii, layers, tolerance, damping and time step at I = 1.5e-5
+  # (the paper's 1e-4 m/s, I about 7e-7 here, costs about 20 times more; a run at I = 5e-6,
+  # r10i05, costs 2.5 times r10's wall run). One-at-a-time variations around the default and the
+  # reference; points with one seed check a choice (their noise floor is wider and the
+  # recommendation ignores them).
   reference_point: r10
   points:
     r10: {base: paper, overrides: {inertial_number: 1.5e-5, history_points: 100, max_steps: 100000000}}
@@ -211,7 +214,8 @@ fidelity_study:
     r20: {base: default, overrides: {radius_scale: 2.0}}
     r25: {base: default, overrides: {radius_scale: 2.5}}
     i05: {base: default, seeds: [1], overrides: {inertial_number: 5.0e-6}}
-    i50: {base: default, overrides: {inertial_number: 5.0e-5}}
+    i15: {base: default, overrides: {inertial_number: 1.5e-5}}
+    i15e4: {base: default, seeds: [1], overrides: {inertial_number: 1.5e-4}}
     tol1e2: {base: default, seeds: [3], overrides: {tolerance: 1.0e-2}}
     layers5: {base: default, seeds: [3], overrides: {n_layers: 5}}
     damp03: {base: default, seeds: [3], overrides: {damping: 0.3}}

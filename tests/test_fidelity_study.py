@@ -65,6 +65,17 @@ def test_noise_floor_is_the_scatter_of_a_difference_of_means():
     assert samples.std() == pytest.approx(fs.noise_floor(1.0, 3, 3), rel=0.01)
 
 
+def test_noise_floor_takes_the_point_scatter_where_it_was_measured():
+    # Welch: a 3-seed point scattering 3 times the reference widens the floor.
+    assert fs.noise_floor(1.0, 3, 3, 3.0) == pytest.approx(np.sqrt(9 / 3 + 1 / 3))
+    rng = np.random.default_rng(2)
+    samples = (3.0 * rng.normal(size=(200_000, 3))).mean(axis=1) - rng.normal(size=(200_000, 2)).mean(axis=1)
+    assert samples.std() == pytest.approx(fs.noise_floor(1.0, 3, 2, 3.0), rel=0.01)
+    # One seed (no scatter of its own, NaN) or no measurement: the reference's scatter stands in.
+    assert fs.noise_floor(1.0, [1, 3], 3, [np.nan, np.nan]).tolist() == pytest.approx(
+        [np.sqrt(1 + 1 / 3), np.sqrt(2 / 3)])
+
+
 def test_rankine_profile():
     assert fs.rankine_sigma_x_kPa([0.0, 2.0], 15.0, 30.0) == pytest.approx([0.0, 10.0])
 
@@ -115,7 +126,9 @@ def test_point_summary_scores_a_biased_point_and_accepts_an_unbiased_one():
     assert points.loc["biased", "error_E_h_kN_per_m"] == pytest.approx(200.0, abs=5)
     assert (points["n_seeds"] == 3).all()
     ref_std = table.loc[table["point"] == "ref", "E_h_kN_per_m"].std(ddof=1)
-    assert points.loc["same", "noise_E_h_kN_per_m"] == pytest.approx(ref_std * np.sqrt(2 / 3))
+    same_std = table.loc[table["point"] == "same", "E_h_kN_per_m"].std(ddof=1)
+    assert points.loc["same", "scatter_E_h_kN_per_m"] == pytest.approx(same_std)
+    assert points.loc["same", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(same_std ** 2 / 3 + ref_std ** 2 / 3))
     # Pareto on particle-steps against score: the cheap biased point and the unbiased ones.
     assert points["pareto"].to_dict() == {"ref": True, "same": True, "biased": True}
     recommendation = fs.recommend(points.reset_index(), "ref")
@@ -192,3 +205,28 @@ def test_recommendation_ignores_points_with_fewer_seeds_than_the_reference():
     points = fs.point_summary(table[keep].reset_index(drop=True), profiles[keep], "ref", rankine)
     assert points.set_index("point").loc["same", "n_seeds"] == 1
     assert fs.recommend(points, "ref")["figures"]["point"] != "same"
+
+
+def test_a_noisy_point_is_judged_by_its_own_scatter_and_a_quiet_biased_one_is_not_excused():
+    """The reference is quiet (scatter 0.5); 'coarse' scatters 5 with a bias of 2 (inside its own
+    floor, about 10 times the reference's alone); 'quiet_biased' scatters 0.5 with the same bias."""
+    offsets = np.array([-1.0, 0.0, 1.0])
+    rows, profiles = [], []
+    for point, scatter, bias in (("ref", 0.5, 0.0), ("coarse", 5.0, 2.0), ("quiet_biased", 0.5, 2.0)):
+        for seed, offset in zip((1, 2, 3), offsets):
+            value = bias + scatter * offset
+            rows.append({"point": point, "seed": seed, "E_h_kN_per_m": 100.0 + value, "h0_over_H": 0.4,
+                         "theta_deg": 60.0, "particle_steps": {"ref": 9e8, "coarse": 1e8, "quiet_biased": 2e8}[point],
+                         "wall_s": 1.0, "cpu_s": 1.0, "engine_wall_s": 1.0, "contacts_per_zone_mean": 3.0,
+                         "inertial_number": 1e-5, "n_particles": 100, "plateau_reached": True})
+            profiles.append(np.full(4, 10.0) + 0.1 * offset)
+    table = pd.DataFrame(rows)
+    points = fs.point_summary(table, np.stack(profiles), "ref", np.full(4, 10.0)).set_index("point")
+    # Sample standard deviation of (-1, 0, 1) times the scatter is the scatter itself.
+    assert points.loc["coarse", "scatter_E_h_kN_per_m"] == pytest.approx(5.0)
+    assert points.loc["coarse", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(25 / 3 + 0.25 / 3))
+    assert points.loc["coarse", "score"] == pytest.approx(2.0 / np.sqrt(25 / 3 + 0.25 / 3))
+    assert points.loc["coarse", "within_noise"]
+    assert points.loc["quiet_biased", "score"] == pytest.approx(2.0 / np.sqrt(0.5 / 3))
+    assert not points.loc["quiet_biased", "within_noise"]
+    assert fs.recommend(points.reset_index(), "ref")["figures"]["point"] == "coarse"

@@ -58,9 +58,11 @@ def test_a_translation_with_a_fixed_wall_speed_uses_it():
 
 
 def test_the_speed_from_the_inertial_number_is_the_one_of_the_translate_spec():
-    spec, settings = deposit("default", 1.0), translate("default", 1.0)
-    # measured by the default build (meta.json of fig4_b1): 7.0285e-4 m/s with the rescaled density
+    spec, settings = deposit("default", 1.0), dict(translate("default", 1.0), inertial_number=1.5e-5)
+    # measured by the default build at I = 1.5e-5 (meta.json of fig4_b1): 7.0285e-4 m/s with the
+    # rescaled density; the speed is proportional to the inertial number
     assert resources.wall_speed(spec, settings) == pytest.approx(7.0285e-4, rel=0.01)
+    assert resources.wall_speed(spec, dict(settings, inertial_number=5e-5)) == pytest.approx(7.0285e-4 / 0.3, rel=0.01)
 
 
 def test_bad_input_is_refused_with_its_value():

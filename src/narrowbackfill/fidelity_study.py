@@ -178,11 +178,18 @@ def run_errors(table: pd.DataFrame, profiles: np.ndarray, reference: str, rankin
     return out
 
 
-def noise_floor(sigma_ref, n_point, n_ref):
+def noise_floor(sigma_ref, n_point, n_ref, sigma_point=None):
     """Standard deviation of the difference of a point's mean over n_point seeds and the
-    reference's mean over n_ref seeds when both scatter like the reference (sigma_ref)."""
+    reference's mean over n_ref seeds (Welch's standard error). Each mean scatters with its
+    own seed-to-seed standard deviation: sigma_point for the point where it was measured
+    (at least two seeds; NaN or None otherwise), the reference's sigma_ref where it was not."""
     n_point, n_ref = np.asarray(n_point, dtype=float), np.asarray(n_ref, dtype=float)
-    return np.asarray(sigma_ref, dtype=float) * np.sqrt(1.0 / n_point + 1.0 / n_ref)
+    sigma_ref = np.asarray(sigma_ref, dtype=float)
+    sigma_point = sigma_ref if sigma_point is None else np.asarray(sigma_point, dtype=float)
+    measured = np.isfinite(sigma_point) & (n_point >= 2)
+    sigma_point = np.where(measured, sigma_point, sigma_ref)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.sqrt(sigma_point ** 2 / n_point + sigma_ref ** 2 / n_ref)
 
 
 def pareto_front(cost, error) -> np.ndarray:
@@ -197,8 +204,9 @@ def pareto_front(cost, error) -> np.ndarray:
 
 
 def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, rankine_kPa: np.ndarray) -> pd.DataFrame:
-    """One row per point: mean cost, mean results, errors of the seed mean against the
-    reference's, their noise floors, the score (largest error in noise floors), whether it
+    """One row per point: mean cost, mean results, their seed-to-seed scatter (scatter_*:
+    standard deviation over the point's seeds, NaN for one seed), errors of the seed mean
+    against the reference's, their noise floors (noise_floor of both scatters), the score (largest error in noise floors), whether it
     agrees with the reference (score <= NOISE_K) and whether it is on the Pareto front of
     CPU seconds against score."""
     points = list(dict.fromkeys(table["point"]))
@@ -220,14 +228,25 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
     out["sigma_x_rms_frac_rankine"] = out["sigma_x_rms_kPa"] / _rms(rankine_kPa)
     out["sigma_x_rms_frac_reference"] = out["sigma_x_rms_kPa"] / _rms(ref_profile)
     profile_std = _rms(ref_runs.std(axis=0, ddof=1)) if n_ref > 1 else np.nan
-    out["noise_sigma_x_rms_kPa"] = noise_floor(profile_std, out["n_seeds"], n_ref)
+    # A point's own scatter enters its noise floor: a coarse point's seeds scatter more than the
+    # fine reference's, and judging its mean by the reference's scatter alone is judging noise
+    # as bias. The profile's scatter is the RMS over zones of the per-zone standard deviation.
+    point_profile_std = np.array([_rms(profiles[labels == point].std(axis=0, ddof=1))
+                                  if (labels == point).sum() > 1 else np.nan for point in points])
+    out["noise_sigma_x_rms_kPa"] = noise_floor(profile_std, out["n_seeds"], n_ref, point_profile_std)
     ratios = [out["sigma_x_rms_kPa"] / out["noise_sigma_x_rms_kPa"]]
+    counts = groups[list(METRICS)].count().loc[points]
+    stds = groups[list(METRICS)].std(ddof=1).loc[points]
+    ref_count = ref_values.count()
     for column in METRICS:
         out[f"error_{column}"] = out[column] - ref_mean[column]
-        out[f"noise_{column}"] = noise_floor(ref_std[column], out["n_seeds"], n_ref)
+        out[f"scatter_{column}"] = stds[column].to_numpy()
+        out[f"noise_{column}"] = noise_floor(ref_std[column], counts[column].to_numpy(), ref_count[column],
+                                             stds[column].to_numpy())
         ratios.append(out[f"error_{column}"].abs() / out[f"noise_{column}"])
     out["error_E_h_frac"] = out["error_E_h_kN_per_m"] / ref_mean["E_h_kN_per_m"]
     out["noise_E_h_frac"] = out["noise_E_h_kN_per_m"] / ref_mean["E_h_kN_per_m"]
+    out["scatter_E_h_frac"] = out["scatter_E_h_kN_per_m"] / ref_mean["E_h_kN_per_m"]
     ratio = np.column_stack([np.asarray(r, dtype=float) for r in ratios])
     with np.errstate(invalid="ignore"):
         out["score"] = np.where(np.isfinite(ratio).any(axis=1), np.nanmax(np.where(np.isfinite(ratio), ratio, -np.inf),
@@ -347,7 +366,8 @@ TABLE_COLUMNS = {  # column of the point summary -> (heading, format)
     "contacts_per_zone_mean": ("Contacts per zone", "{:.1f}"), "inertial_number": ("I", "{:.2g}"),
     "particle_steps": ("Particle-steps", "{:.3g}"), "wall_s": ("Wall-clock (s)", "{:.0f}"),
     "E_h_kN_per_m": ("E_h (kN/m)", "{:.1f}"), "error_E_h_frac": ("E_h error", "{:+.1%}"),
-    "noise_E_h_frac": ("noise", "{:.1%}"), "sigma_x_rms_frac_rankine": ("sigma_x RMS / Rankine", "{:.2f}"),
+    "noise_E_h_frac": ("noise", "{:.1%}"), "scatter_E_h_frac": ("E_h seed scatter", "{:.1%}"),
+    "sigma_x_rms_frac_rankine": ("sigma_x RMS / Rankine", "{:.2f}"),
     "error_h0_over_H": ("h0/H error", "{:+.3f}"), "noise_h0_over_H": ("noise", "{:.3f}"),
     "error_theta_deg": ("theta error (deg)", "{:+.1f}"), "score": ("Score", "{:.2f}"),
     "within_noise": ("Within noise", "{}"), "pareto": ("Pareto", "{}"),
