@@ -5,7 +5,8 @@ fidelity ``study-<point>`` on the reference scene at several seeds (scenes
 ``study-seed<n>``). The functions here build those fidelities and scenes from the config,
 and turn the runs' outputs (meta.json, profile.csv, slip.json, benchmark TSVs) into one row
 per point and seed, errors against the reference point (mean over its seeds) and a noise
-floor (the reference's seed-to-seed scatter). Pure functions, no YADE.
+floor (the standard error of the difference of the two means, from both seed scatters). Pure
+functions, no YADE.
 
 Units are in the names: s (wall-clock or CPU seconds), kPa, kN/m, m, deg; ``_frac`` is
 dimensionless.
