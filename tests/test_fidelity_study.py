@@ -230,3 +230,30 @@ def test_a_noisy_point_is_judged_by_its_own_scatter_and_a_quiet_biased_one_is_no
     assert points.loc["quiet_biased", "score"] == pytest.approx(2.0 / np.sqrt(0.5 / 3))
     assert not points.loc["quiet_biased", "within_noise"]
     assert fs.recommend(points.reset_index(), "ref")["figures"]["point"] == "coarse"
+
+
+def test_a_one_seed_point_borrows_the_scatter_of_multi_seed_points_of_its_packing_size():
+    scatter, source = fs.stand_in_scatter([5.0, 3.0, np.nan, np.nan, 0.5], [3, 3, 1, 1, 3],
+                                          [1294, 1300, 1290, 457, 2925], ["a", "b", "one", "coarse", "ref"])
+    assert scatter[:2].tolist() == [5.0, 3.0] and scatter[4] == 0.5
+    assert scatter[2] == pytest.approx(np.sqrt((25 + 9) / 2))  # pooled variance of a and b
+    assert source[2] == "pooled: a, b" and source[0] == "own"
+    assert np.isnan(scatter[3]) and source[3] == "reference"  # no multi-seed point of 457 discs
+
+
+def test_point_summary_judges_a_one_seed_point_by_the_scatter_of_its_packing_size():
+    offsets = np.array([-1.0, 0.0, 1.0])
+    rows, profiles = [], []
+    runs = [("ref", 0.5, 0.0, 3000, (1, 2, 3)), ("coarse", 5.0, 0.0, 1000, (1, 2, 3)), ("one", 0.0, 6.0, 1010, (1,))]
+    for point, scatter, bias, discs, seeds in runs:
+        for seed, offset in zip(seeds, offsets):
+            rows.append({"point": point, "seed": seed, "E_h_kN_per_m": 100.0 + bias + scatter * offset, "h0_over_H": 0.4,
+                         "theta_deg": 60.0, "particle_steps": 1e8, "wall_s": 1.0, "cpu_s": 1.0, "engine_wall_s": 1.0,
+                         "contacts_per_zone_mean": 3.0, "inertial_number": 1e-5, "n_particles": discs,
+                         "plateau_reached": True})
+            profiles.append(np.full(4, 10.0) + 0.1 * offset)
+    points = fs.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0)).set_index("point")
+    # One seed scattering like 'coarse' (5 kN/m) against the reference's mean: sqrt(25 + 0.25 / 3).
+    assert points.loc["one", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(25 + 0.25 / 3))
+    assert points.loc["one", "scatter_source"] == "pooled: coarse"
+    assert points.loc["one", "within_noise"]  # 6 kN/m is 1.2 floors, not 8.5 (the reference's alone)

@@ -182,15 +182,36 @@ def run_errors(table: pd.DataFrame, profiles: np.ndarray, reference: str, rankin
 def noise_floor(sigma_ref, n_point, n_ref, sigma_point=None):
     """Standard deviation of the difference of a point's mean over n_point seeds and the
     reference's mean over n_ref seeds (Welch's standard error). Each mean scatters with its
-    own seed-to-seed standard deviation: sigma_point for the point where it was measured
-    (at least two seeds; NaN or None otherwise), the reference's sigma_ref where it was not."""
+    own seed-to-seed standard deviation: sigma_point for the point where it is known (finite),
+    the reference's sigma_ref where it is not (NaN or None)."""
     n_point, n_ref = np.asarray(n_point, dtype=float), np.asarray(n_ref, dtype=float)
     sigma_ref = np.asarray(sigma_ref, dtype=float)
     sigma_point = sigma_ref if sigma_point is None else np.asarray(sigma_point, dtype=float)
-    measured = np.isfinite(sigma_point) & (n_point >= 2)
-    sigma_point = np.where(measured, sigma_point, sigma_ref)
+    sigma_point = np.where(np.isfinite(sigma_point), sigma_point, sigma_ref)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.sqrt(sigma_point ** 2 / n_point + sigma_ref ** 2 / n_ref)
+
+
+# Points whose mean disc counts differ by at most this fraction share a seed scatter: the
+# scatter comes from the packing, whose size is what the disc count measures.
+SAME_DISCS = 0.05
+
+
+def stand_in_scatter(scatter, n_seeds, n_particles, names):
+    """(scatter, source) per point: its own seed scatter where it has at least two seeds; for
+    a point with one seed the pooled scatter (root mean variance) of the points of at least two
+    seeds with the same disc count (within SAME_DISCS), named in source; NaN (the reference's
+    scatter stands in, see noise_floor) when there is none."""
+    scatter = np.asarray(scatter, dtype=float)
+    n_seeds, n_particles = np.asarray(n_seeds), np.asarray(n_particles, dtype=float)
+    measured = (n_seeds >= 2) & np.isfinite(scatter)
+    out, source = scatter.copy(), np.where(measured, "own", "reference").astype(object)
+    for i in np.flatnonzero(~measured):
+        same = measured & (np.abs(n_particles / n_particles[i] - 1.0) <= SAME_DISCS)
+        out[i] = np.sqrt(np.mean(scatter[same] ** 2)) if same.any() else np.nan
+        if same.any():
+            source[i] = "pooled: " + ", ".join(np.asarray(names)[same])
+    return out, source
 
 
 def pareto_front(cost, error) -> np.ndarray:
@@ -207,7 +228,8 @@ def pareto_front(cost, error) -> np.ndarray:
 def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, rankine_kPa: np.ndarray) -> pd.DataFrame:
     """One row per point: mean cost, mean results, their seed-to-seed scatter (scatter_*:
     standard deviation over the point's seeds, NaN for one seed), errors of the seed mean
-    against the reference's, their noise floors (noise_floor of both scatters), the score (largest error in noise floors), whether it
+    against the reference's, their noise floors (noise_floor of both scatters; a one-seed
+    point's scatter from stand_in_scatter, named in scatter_source), the score (largest error in noise floors), whether it
     agrees with the reference (score <= NOISE_K) and whether it is on the Pareto front of
     CPU seconds against score."""
     points = list(dict.fromkeys(table["point"]))
@@ -234,7 +256,12 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
     # as bias. The profile's scatter is the RMS over zones of the per-zone standard deviation.
     point_profile_std = np.array([_rms(profiles[labels == point].std(axis=0, ddof=1))
                                   if (labels == point).sum() > 1 else np.nan for point in points])
-    out["noise_sigma_x_rms_kPa"] = noise_floor(profile_std, out["n_seeds"], n_ref, point_profile_std)
+    # A one-seed point has no scatter of its own; a multi-seed point of the same packing size
+    # lends its scatter (the fine reference's would make every coarse one-seed point look biased).
+    n_particles = out["n_particles"].to_numpy()
+    profile_scatter, source = stand_in_scatter(point_profile_std, out["n_seeds"], n_particles, points)
+    out["scatter_source"] = source
+    out["noise_sigma_x_rms_kPa"] = noise_floor(profile_std, out["n_seeds"], n_ref, profile_scatter)
     ratios = [out["sigma_x_rms_kPa"] / out["noise_sigma_x_rms_kPa"]]
     counts = groups[list(METRICS)].count().loc[points]
     stds = groups[list(METRICS)].std(ddof=1).loc[points]
@@ -242,8 +269,8 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
     for column in METRICS:
         out[f"error_{column}"] = out[column] - ref_mean[column]
         out[f"scatter_{column}"] = stds[column].to_numpy()
-        out[f"noise_{column}"] = noise_floor(ref_std[column], counts[column].to_numpy(), ref_count[column],
-                                             stds[column].to_numpy())
+        scatter, _ = stand_in_scatter(stds[column].to_numpy(), counts[column].to_numpy(), n_particles, points)
+        out[f"noise_{column}"] = noise_floor(ref_std[column], counts[column].to_numpy(), ref_count[column], scatter)
         ratios.append(out[f"error_{column}"].abs() / out[f"noise_{column}"])
     out["error_E_h_frac"] = out["error_E_h_kN_per_m"] / ref_mean["E_h_kN_per_m"]
     out["noise_E_h_frac"] = out["noise_E_h_kN_per_m"] / ref_mean["E_h_kN_per_m"]
