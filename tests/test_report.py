@@ -37,6 +37,8 @@ def test_differences_state_the_measured_friction_angles_and_plateaus():
     assert "declare phi = 20.0-36.0 deg" in rows["friction angle of the fill"]["here"]
     assert "mu_s = 0.1-1.2" in rows["friction angle of the fill"]["here"]
     assert "in 1 of 2 runs" in rows["wall stop"]["why"]
+    # The calibration's rate sensitivity (bench_biaxial_rate.py) is stated with the configured rate.
+    assert "inertial number 0.00025" in rows["friction angle of the fill"]["why"]
 
 
 def test_the_default_build_has_the_paper_widths_and_friction_angles():

@@ -179,6 +179,12 @@ def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, 
         rows.append({"item": "Figure 6 friction angles", "paper": ", ".join(f"{p:g}" for p in published["figure6_phis"])
                      + " deg", "here": (", ".join(f"{p:g}" for p in phis) + " deg declared") if phis else
                      "scenes state mu_s", "why": "as configured in dem.figures.phi_scenes"})
+    # Measured by tests/benchmarks/bench_biaxial_rate.py (BIAXIAL.md): the peak is not converged in rate.
+    rate_note = ""
+    if biaxial.get("inertial_number") is not None:
+        rate_note = (f"; the peak phi is rate-sensitive at the calibration's inertial number "
+                     f"{biaxial['inertial_number']:g}: at 2.5e-4 an eight times slower test peaked 3.8 deg lower and "
+                     "was still falling, so the fill's quasi-static friction angle lies below the declared one")
     if len(angles):
         declared = angles[angles["phi_source"] == "declared"]
         calibrated = angles[angles["phi_source"] != "declared"]
@@ -194,7 +200,7 @@ def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, 
                               f"{published['figure5_scenes']}; {published['figure6_scenes']}",
                      "here": "; ".join(here),
                      "why": "mu_s is calibrated by periodic biaxial tests with the Cundall-Strack law (YADE's ViscEl "
-                            "law errs across a periodic boundary; workflow/yade/BIAXIAL.md)"})
+                            "law errs across a periodic boundary; workflow/yade/BIAXIAL.md)" + rate_note})
     return rows
 
 
