@@ -257,3 +257,4 @@ def test_point_summary_judges_a_one_seed_point_by_the_scatter_of_its_packing_siz
     assert points.loc["one", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(25 + 0.25 / 3))
     assert points.loc["one", "scatter_source"] == "pooled: coarse"
     assert points.loc["one", "within_noise"]  # 6 kN/m is 1.2 floors, not 8.5 (the reference's alone)
+    assert not points.loc["one", "pareto"]  # one seed: never on the front, whatever its score

@@ -231,7 +231,7 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
     against the reference's, their noise floors (noise_floor of both scatters; a one-seed
     point's scatter from stand_in_scatter, named in scatter_source), the score (largest error in noise floors), whether it
     agrees with the reference (score <= NOISE_K) and whether it is on the Pareto front of
-    CPU seconds against score."""
+    particle-steps against score among the points with at least the reference's seeds."""
     points = list(dict.fromkeys(table["point"]))
     groups = table.groupby("point", sort=False)
     cost_columns = [c for c in COST_COLUMNS if c in table.columns]
@@ -281,7 +281,10 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
                                                                           axis=1), np.nan)
     out.loc[out["point"] == reference, "score"] = 0.0
     out["within_noise"] = out["score"] <= NOISE_K
-    out["pareto"] = pareto_front(out[COST], out["score"])
+    # The front of the points measured at the reference's seeds: a one-seed score is too uncertain
+    # to dominate a point (the recommendation ignores one-seed points for the same reason).
+    eligible = out["n_seeds"].to_numpy() >= n_ref
+    out["pareto"] = pareto_front(out[COST], np.where(eligible, out["score"], np.nan))
     return out
 
 
