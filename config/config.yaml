@@ -216,6 +216,8 @@ fidelity_study:
     i05: {base: default, seeds: [1], overrides: {inertial_number: 5.0e-6}}
     i15: {base: default, overrides: {inertial_number: 1.5e-5}}
     i15e4: {base: default, seeds: [1], overrides: {inertial_number: 1.5e-4}}
+    # The paper's wall speed (I about 1e-6 here) at the default's radii: one seed, about 2e9 particle-steps.
+    v1e4: {base: default, seeds: [1], overrides: {wall_speed: 1.0e-4}}
     tol1e2: {base: default, seeds: [3], overrides: {tolerance: 1.0e-2}}
     layers5: {base: default, seeds: [3], overrides: {n_layers: 5}}
     damp03: {base: default, seeds: [3], overrides: {damping: 0.3}}
