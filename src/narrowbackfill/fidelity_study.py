@@ -229,9 +229,10 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
     """One row per point: mean cost, mean results, their seed-to-seed scatter (scatter_*:
     standard deviation over the point's seeds, NaN for one seed), errors of the seed mean
     against the reference's, their noise floors (noise_floor of both scatters; a one-seed
-    point's scatter from stand_in_scatter, named in scatter_source), the score (largest error in noise floors), whether it
-    agrees with the reference (score <= NOISE_K) and whether it is on the Pareto front of
-    particle-steps against score among the points with at least the reference's seeds."""
+    point's scatter from stand_in_scatter, named in scatter_source), the score (largest error
+    in noise floors), whether it agrees with the reference (score <= NOISE_K) and whether it is
+    on the Pareto front of particle-steps against score among the points with at least the
+    reference's seeds."""
     points = list(dict.fromkeys(table["point"]))
     groups = table.groupby("point", sort=False)
     cost_columns = [c for c in COST_COLUMNS if c in table.columns]
