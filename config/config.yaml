@@ -218,8 +218,8 @@ fidelity_study:
     i15e4: {base: default, seeds: [1], overrides: {inertial_number: 1.5e-4}}
     # The paper's wall speed (I about 1e-6 here) at the default's radii: one seed, about 2e9 particle-steps.
     v1e4: {base: default, seeds: [1], overrides: {wall_speed: 1.0e-4}}
-    tol1e2: {base: default, seeds: [3], overrides: {tolerance: 1.0e-2}}
+    tol1e2: {base: default, overrides: {tolerance: 1.0e-2}}
     layers5: {base: default, seeds: [3], overrides: {n_layers: 5}}
-    damp03: {base: default, seeds: [3], overrides: {damping: 0.3}}
+    damp03: {base: default, overrides: {damping: 0.3}}
     dt05: {base: default, seeds: [1], overrides: {dt_safety: 0.5}}
     layertol1e3: {base: default, seeds: [1], overrides: {layer_tolerance: 1.0e-3}}

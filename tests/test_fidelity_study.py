@@ -258,3 +258,21 @@ def test_point_summary_judges_a_one_seed_point_by_the_scatter_of_its_packing_siz
     assert points.loc["one", "scatter_source"] == "pooled: coarse"
     assert points.loc["one", "within_noise"]  # 6 kN/m is 1.2 floors, not 8.5 (the reference's alone)
     assert not points.loc["one", "pareto"]  # one seed: never on the front, whatever its score
+
+
+def test_the_figures_need_small_errors_not_only_a_wide_noise_floor():
+    """'noisy' scatters 6 kN/m with a 6 % bias: within 2 floors (1.7), but its E_h error is beyond
+    the figures' 5 %, so the figures fall back to the reference."""
+    offsets = np.array([-1.0, 0.0, 1.0])
+    rows, profiles = [], []
+    for point, scatter, bias, cost in (("ref", 0.5, 0.0, 9e8), ("noisy", 6.0, 6.0, 1e8)):
+        for seed, offset in zip((1, 2, 3), offsets):
+            rows.append({"point": point, "seed": seed, "E_h_kN_per_m": 100.0 + bias + scatter * offset, "h0_over_H": 0.4,
+                         "theta_deg": 60.0, "particle_steps": cost, "wall_s": 1.0, "cpu_s": 1.0, "engine_wall_s": 1.0,
+                         "contacts_per_zone_mean": 3.0, "inertial_number": 1e-5, "n_particles": 1000,
+                         "plateau_reached": True})
+            profiles.append(np.full(4, 10.0) + 0.1 * offset)
+    points = fs.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0))
+    noisy = points.set_index("point").loc["noisy"]
+    assert noisy["within_noise"] and noisy["score"] == pytest.approx(6.0 / np.sqrt(36 / 3 + 0.25 / 3))
+    assert fs.recommend(points, "ref")["figures"]["point"] == "ref"

@@ -88,6 +88,14 @@ NOISE_K = 2.0
 # seed, so the profile enters the quick look only through E_h and h0).
 QUICK_LOOK_FRAC = 0.10
 QUICK_LOOK_H0 = 0.03
+# The figures: within the noise floors is not enough on its own, because a point whose seeds
+# scatter widely passes the test of a difference with three seeds whatever its bias; its errors
+# must also stay below what the figures resolve: E_h within FIGURES_FRAC, h0/H within
+# FIGURES_H0 (the tolerance of Table 2's h0/H checks, config/paper.yaml), theta within
+# FIGURES_THETA_DEG (the slip-angle check's tolerance).
+FIGURES_FRAC = 0.05
+FIGURES_H0 = 0.012
+FIGURES_THETA_DEG = 3.0
 # The cost the front and the recommendation use: particle-steps (deposit + wall run), which do
 # not depend on what else the machine runs; the seconds are recorded alongside. (Snakemake's
 # benchmark CPU time polls the process tree and misses most of a short child's CPU time.)
@@ -291,7 +299,8 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
 
 def recommend(points: pd.DataFrame, reference: str) -> dict:
     """The level for each use, from the point summary: 'figures' is the cheapest point that
-    agrees with the reference within NOISE_K noise floors (the candidate default), 'quick_look'
+    agrees with the reference within NOISE_K noise floors and whose errors are within the
+    FIGURES_* tolerances (the candidate default), 'quick_look'
     the cheapest whose E_h is within QUICK_LOOK_FRAC of the reference's and whose h0/H is within
     QUICK_LOOK_H0 of it, 'publication' the reference (the finest fidelity measured). Only points
     with at least as many seeds as the reference qualify."""
@@ -299,7 +308,10 @@ def recommend(points: pd.DataFrame, reference: str) -> dict:
     # (a one-seed point's noise floor is wider, not its accuracy better).
     n_ref = int(points.set_index("point").loc[reference, "n_seeds"])
     by_cost = points[points["n_seeds"] >= n_ref].sort_values(COST)
-    agree = by_cost[by_cost["within_noise"]]
+    # A point without a slip surface cannot show that its theta is right.
+    theta_error = by_cost["error_theta_deg"].abs().where(by_cost["point"] != reference, 0.0).fillna(np.inf)
+    agree = by_cost[by_cost["within_noise"] & (by_cost["error_E_h_frac"].abs() <= FIGURES_FRAC)
+                    & (by_cost["error_h0_over_H"].abs() <= FIGURES_H0) & (theta_error <= FIGURES_THETA_DEG)]
     quick = by_cost[(by_cost["error_E_h_frac"].abs() <= QUICK_LOOK_FRAC)
                     & (by_cost["error_h0_over_H"].abs() <= QUICK_LOOK_H0)]
 
@@ -315,9 +327,12 @@ def recommend(points: pd.DataFrame, reference: str) -> dict:
         "quick_look": entry(quick.iloc[0], f"cheapest with |E_h error| <= {QUICK_LOOK_FRAC:.0%} and |h0/H error| "
                                            f"<= {QUICK_LOOK_H0:g}") if len(quick) else None,
         "figures": entry(agree.iloc[0], f"cheapest within {NOISE_K:g} noise floors of the reference "
-                                        "in every metric") if len(agree) else None,
+                                        f"in every metric and with |E_h error| <= {FIGURES_FRAC:.0%}, |h0/H error| "
+                                        f"<= {FIGURES_H0:g}, |theta error| <= {FIGURES_THETA_DEG:g} deg")
+        if len(agree) else None,
         "publication": entry(ref_row, "the reference: the finest fidelity measured"),
         "noise_k": NOISE_K, "quick_look_frac": QUICK_LOOK_FRAC, "quick_look_h0": QUICK_LOOK_H0, "min_seeds": n_ref,
+        "figures_frac": FIGURES_FRAC, "figures_h0": FIGURES_H0, "figures_theta_deg": FIGURES_THETA_DEG,
     }
 
 
