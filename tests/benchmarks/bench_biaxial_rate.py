@@ -24,6 +24,9 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from narrowbackfill.dem_jobs import yade_environment
+from narrowbackfill.scenes import biaxial_name
+
 REPO = Path(__file__).resolve().parents[2]
 
 
@@ -31,7 +34,7 @@ def workflow_spec(sample: Path, mu_s: float) -> dict:
     """The spec of the workflow's own test of this sample at mu_s (its pressure and seed)."""
     sample_spec = json.loads((sample / "spec.json").read_text())
     fidelity = sample.parent.name
-    name = f"mu{mu_s:g}_p{sample_spec['confining_kPa']:g}_seed{sample_spec['seed']}"
+    name = biaxial_name(mu_s, sample_spec["confining_kPa"], sample_spec["seed"])
     path = REPO / "results" / "calibration" / "biaxial" / fidelity / name / "spec.json"
     if not path.exists():
         raise SystemExit(f"no workflow test {path} to take the spec from: build the calibration first "
@@ -47,7 +50,7 @@ def run_test(spec: dict, sample: Path, out: Path, yade_python: str) -> dict:
     with open(out / "log.txt", "w") as log:
         result = subprocess.run([yade_python, str(REPO / "workflow" / "yade" / "biaxial.py"), "--spec", str(spec_path),
                                  "--sample", str(sample), "--out", str(out)], stdout=log, stderr=subprocess.STDOUT,
-                                cwd=REPO)
+                                cwd=REPO, env=yade_environment())
     wall = time.perf_counter() - start
     if result.returncode != 0:
         return {"failed": f"exit {result.returncode}, see {out / 'log.txt'}", "wall_s": wall}
