@@ -163,7 +163,9 @@ dem:
       tolerance: 1.0e-2
       history_points: 50
       max_steps: 5000000
-      biaxial: {width: 1.0, height: 2.0, inertial_number: 1.0e-3, axial_strain_max: 0.03, output_points: 30}
+      # At I = 1e-3 (four times the default's rate) the servo lags the dilation by up to 1.5 % of sigma_3.
+      biaxial: {width: 1.0, height: 2.0, inertial_number: 1.0e-3, axial_strain_max: 0.03, output_points: 30,
+                sigma_3_tolerance: 0.02}
 
 # Slip surfaces read off the DEM displacement fields (narrowbackfill.slip): a particle moves
 # when the median of |u| / u_wall over its neighbours reaches threshold; the uncertainty

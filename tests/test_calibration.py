@@ -73,12 +73,37 @@ def synthetic_curve():
 
 def test_peak_state_of_synthetic_curve():
     curve, ratio = synthetic_curve()
-    peak = biaxial.peak_state(curve)
+    peak = biaxial.peak_state(curve, window_strain=0.0)  # one row: the largest
+    assert peak["window_rows"] == 1 and peak["raw_row"] == peak["row"] == 20
     assert peak["axial_strain"] == pytest.approx(0.02)
     assert peak["q_over_p"] == pytest.approx(0.6)
     assert peak["phi_deg"] == pytest.approx(math.degrees(math.asin(0.6)))
     assert peak["p_kPa"] == pytest.approx(50.0)
     assert peak["q_kPa"] == pytest.approx(30.0)
+
+
+def test_peak_is_a_window_mean_not_one_noisy_row():
+    eps = np.linspace(0.0, 0.10, 201)  # rows every 0.05 % strain
+    smooth = 0.40 - 4.0 * (eps - 0.01) ** 2 - 0.4 * np.exp(-eps / 0.001)
+    # stick-slip: every row off by about 0.005 in q/p (0.3 deg)
+    ratio = smooth + np.random.default_rng(1).normal(0.0, 0.005, eps.size)
+    p = 20.0 / (1.0 - ratio)
+    curve = {"axial_strain": eps, "q_kPa": ratio * p, "p_kPa": p}
+    peak = biaxial.peak_state(curve)
+    assert peak["window_rows"] == 11  # 0.5 % strain over 0.05 % rows
+    # the largest row rides on its noise; the window mean lies at the smooth curve's plateau
+    assert peak["raw_q_over_p"] - 0.40 > 0.006
+    assert peak["q_over_p"] == pytest.approx(0.40, abs=0.003)
+    assert abs(peak["axial_strain"] - 0.01) < 0.008  # somewhere on the flat top
+    assert peak["phi_deg"] == pytest.approx(math.degrees(math.asin(peak["q_over_p"])))
+    assert peak["q_kPa"] / peak["p_kPa"] == pytest.approx(peak["q_over_p"])
+
+
+def test_peak_window_rows_is_odd_and_at_least_one():
+    assert biaxial.peak_window_rows([0.0, 0.001, 0.002, 0.003]) == 5
+    assert biaxial.peak_window_rows([0.0, 0.0025, 0.005]) == 3  # 2 rows, made odd
+    assert biaxial.peak_window_rows([0.0, 0.01, 0.02]) == 1
+    assert biaxial.peak_window_rows([0.0, 0.001], window_strain=0.0) == 1
 
 
 def test_residual_state_window():
@@ -107,9 +132,12 @@ def test_record_of_test_from_meta_and_from_curve():
     meta = {"spec": spec, **biaxial.curve_summary(curve, 0.10)}
     a = cal.record_of_test(meta)
     b = cal.record_of_test({"spec": spec}, curve=curve)
-    assert a == pytest.approx(b)
+    assert a == pytest.approx(b, nan_ok=True)
+    assert math.isnan(a["sigma_3_max_abs_rel_deviation"])  # a meta without sigma_3_held
+    held = {"mean_abs_rel_deviation": 0.001, "max_abs_rel_deviation": 0.004}
+    assert cal.record_of_test({**meta, "sigma_3_held": held})["sigma_3_max_abs_rel_deviation"] == 0.004
     assert a["mu_s"] == 1.5 and a["seed"] == 1 and a["confining_kPa"] == 20.0
-    assert a["peak_q_kPa"] / a["peak_p_kPa"] == pytest.approx(0.6)
+    assert a["peak_q_kPa"] / a["peak_p_kPa"] == pytest.approx(biaxial.peak_state(curve)["q_over_p"])
 
 
 # --- table -----------------------------------------------------------------------------
@@ -128,28 +156,50 @@ def synthetic_records(phi_of_mu, seeds=(1, 2, 3), pressures=(10.0, 20.0, 40.0), 
     return records
 
 
-def test_phi_of_mu_table_columns_and_values():
+def test_phi_of_mu_table_has_seed_means_and_standard_errors():
     phis = {0.1: 15.0, 0.5: 22.0, 1.5: 26.0}
-    table = cal.phi_of_mu_table(synthetic_records(phis))
+    records = synthetic_records(phis)
+    for k, record in enumerate(records):
+        record["sigma_3_mean_abs_rel_deviation"] = 0.001 * (k % 3)
+        record["sigma_3_max_abs_rel_deviation"] = 0.002 * (k % 5)
+    table = cal.phi_of_mu_table(records)
     assert list(table.columns) == cal.TABLE_COLUMNS
     assert table["mu_s"].tolist() == [0.1, 0.5, 1.5]
     for _, row in table.iterrows():
         phi = phis[row["mu_s"]]
-        seeds = [math.degrees(math.asin(math.sin(math.radians(phi + d)))) for d in (-1, 0, 1)]
-        pooled = math.degrees(math.asin(np.mean([math.sin(math.radians(s)) for s in seeds])))
-        assert row["phi_peak_deg"] == pytest.approx(pooled, abs=1e-9)
+        seeds = [phi - 1.0, phi, phi + 1.0]  # each seed's fit through the origin, exact
+        assert row["phi_peak_deg"] == pytest.approx(phi, abs=1e-9)
         assert row["phi_peak_std_deg"] == pytest.approx(np.std(seeds, ddof=1), abs=1e-9)
+        assert row["phi_peak_se_deg"] == pytest.approx(np.std(seeds, ddof=1) / math.sqrt(3), abs=1e-9)
+        sines = [math.sin(math.radians(s)) for s in seeds]
+        assert row["sin_phi_peak"] == pytest.approx(np.mean(sines))
+        assert row["sin_phi_peak_se"] == pytest.approx(np.std(sines, ddof=1) / math.sqrt(3))
         assert row["phi_residual_deg"] == pytest.approx(0.6 * phi, abs=1e-9)
         assert row["phi_residual_std_deg"] == pytest.approx(0.0, abs=1e-9)
         assert row["n_seeds"] == 3 and row["n_tests"] == 9
-        assert row["sin_phi_peak"] == pytest.approx(math.sin(math.radians(row["phi_peak_deg"])))
         assert row["pressures_kPa"] == "10;20;40"
+    assert table["sigma_3_max_abs_rel_deviation"].max() == pytest.approx(0.008)
+    assert 0 < table["sigma_3_mean_abs_rel_deviation"].iloc[0] < 0.002
 
 
 def test_table_with_one_seed_has_nan_scatter():
     table = cal.phi_of_mu_table(synthetic_records({0.5: 22.0}, seeds=(7,), spread=0.0))
-    assert math.isnan(table["phi_peak_std_deg"].iloc[0])
+    assert math.isnan(table["phi_peak_std_deg"].iloc[0]) and math.isnan(table["phi_peak_se_deg"].iloc[0])
     assert table["phi_peak_deg"].iloc[0] == pytest.approx(22.0)
+    assert math.isnan(table["sigma_3_max_abs_rel_deviation"].iloc[0])  # not recorded: nan, not 0
+
+
+def test_phi_by_pressure_shows_a_stress_dependence():
+    records = synthetic_records({0.5: 22.0}, spread=0.0)
+    for record in records:  # a friction angle that falls by 1 deg per doubling of the pressure
+        phi = 22.0 - math.log2(record["confining_kPa"] / 10.0)
+        record["peak_q_kPa"] = math.sin(math.radians(phi)) * record["peak_p_kPa"]
+    table = cal.phi_by_pressure(records)
+    assert list(table.columns) == cal.PRESSURE_COLUMNS
+    assert table["confining_kPa"].tolist() == [10.0, 20.0, 40.0]
+    assert table["phi_peak_deg"].tolist() == pytest.approx([22.0, 21.0, 20.0])
+    assert table["n_seeds"].tolist() == [3, 3, 3]
+    assert table["phi_peak_se_deg"].tolist() == pytest.approx([0.0, 0.0, 0.0], abs=1e-9)
 
 
 # --- monotone inverse ------------------------------------------------------------------
@@ -276,3 +326,42 @@ def test_biaxial_spec_imports_in_debian_python_without_scipy():
                          timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "1.5"
+
+
+# --- the scenes' friction, and refusing what the table cannot reach ---------------------
+
+def built_table(tmp_path):
+    table = cal.phi_of_mu_table(synthetic_records({0.0: 14.0, 0.5: 25.0, 1.5: 33.0}))
+    path = tmp_path / "phi_of_mu.csv"
+    table.to_csv(path, index=False)
+    return table, path
+
+
+def test_scene_angles_give_the_calibrated_phi_of_mu_s_with_its_standard_error(tmp_path):
+    table, _ = built_table(tmp_path)
+    rows = cal.scene_angle_rows({"a": {"b": 2.0, "phi": 30.0}, "c": {"b": 3.0, "mu_s": 0.5},
+                                 "far": {"b": 3.0, "mu_s": 4.0}}, table, "peak")
+    assert [row["scene"] for row in rows] == ["a", "c", "far"] and set(rows[0]) == set(cal.SCENE_ANGLE_COLUMNS)
+    a, c, far = rows
+    assert a["declared"] == "phi = 30 deg" and a["phi_declared_deg"] == 30.0
+    assert 0.5 < a["mu_s"] < 1.5 and a["phi_deg"] == pytest.approx(30.0, abs=1e-6)
+    assert a["phi_se_deg"] == pytest.approx(1.0 / math.sqrt(3), abs=1e-6)  # seeds -1, 0, +1 deg
+    assert c["declared"] == "mu_s = 0.5" and math.isnan(c["phi_declared_deg"])
+    assert c["phi_deg"] == pytest.approx(25.0) and c["phi_source"] == "calibration (peak)"
+    assert math.isnan(far["phi_deg"]) and far["phi_source"].startswith("not calibrated")
+    with pytest.raises(ValueError, match=r"dem.scenes.x.phi = 40.0.*reachable range \[14.000, 33.000\]"):
+        cal.scene_angle_rows({"x": {"b": 2.0, "phi": 40.0}}, table, "peak")
+
+
+def test_a_built_table_refuses_unreachable_scenes_of_its_own_grid_only(tmp_path):
+    _, path = built_table(tmp_path)
+    table = cal.read_table(path)
+    assert table["mu_s"].tolist() == [0.0, 0.5, 1.5] and table["pressures_kPa"] == ["10;20;40"] * 3
+    grid = {"mu_s": [1.5, 0.0, 0.5], "pressures": [40, 10, 20], "seeds": [1, 2, 3]}
+    assert cal.table_matches_calibration(table, grid)
+    for other in ({"mu_s": [0.0, 0.5, 1.5, 3.0]}, {"pressures": [10, 20]}, {"seeds": [1]}):
+        assert not cal.table_matches_calibration(table, {**grid, **other})
+    scenes = {"ok": {"b": 2.0, "phi": 30.0}, "steep": {"b": 2.0, "phi": 60.0}, "given": {"b": 2.0, "mu_s": 9.0}}
+    problems = cal.unreachable_scenes(scenes, table, "peak")
+    assert len(problems) == 1
+    assert "dem.scenes.steep.phi = 60.0" in problems[0] and "[14.00, 33.00]" in problems[0]

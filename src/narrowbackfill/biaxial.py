@@ -26,9 +26,14 @@ SpecError = _spec.SpecError
 RESIDUAL_DEFINITION = (
     "mean of q/p (and of q and p) over the curve rows with axial strain in "
     "[residual_from_fraction x axial_strain_max, axial_strain_max]; phi_deg = asin(mean q/p)")
+#: Width (axial strain) of the moving window the peak is read from: a single curve row
+#: fluctuates by about 0.01 in q/p (stick-slip, some 0.6 deg), so the largest row alone is
+#: biased high by the noise; the dense samples' peak is a plateau of about 0.5 % strain.
+PEAK_WINDOW_STRAIN = 0.005
 PEAK_DEFINITION = (
-    "the curve row (after the start of axial loading) with the largest q/p; at constant "
-    "sigma_3 this is also the row of the largest q; phi_deg = asin(q/p)")
+    "the largest centred moving mean of q and p over the loaded curve rows within a window of "
+    "PEAK_WINDOW_STRAIN axial strain (an odd number of rows, at least one); q_over_p = mean q / "
+    "mean p of that window, phi_deg = asin(q_over_p); raw_*: the single row with the largest q/p")
 INERTIAL_NUMBER_DEFINITION = (
     "I = strain_rate x d x sqrt(density / p), d = radius_min_m + radius_max_m (mean "
     "diameter), p = confining pressure (Pa), density = particle density (kg/m3)")
@@ -86,6 +91,27 @@ BIAXIAL = {
     "residual_from_fraction": _spec.param(float, 0.0, 1.0, upper_open=True, default=0.8,
                                  doc="residual window starts at this fraction of "
                                      "axial_strain_max"),
+    "lateral_servo_damping": _spec.param(float, 0.0, 1.0, upper_open=True, default=0.5,
+                                doc="growDamping of the lateral stress servo (static cell) "
+                                    "during loading: the share of the previous step's "
+                                    "correction that is not applied again (YADE's default "
+                                    "0.25 chatters at the strain-rate cap; BIAXIAL.md)"),
+    "lateral_servo_update_steps": _spec.param(int, 1, 1000, default=1,
+                                     doc="steps between the servo's stress (and stiffness) "
+                                         "updates from the contacts (globUpdate) during "
+                                         "loading; in between it predicts the stress"),
+    "sigma_3_sample_steps": _spec.param(int, 1, 100_000, default=7,
+                               doc="steps between samples of the true lateral stress "
+                                   "(Love formula) during loading, for its recorded "
+                                   "deviation from confining_kPa; odd and prime, so that a "
+                                   "servo oscillating with a period of a few steps is not "
+                                   "sampled in one phase only (every 10 steps hid a 5 % "
+                                   "swing of the update-every-5 servo as 1.5 %)"),
+    "sigma_3_tolerance": _spec.param(float, 0.0, 1.0, lower_open=True, default=0.01,
+                            doc="largest allowed relative deviation of a sample of sigma_3 "
+                                "from confining_kPa during loading; beyond it the test "
+                                "fails (exit 3): it would measure the servo, not the "
+                                "material"),
 }
 
 
@@ -94,7 +120,8 @@ BIAXIAL = {
 #: so every other key shapes a compressed sample that the tests of every mu_s share: one
 #: sample per (confining pressure, seed) (workflow/yade/BIAXIAL.md, "Shared samples").
 LOADING_KEYS = ("mu_s", "axial_strain_max", "strain_rate_1_s", "inertial_number",
-                "output_points", "residual_from_fraction")
+                "output_points", "residual_from_fraction", "lateral_servo_damping",
+                "lateral_servo_update_steps", "sigma_3_sample_steps", "sigma_3_tolerance")
 #: Keys of the spec of a compressed sample.
 BIAXIAL_SAMPLE = {key: param for key, param in BIAXIAL.items() if key not in LOADING_KEYS}
 #: Sample keys that change no result (a test may differ from its sample in them).
@@ -197,20 +224,42 @@ def _curve_arrays(curve):
     return out
 
 
-def peak_state(curve) -> dict:
-    """Row of the largest q/p after the start of loading (rows with axial_strain > 0).
-    curve: mapping (or DataFrame) with axial_strain, q_kPa, p_kPa."""
+def peak_window_rows(axial_strain, window_strain: float = PEAK_WINDOW_STRAIN) -> int:
+    """Rows of the peak window: window_strain over the median row spacing, rounded, made odd."""
+    spacing = np.diff(np.asarray(axial_strain, dtype=float))
+    spacing = spacing[spacing > 0]
+    if window_strain <= 0 or spacing.size == 0:
+        return 1
+    rows = max(1, int(round(window_strain / float(np.median(spacing)))))
+    return rows if rows % 2 else rows + 1
+
+
+def peak_state(curve, window_strain: float = PEAK_WINDOW_STRAIN) -> dict:
+    """The peak of a curve (mapping or DataFrame with axial_strain, q_kPa, p_kPa) by
+    PEAK_DEFINITION: over the rows after the start of loading (axial_strain > 0), the centred
+    window of peak_window_rows rows with the largest mean q / mean p (window_strain = 0: the
+    single largest row). A curve shorter than the window is one window."""
     c = _curve_arrays(curve)
     ratio = np.divide(c["q_kPa"], c["p_kPa"], out=np.full_like(c["q_kPa"], np.nan),
                       where=c["p_kPa"] > 0)
     loaded = np.flatnonzero((c["axial_strain"] > 0) & np.isfinite(ratio))
     if loaded.size == 0:
         raise ValueError("curve has no loaded row (axial_strain > 0 with p > 0)")
-    i = int(loaded[np.argmax(ratio[loaded])])
-    qp = float(ratio[i])
-    return {"row": i, "axial_strain": float(c["axial_strain"][i]), "q_kPa": float(c["q_kPa"][i]),
-            "p_kPa": float(c["p_kPa"][i]), "q_over_p": qp,
+    raw = int(loaded[np.argmax(ratio[loaded])])
+    rows = min(peak_window_rows(c["axial_strain"][loaded], window_strain), loaded.size)
+    kernel = np.ones(rows) / rows
+    q_mean = np.convolve(c["q_kPa"][loaded], kernel, mode="valid")
+    p_mean = np.convolve(c["p_kPa"][loaded], kernel, mode="valid")
+    strain_mean = np.convolve(c["axial_strain"][loaded], kernel, mode="valid")
+    best = int(np.argmax(q_mean / p_mean))
+    qp = float(q_mean[best] / p_mean[best])
+    return {"row": int(loaded[best + rows // 2]), "window_rows": rows,
+            "axial_strain": float(strain_mean[best]), "q_kPa": float(q_mean[best]),
+            "p_kPa": float(p_mean[best]), "q_over_p": qp,
             "phi_deg": math.degrees(math.asin(min(max(qp, -1.0), 1.0))),
+            "raw_row": raw, "raw_axial_strain": float(c["axial_strain"][raw]),
+            "raw_q_over_p": float(ratio[raw]),
+            "raw_phi_deg": math.degrees(math.asin(min(max(float(ratio[raw]), -1.0), 1.0))),
             "definition": PEAK_DEFINITION}
 
 

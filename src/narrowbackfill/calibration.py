@@ -52,55 +52,97 @@ def fit_friction_angle(p_kPa: Sequence[float], q_kPa: Sequence[float]) -> dict:
 
 
 def record_of_test(meta: Mapping, curve=None) -> dict:
-    """One biaxial test as a flat record: mu_s, seed, confining_kPa and the peak and
-    residual (p, q) from meta.json, or recomputed from curve (axial_strain, q_kPa, p_kPa)
-    when given."""
+    """One biaxial test as a flat record: mu_s, seed, confining_kPa, the peak and residual
+    (p, q) (from meta.json, or recomputed from curve (axial_strain, q_kPa, p_kPa) when given,
+    so that the table follows the current peak estimator), and what the lateral servo held
+    (meta.json's sigma_3_held; nan for a test that did not record it)."""
     spec = meta["spec"]
     if curve is not None:
         summary = curve_summary(curve, spec["axial_strain_max"],
                                 spec.get("residual_from_fraction", 0.8))
     else:
         summary = {"peak": meta["peak"], "residual": meta["residual"]}
+    held = meta.get("sigma_3_held") or {}
     return {"mu_s": float(spec["mu_s"]), "seed": int(spec["seed"]),
             "confining_kPa": float(spec["confining_kPa"]),
             "peak_p_kPa": summary["peak"]["p_kPa"], "peak_q_kPa": summary["peak"]["q_kPa"],
             "peak_axial_strain": summary["peak"]["axial_strain"],
             "residual_p_kPa": summary["residual"]["p_kPa"],
-            "residual_q_kPa": summary["residual"]["q_kPa"]}
+            "residual_q_kPa": summary["residual"]["q_kPa"],
+            "sigma_3_mean_abs_rel_deviation": float(held.get("mean_abs_rel_deviation", float("nan"))),
+            "sigma_3_max_abs_rel_deviation": float(held.get("max_abs_rel_deviation", float("nan")))}
 
 
 TABLE_COLUMNS = ["mu_s", "phi_peak_deg", "phi_peak_std_deg", "phi_peak_se_deg",
                  "phi_residual_deg", "phi_residual_std_deg", "phi_residual_se_deg",
-                 "n_seeds", "n_tests", "sin_phi_peak", "sin_phi_residual",
-                 "peak_axial_strain_mean", "pressures_kPa"]
+                 "sin_phi_peak", "sin_phi_peak_se", "sin_phi_residual", "sin_phi_residual_se",
+                 "n_seeds", "n_tests", "peak_axial_strain_mean", "pressures_kPa",
+                 "sigma_3_mean_abs_rel_deviation", "sigma_3_max_abs_rel_deviation"]
+
+TABLE_DEFINITION = (
+    "per mu_s and seed, phi is the fit through the origin of q against p over that seed's "
+    "pressures (sin phi = the slope); phi_*_deg and sin_phi_* are the means over seeds, *_std "
+    "the sample standard deviation over seeds, *_se the standard error of the mean (std / "
+    "sqrt(n_seeds); nan with one seed); sigma_3_*: the mean over the tests of the mean absolute "
+    "relative deviation of sigma_3 from the confining stress during loading, and the largest "
+    "deviation of any test")
+
+
+def _seed_statistics(values) -> tuple[float, float, float]:
+    """Mean, sample standard deviation and standard error of per-seed values (nan for one)."""
+    values = np.asarray(values, dtype=float)
+    if values.size < 2:
+        return float(values.mean()), float("nan"), float("nan")
+    std = float(np.std(values, ddof=1))
+    return float(values.mean()), std, std / math.sqrt(values.size)
 
 
 def phi_of_mu_table(records: Iterable[Mapping]):
-    """Table (pandas DataFrame, TABLE_COLUMNS, sorted by mu_s) of the friction angles per
-    mu_s. phi_*_deg: one fit through the origin over every (p, q) of that mu_s (all
-    pressures and seeds); phi_*_se_deg: its standard error; phi_*_std_deg: sample standard
-    deviation over seeds of the per-seed fits (nan with one seed)."""
+    """Table (pandas DataFrame, TABLE_COLUMNS, sorted by mu_s) of the friction angles per mu_s
+    by TABLE_DEFINITION."""
     import pandas as pd
     frame = pd.DataFrame(list(records))
     if frame.empty:
         raise ValueError("no biaxial test records")
+    for column in ("sigma_3_mean_abs_rel_deviation", "sigma_3_max_abs_rel_deviation"):
+        if column not in frame:
+            frame[column] = float("nan")
     rows = []
     for mu, group in frame.groupby("mu_s", sort=True):
         row = {"mu_s": float(mu), "n_seeds": int(group["seed"].nunique()),
                "n_tests": int(len(group)),
                "peak_axial_strain_mean": float(group["peak_axial_strain"].mean()),
-               "pressures_kPa": ";".join(f"{v:g}" for v in sorted(group["confining_kPa"].unique()))}
+               "pressures_kPa": ";".join(f"{v:g}" for v in sorted(group["confining_kPa"].unique())),
+               "sigma_3_mean_abs_rel_deviation": float(group["sigma_3_mean_abs_rel_deviation"].mean()),
+               "sigma_3_max_abs_rel_deviation": float(group["sigma_3_max_abs_rel_deviation"].max())}
         for basis in ("peak", "residual"):
-            fit = fit_friction_angle(group[f"{basis}_p_kPa"], group[f"{basis}_q_kPa"])
-            per_seed = [fit_friction_angle(g[f"{basis}_p_kPa"], g[f"{basis}_q_kPa"])["phi_deg"]
-                        for _, g in group.groupby("seed", sort=True)]
-            row[f"phi_{basis}_deg"] = fit["phi_deg"]
-            row[f"phi_{basis}_se_deg"] = fit["phi_se_deg"]
-            row[f"sin_phi_{basis}"] = fit["sin_phi"]
-            row[f"phi_{basis}_std_deg"] = (float(np.std(per_seed, ddof=1)) if len(per_seed) > 1
-                                           else float("nan"))
+            fits = [fit_friction_angle(g[f"{basis}_p_kPa"], g[f"{basis}_q_kPa"])
+                    for _, g in group.groupby("seed", sort=True)]
+            row[f"phi_{basis}_deg"], row[f"phi_{basis}_std_deg"], row[f"phi_{basis}_se_deg"] = \
+                _seed_statistics([fit["phi_deg"] for fit in fits])
+            row[f"sin_phi_{basis}"], _, row[f"sin_phi_{basis}_se"] = \
+                _seed_statistics([fit["sin_phi"] for fit in fits])
         rows.append(row)
     return pd.DataFrame(rows, columns=TABLE_COLUMNS)
+
+
+PRESSURE_COLUMNS = ["mu_s", "confining_kPa", "phi_peak_deg", "phi_peak_se_deg", "phi_residual_deg",
+                    "phi_residual_se_deg", "n_seeds"]
+
+
+def phi_by_pressure(records: Iterable[Mapping]):
+    """Peak and residual phi per mu_s and confining pressure (asin(q/p) of each test; mean over
+    seeds and its standard error): whether the friction angle depends on the stress level."""
+    import pandas as pd
+    frame = pd.DataFrame(list(records))
+    rows = []
+    for (mu, pressure), group in frame.groupby(["mu_s", "confining_kPa"], sort=True):
+        row = {"mu_s": float(mu), "confining_kPa": float(pressure), "n_seeds": int(group["seed"].nunique())}
+        for basis in ("peak", "residual"):
+            phi = np.degrees(np.arcsin(group[f"{basis}_q_kPa"] / group[f"{basis}_p_kPa"]))
+            row[f"phi_{basis}_deg"], _, row[f"phi_{basis}_se_deg"] = _seed_statistics(phi)
+        rows.append(row)
+    return pd.DataFrame(rows, columns=PRESSURE_COLUMNS)
 
 
 # --- monotone inverse: mu_s for a target phi -------------------------------------------
@@ -181,8 +223,8 @@ def _curve_from_table(table, basis):
 
 
 def mu_for_phi(table, target_phi_deg: float, basis: str = "peak") -> float:
-    """mu_s giving the target friction angle (degrees) by monotone (PCHIP) interpolation
-    of mu_s against phi on the table (made monotone by MONOTONE_RULE if needed).
+    """mu_s giving the target friction angle (degrees): the inverse of the monotone (PCHIP)
+    interpolation of phi against mu_s on the table (made monotone by MONOTONE_RULE if needed).
 
     basis='peak' uses the peak friction angle (what the paper's q-p' line is; the wall
     reaches its active state at 0.1 % H of wall movement, i.e. at small strain, where the
@@ -209,7 +251,15 @@ def mu_for_phi(table, target_phi_deg: float, basis: str = "peak") -> float:
             message += "; extend the table to smaller mu_s"
         raise ValueError(message)
     target = min(max(target, lo), hi)
-    return float(PchipInterpolator(curve["phi_deg"], curve["mu_s"])(target))
+    # The inverse of the forward interpolant (phi against mu_s, monotone: PCHIP keeps the
+    # monotone points monotone), so that phi_for_mu of the result gives the target back; a
+    # PCHIP of mu_s against phi is another curve (0.9 deg apart on a three-point table).
+    from scipy.optimize import brentq
+    forward = PchipInterpolator(curve["mu_s"], curve["phi_deg"])
+    if target <= lo or target >= hi:
+        return float(curve["mu_s"][0] if target <= lo else curve["mu_s"][-1])
+    return float(brentq(lambda mu: float(forward(mu)) - target, curve["mu_s"][0], curve["mu_s"][-1],
+                        xtol=1e-12, rtol=1e-12))
 
 
 def phi_for_mu(table, mu_s: float, basis: str = "peak") -> float:
@@ -227,19 +277,80 @@ def phi_for_mu(table, mu_s: float, basis: str = "peak") -> float:
     return float(PchipInterpolator(mu, phi)(mu_s))
 
 
+def phi_se_for_mu(table, mu_s: float, basis: str = "peak") -> float:
+    """Standard error (deg) of the table's phi at mu_s: linear between the measured points'
+    standard errors (nan where the table has one seed)."""
+    column = f"phi_{basis}_se_deg"
+    _basis_column(basis)
+    if column not in table:
+        return float("nan")
+    mu = np.asarray(table["mu_s"], dtype=float)
+    se = np.asarray(table[column], dtype=float)
+    order = np.argsort(mu, kind="stable")
+    return float(np.interp(mu_s, mu[order], se[order]))
+
+
+SCENE_ANGLE_COLUMNS = ["scene", "b_m", "declared", "phi_declared_deg", "mu_s", "phi_deg", "phi_se_deg",
+                       "phi_source"]
+
+
 def scene_angle_rows(scenes: Mapping, table, basis: str) -> list[dict]:
-    """Friction angle and mu_s of every wall scene: a declared phi gives mu_s by mu_for_phi;
-    a declared mu_s gives phi by phi_for_mu, or nan (with the reason) outside the table."""
+    """Friction of every wall scene (SCENE_ANGLE_COLUMNS): a declared phi gives mu_s by
+    mu_for_phi (a phi outside the table raises ValueError naming the scene and the reachable
+    range); phi_deg is then the calibrated friction angle of that mu_s (phi_for_mu, the
+    measured points), the one the checks and figures compare with, and phi_se_deg its standard
+    error from the table's seed scatter. A declared mu_s gives phi the same way, or nan (with
+    the reason) outside the table."""
     rows = []
     for name, scene in scenes.items():
-        if scene.get("phi") is not None:
-            rows.append({"scene": name, "b_m": scene["b"], "mu_s": mu_for_phi(table, scene["phi"], basis),
-                         "phi_deg": float(scene["phi"]), "phi_source": "declared"})
-            continue
+        declared_phi = scene.get("phi")
+        if declared_phi is not None:
+            try:
+                mu_s = mu_for_phi(table, declared_phi, basis)
+            except ValueError as error:
+                raise ValueError(f"dem.scenes.{name}.phi = {declared_phi!r}: {error}") from None
+            declared = f"phi = {declared_phi:g} deg"
+        else:
+            mu_s, declared = float(scene["mu_s"]), f"mu_s = {scene['mu_s']:g}"
         try:
-            phi, source = phi_for_mu(table, scene["mu_s"], basis), f"calibration ({basis})"
+            phi, source = phi_for_mu(table, mu_s, basis), f"calibration ({basis})"
+            se = phi_se_for_mu(table, mu_s, basis)
         except ValueError as error:
-            phi, source = float("nan"), f"not calibrated: {error}"
-        rows.append({"scene": name, "b_m": scene["b"], "mu_s": float(scene["mu_s"]), "phi_deg": phi,
-                     "phi_source": source})
+            phi, se, source = float("nan"), float("nan"), f"not calibrated: {error}"
+        rows.append({"scene": name, "b_m": scene["b"], "declared": declared,
+                     "phi_declared_deg": float("nan") if declared_phi is None else float(declared_phi),
+                     "mu_s": mu_s, "phi_deg": phi, "phi_se_deg": se, "phi_source": source})
     return rows
+
+
+def table_matches_calibration(table, calibration: Mapping) -> bool:
+    """Whether a built phi(mu_s) table is the one the calibration config asks for (its mu_s grid,
+    pressures and seed count): only then may a dry run judge the scenes by it."""
+    mu = sorted(float(v) for v in table["mu_s"])
+    wanted = sorted(float(v) for v in calibration["pressures"])
+    pressures = [sorted(float(v) for v in str(entry).split(";")) for entry in table["pressures_kPa"]]
+    return (mu == sorted(float(v) for v in calibration["mu_s"]) and all(p == wanted for p in pressures)
+            and all(int(n) == len(calibration["seeds"]) for n in table["n_seeds"]))
+
+
+def read_table(path) -> dict:
+    """A phi_of_mu.csv as columns (numbers as float arrays, pressures_kPa as text), without
+    pandas: what Snakemake reads while it builds the DAG."""
+    import csv
+    with open(path, newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    if not rows:
+        raise ValueError(f"{path}: an empty calibration table")
+    return {key: ([row[key] for row in rows] if key == "pressures_kPa"
+                  else np.array([float(row[key]) if row[key] != "" else np.nan for row in rows]))
+            for key in rows[0]}
+
+
+def unreachable_scenes(scenes: Mapping, table, basis: str) -> list[str]:
+    """One line per scene whose declared phi lies outside the table's reachable range."""
+    curve = _curve_from_table(table, basis)
+    lo, hi = float(curve["phi_deg"][0]), float(curve["phi_deg"][-1])
+    return [f"dem.scenes.{name}.phi = {scene['phi']!r} deg is outside the reachable range [{lo:.2f}, "
+            f"{hi:.2f}] deg of the built calibration table (mu_s {curve['mu_s'][0]:g} .. {curve['mu_s'][-1]:g}, "
+            f"{basis})" for name, scene in scenes.items()
+            if scene.get("phi") is not None and not lo - 1e-9 <= scene["phi"] <= hi + 1e-9]

@@ -107,10 +107,15 @@ def slip_checks(slips: dict, scene_phi: dict, width_scenes, tolerance_deg: float
 
 
 def calibration_check(table, spec: dict) -> dict:
-    """The biaxial q/p' (sin of the peak phi) at the paper's mu_s against equation 2."""
+    """The biaxial q/p' (sin of the peak phi, seed mean) at the paper's mu_s against equation 2;
+    the check's name gives n and the standard error of the seed mean."""
     row = table[np.isclose(table["mu_s"], spec["mu_s"])]
     reproduced = float(row["sin_phi_peak"].iloc[0]) if len(row) else float("nan")
+    seeds = int(row["n_seeds"].iloc[0]) if len(row) else 0
+    se = float(row["sin_phi_peak_se"].iloc[0]) if len(row) and "sin_phi_peak_se" in row else float("nan")
+    scatter = f"standard error {se:.3f}" if np.isfinite(se) else "no seed scatter"
     deviation = reproduced - spec["published"]
-    return {"check": f"Biaxial q/p' at the peak, mu_s = {spec['mu_s']:g}", "reproduced": reproduced,
-            "published": spec["published"], "deviation": deviation, "tolerance": spec["tolerance"],
-            "strict": False, "passed": bool(abs(deviation) <= spec["tolerance"]), "source": spec["source"]}
+    return {"check": f"Biaxial q/p' at the peak, mu_s = {spec['mu_s']:g} (mean of {seeds} seeds, {scatter})",
+            "reproduced": reproduced, "published": spec["published"], "deviation": deviation,
+            "tolerance": spec["tolerance"], "strict": False, "passed": bool(abs(deviation) <= spec["tolerance"]),
+            "source": spec["source"]}

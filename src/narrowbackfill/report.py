@@ -205,17 +205,16 @@ def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, 
 
 
 def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
-    """The wall scenes: width, what they declare, the friction angle they get and the figures
-    that show them."""
+    """The wall scenes: width, what they declare, the mu_s they run at, the friction angle
+    that mu_s has by the calibration (with its standard error) and the figures that show them."""
     figures = config["dem"]["figures"]
     shown_in = {"Figure 2": [figures["model_scene"]], "Figure 4": [figures["profile_scene"]],
                 "Figures 5, S2, Table 2": figures["width_scenes"], "Figure 6": figures["phi_scenes"]}
     rows = []
     for row in angles.itertuples():
         scene = config["dem"]["scenes"][row.scene]
-        declared = f"phi = {scene['phi']:g} deg" if "phi" in scene else f"mu_s = {scene['mu_s']:g}"
-        rows.append({"scene": row.scene, "b_m": scene["b"], "declared": declared, "mu_s": row.mu_s,
-                     "phi_deg": row.phi_deg, "phi_source": row.phi_source,
+        rows.append({"scene": row.scene, "b_m": scene["b"], "declared": row.declared, "mu_s": row.mu_s,
+                     "phi_deg": row.phi_deg, "phi_se_deg": row.phi_se_deg, "phi_source": row.phi_source,
                      "seed": scene.get("seed", config["dem"]["seed"]),
                      "shown_in": ", ".join(name for name, members in shown_in.items() if row.scene in members)})
     return pd.DataFrame(rows)

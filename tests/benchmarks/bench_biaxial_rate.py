@@ -1,22 +1,28 @@
-"""Benchmark (prints, not a test): the calibration's peak friction angle against the strain rate.
+"""Benchmark (prints, not a test): the calibration's friction angle against the strain rate and
+the confining pressure, over seeds, with what the lateral servo held.
 
-    .venv/bin/python tests/benchmarks/bench_biaxial_rate.py [--sample DIR] [--mu-s 0.3 1.0]
-        [--inertial-number 2.5e-4 1.25e-4 6.25e-5 3.125e-5] [--jobs 2] [--out DIR]
+    .venv/bin/python tests/benchmarks/bench_biaxial_rate.py [--fidelity default]
+        [--mu-s 0.3 1.0] [--inertial-number 2.5e-4 1.25e-4 6.25e-5 3.125e-5]
+        [--pressure 20] [--seeds 1 2 3] [--set KEY=VALUE ...] [--jobs 2] [--out DIR]
 
-Runs workflow/yade/biaxial.py from one compressed sample of the workflow (default: the default
-build's 20 kPa sample, results/calibration/samples/default/p20_seed1) at every mu_s and
-inertial number, the rest of the test spec as the workflow's own test of that sample and
-mu_s (its spec.json next to it in results/calibration/biaxial/), and prints peak and
-residual phi, the strain at the peak, steps and wall-clock per test. The question it answers:
-at which inertial number does the peak stop moving (issue 7; workflow/yade/BIAXIAL.md). The
-tests run --jobs at a time (one core each); outputs stay in --out (default: a temporary
-directory) for a look at the curves.
+Every test is the workflow's own (the spec of narrowbackfill.scenes.biaxial_spec at the
+fidelity of config/config.yaml) but for the inertial number, the pressure and the --set
+overrides (JSON values, e.g. --set lateral_servo_update_steps=5 lateral_servo_damping=0.25
+for the servo before issue 14). One compressed sample per pressure and seed is built in
+DIR/samples (and reused by a later run with the same DIR), the tests in DIR/tests; DIR/runs.csv
+has one row per test. Printed: per mu_s, pressure and I the peak phi of each seed, their mean
+and standard error, the residual phi, the largest deviation of sigma_3 from the confining
+stress, and the loading steps; then, per mu_s and pressure, the fastest rate whose seed-mean
+peak lies within --converged-deg (0.5) of the slowest rate's, and, with several pressures, phi
+against the pressure. Runs --jobs tests at a time (one core each), the slowest first.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -24,80 +30,155 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import yaml
+
+from narrowbackfill import biaxial, scenes
 from narrowbackfill.dem_jobs import yade_environment
-from narrowbackfill.scenes import biaxial_name
 
 REPO = Path(__file__).resolve().parents[2]
+ENGINE = REPO / "workflow" / "yade" / "biaxial.py"
 
 
-def workflow_spec(sample: Path, mu_s: float) -> dict:
-    """The spec of the workflow's own test of this sample at mu_s (its pressure and seed)."""
-    sample_spec = json.loads((sample / "spec.json").read_text())
-    fidelity = sample.parent.name
-    name = biaxial_name(mu_s, sample_spec["confining_kPa"], sample_spec["seed"])
-    path = REPO / "results" / "calibration" / "biaxial" / fidelity / name / "spec.json"
-    if not path.exists():
-        raise SystemExit(f"no workflow test {path} to take the spec from: build the calibration first "
-                         f"(make report) or pick a mu_s of calibration.mu_s")
-    return json.loads(path.read_text())
+def run_engine(arguments: list[str], log_path: Path, yade_python: str) -> int:
+    with open(log_path, "w") as log:
+        return subprocess.run([yade_python, str(ENGINE), *arguments], stdout=log, stderr=subprocess.STDOUT,
+                              cwd=REPO, env=yade_environment()).returncode
+
+
+def ensure_sample(spec: dict, folder: Path, yade_python: str) -> Path:
+    """A compressed sample of this spec in folder (built unless one with the same spec is there)."""
+    sample_json = folder / "sample.json"
+    if sample_json.exists() and json.loads(sample_json.read_text())["spec"] == biaxial.validate_biaxial_sample(spec):
+        return folder
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "spec.json").write_text(json.dumps(spec, indent=2, sort_keys=True))
+    if run_engine(["--spec", str(folder / "spec.json"), "--out", str(folder), "--compress-only"],
+                  folder / "log.txt", yade_python):
+        raise SystemExit(f"compression failed, see {folder / 'log.txt'}")
+    return folder
 
 
 def run_test(spec: dict, sample: Path, out: Path, yade_python: str) -> dict:
     out.mkdir(parents=True, exist_ok=True)
-    spec_path = out / "spec.json"
-    spec_path.write_text(json.dumps(spec, indent=2, sort_keys=True))
+    (out / "spec.json").write_text(json.dumps(spec, indent=2, sort_keys=True))
     start = time.perf_counter()
-    with open(out / "log.txt", "w") as log:
-        result = subprocess.run([yade_python, str(REPO / "workflow" / "yade" / "biaxial.py"), "--spec", str(spec_path),
-                                 "--sample", str(sample), "--out", str(out)], stdout=log, stderr=subprocess.STDOUT,
-                                cwd=REPO, env=yade_environment())
+    code = run_engine(["--spec", str(out / "spec.json"), "--sample", str(sample), "--out", str(out)],
+                      out / "log.txt", yade_python)
     wall = time.perf_counter() - start
-    if result.returncode != 0:
-        return {"failed": f"exit {result.returncode}, see {out / 'log.txt'}", "wall_s": wall}
+    if code:
+        last = (out / "log.txt").read_text().strip().splitlines()[-1:]
+        return {"failed": f"exit {code}: {' '.join(last)}", "wall_s": wall}
     meta = json.loads((out / "meta.json").read_text())
-    return {"peak_phi_deg": meta["peak"]["phi_deg"], "peak_strain": meta["peak"]["axial_strain"],
-            "residual_phi_deg": meta["residual"]["phi_deg"], "steps": meta["steps"], "wall_s": wall}
+    held = meta["sigma_3_held"]
+    return {"peak_phi_deg": meta["peak"]["phi_deg"], "raw_peak_phi_deg": meta["peak"]["raw_phi_deg"],
+            "peak_strain": meta["peak"]["axial_strain"], "residual_phi_deg": meta["residual"]["phi_deg"],
+            "sigma_3_mean_rel": held["mean_rel_deviation"], "sigma_3_max_rel": held["max_abs_rel_deviation"],
+            "at_rate_cap": held["fraction_at_rate_cap"], "loading_steps": meta["steps"]["loading"],
+            "dt_s": meta["dt_s"], "wall_s": wall}
+
+
+def mean_se(values):
+    if not values:
+        return float("nan"), float("nan")
+    mean = statistics.fmean(values)
+    se = statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else float("nan")
+    return mean, se
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sample", type=Path, default=REPO / "results/calibration/samples/default/p20_seed1")
+    parser.add_argument("--fidelity", default="default")
     parser.add_argument("--mu-s", type=float, nargs="+", default=[0.3, 1.0])
     parser.add_argument("--inertial-number", type=float, nargs="+", default=[2.5e-4, 1.25e-4, 6.25e-5, 3.125e-5])
+    parser.add_argument("--pressure", type=float, nargs="+", default=[20.0], help="confining pressures, kPa")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="test spec overrides (JSON values)")
+    parser.add_argument("--converged-deg", type=float, default=0.5)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", type=Path, help="output directory (default: a temporary one)")
     parser.add_argument("--yade-python", default="/usr/bin/python3")
     args = parser.parse_args()
-    if not (args.sample / "sample.json").exists():
-        raise SystemExit(f"{args.sample}: no compressed sample (sample.json); build the calibration first")
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    dem = config["dem"]
+    fidelity = dem["fidelities"][args.fidelity]
+    overrides = {key: json.loads(value) for key, value in (item.split("=", 1) for item in args.set)}
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_biaxial_rate_"))
-    cases = [(mu_s, inertial) for mu_s in args.mu_s for inertial in args.inertial_number]
-    # The slowest tests first, so that the two cores finish together.
-    cases.sort(key=lambda case: case[1])
 
-    def one(case):
-        mu_s, inertial = case
-        spec = dict(workflow_spec(args.sample, mu_s), inertial_number=inertial)
-        spec.pop("strain_rate_1_s", None)
-        row = run_test(spec, args.sample, out / f"mu{mu_s:g}_I{inertial:g}", args.yade_python)
-        print(f"  done mu_s {mu_s:g}, I {inertial:g}: {row.get('peak_phi_deg', row.get('failed'))} "
-              f"({row['wall_s']:.0f} s)", file=sys.stderr, flush=True)
-        return case, row
+    samples = {}
+    sample_jobs = [(p, seed) for p in args.pressure for seed in args.seeds]
+
+    def sample_of(key):
+        p, seed = key
+        spec = scenes.biaxial_sample_spec(dem, fidelity, p, seed)
+        return key, ensure_sample(spec, out / "samples" / scenes.biaxial_sample_name(p, seed), args.yade_python)
 
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        samples = dict(pool.map(sample_of, sample_jobs))
+
+    cases = [(mu, p, inertial, seed) for mu in args.mu_s for p in args.pressure
+             for inertial in args.inertial_number for seed in args.seeds]
+    cases.sort(key=lambda case: case[2] / math.sqrt(case[1]))  # the most steps first
+
+    def one(case):
+        mu, p, inertial, seed = case
+        spec = {**scenes.biaxial_spec(dem, fidelity, mu, p, seed), "inertial_number": inertial, **overrides}
+        name = f"{scenes.biaxial_name(mu, p, seed)}_I{inertial:g}"
+        row = run_test(spec, samples[(p, seed)], out / "tests" / name, args.yade_python)
+        print(f"  done {name}: {row.get('peak_phi_deg', row.get('failed'))} ({row['wall_s']:.0f} s)",
+              file=sys.stderr, flush=True)
+        return case, row
+
+    started = time.perf_counter()
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         results = dict(pool.map(one, cases))
-    print(f"sample {args.sample} ({json.loads((args.sample / 'spec.json').read_text())['confining_kPa']:g} kPa); "
-          f"outputs in {out}")
-    print(f"{'mu_s':>5} {'I':>9} {'peak phi':>9} {'at strain':>9} {'residual':>9} {'steps':>9} {'wall s':>7}")
-    for mu_s in args.mu_s:
-        for inertial in sorted(args.inertial_number, reverse=True):
-            row = results[(mu_s, inertial)]
-            if "failed" in row:
-                print(f"{mu_s:5.2f} {inertial:9.3g} {row['failed']}")
-                continue
-            steps = row["steps"]["this_job"]  # the loading (and friction) steps: the compression is the sample's
-            print(f"{mu_s:5.2f} {inertial:9.3g} {row['peak_phi_deg']:9.2f} {row['peak_strain']:9.4f} "
-                  f"{row['residual_phi_deg']:9.2f} {steps!s:>9} {row['wall_s']:7.0f}")
+    columns = ["mu_s", "pressure_kPa", "inertial_number", "seed", "peak_phi_deg", "raw_peak_phi_deg", "peak_strain",
+               "residual_phi_deg", "sigma_3_mean_rel", "sigma_3_max_rel", "at_rate_cap", "loading_steps", "dt_s",
+               "wall_s", "failed"]
+    lines = [",".join(columns)]
+    for (mu, p, inertial, seed), row in sorted(results.items()):
+        values = {"mu_s": mu, "pressure_kPa": p, "inertial_number": inertial, "seed": seed, **row}
+        lines.append(",".join(str(values.get(column, "")) for column in columns))
+    (out / "runs.csv").write_text("\n".join(lines) + "\n")
+
+    print(f"fidelity {args.fidelity}, overrides {overrides or 'none'}; {len(cases)} tests in "
+          f"{time.perf_counter() - started:.0f} s on {args.jobs} jobs; outputs in {out}")
+    print(f"{'mu_s':>5} {'p kPa':>6} {'I':>9} {'peak phi per seed':>24} {'mean':>6} {'se':>5} {'residual':>8} "
+          f"{'s3 max dev':>10} {'steps':>8}")
+    means = {}
+    for mu in args.mu_s:
+        for p in args.pressure:
+            for inertial in sorted(args.inertial_number, reverse=True):
+                rows = [results[(mu, p, inertial, seed)] for seed in args.seeds]
+                good = [row for row in rows if "failed" not in row]
+                peaks = [row["peak_phi_deg"] for row in good]
+                mean, se = mean_se(peaks)
+                means[(mu, p, inertial)] = (mean, se)
+                residual, _ = mean_se([row["residual_phi_deg"] for row in good])
+                worst = max((row["sigma_3_max_rel"] for row in good), default=float("nan"))
+                steps = statistics.fmean([row["loading_steps"] for row in good]) if good else float("nan")
+                per_seed = " ".join(f"{row['peak_phi_deg']:.2f}" if "failed" not in row else "fail" for row in rows)
+                print(f"{mu:5.2f} {p:6g} {inertial:9.3g} {per_seed:>24} {mean:6.2f} {se:5.2f} {residual:8.2f} "
+                      f"{worst:10.2%} {steps:8.0f}")
+                for row in rows:
+                    if "failed" in row:
+                        print(f"      failed: {row['failed']}")
+    slowest = min(args.inertial_number)
+    if len(args.inertial_number) > 1:
+        print(f"\nconvergence: the fastest I whose seed-mean peak is within {args.converged_deg:g} deg of I = {slowest:g}")
+        for mu in args.mu_s:
+            for p in args.pressure:
+                reference = means[(mu, p, slowest)][0]
+                within = [inertial for inertial in args.inertial_number
+                          if abs(means[(mu, p, inertial)][0] - reference) <= args.converged_deg]
+                print(f"  mu_s {mu:g}, {p:g} kPa: I = {max(within):g} (peak {means[(mu, p, max(within))][0]:.2f} against "
+                      f"{reference:.2f} deg)")
+    if len(args.pressure) > 1:
+        print("\npeak phi (seed mean +- se) against the confining pressure")
+        for mu in args.mu_s:
+            for inertial in sorted(args.inertial_number, reverse=True):
+                cells = "  ".join(f"{p:g} kPa {means[(mu, p, inertial)][0]:.2f}+-{means[(mu, p, inertial)][1]:.2f}"
+                                  for p in args.pressure)
+                print(f"  mu_s {mu:g}, I {inertial:g}: {cells}")
 
 
 if __name__ == "__main__":

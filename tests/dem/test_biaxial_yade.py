@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from dem_helpers import run_script, yade_available
+from narrowbackfill import biaxial
 
 pytestmark = pytest.mark.dem
 
@@ -83,8 +84,33 @@ def test_loading_mobilises_shear_at_constant_lateral_stress(smoke_runs):
     loaded = curve["q_kPa"][len(curve["q_kPa"]) // 3:]
     assert min(loaded) > 0 and max(curve["q_kPa"]) > 0.1 * p0
     s3 = curve["sigma_3_kPa"][1:]
-    assert sum(s3) / len(s3) == pytest.approx(p0, rel=0.06)
-    assert max(abs(v / p0 - 1) for v in s3) < 0.25
+    assert sum(s3) / len(s3) == pytest.approx(p0, rel=0.005)
+    assert max(abs(v / p0 - 1) for v in s3) < 0.01
+
+
+def test_the_lateral_servo_holds_sigma_3_within_one_percent(smoke_runs):
+    meta = json.loads((smoke_runs[0]["dir"] / "meta.json").read_text())
+    held = meta["sigma_3_held"]
+    assert held["samples"] == meta["steps"]["loading"] // 7 > 500  # every 7th loading step
+    assert held["tolerance"] == 0.01
+    assert held["max_abs_rel_deviation"] <= 0.01
+    assert abs(held["mean_rel_deviation"]) < 0.005 and held["rms_rel_deviation"] < 0.005
+    assert held["fraction_at_rate_cap"] < 0.01
+    assert held["min_kPa"] <= held["mean_kPa"] <= held["max_kPa"]
+
+
+def test_a_servo_that_does_not_hold_sigma_3_fails_the_test(tmp_path):
+    """YADE's default growDamping with a stress update every 5 steps: sigma_3 swings by some 5 %
+    on the smoke sample and the peak comes out 4 deg high; the test stops on the first sample
+    beyond the tolerance instead of reporting the servo as a friction angle."""
+    if not yade_available():
+        pytest.skip("YADE (Debian package) not installed")
+    spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, "lateral_servo_damping": 0.25,
+                                          "lateral_servo_update_steps": 5})
+    proc = run_script("biaxial.py", "--spec", spec, "--out", tmp_path / "out", check=False, timeout=120)
+    assert proc.returncode == 3
+    assert "sigma_3_tolerance" in proc.stderr and "does not hold it" in proc.stderr
+    assert not (tmp_path / "out" / "meta.json").exists()
 
 
 def test_meta(smoke_runs):
@@ -119,8 +145,7 @@ def test_deterministic_for_a_seed(smoke_runs):
     assert without_timing(meta_a) == without_timing(meta_b)
 
 
-SAMPLE_KEYS = [key for key in SMOKE_BIAXIAL if key not in (
-    "mu_s", "axial_strain_max", "strain_rate_1_s", "inertial_number", "output_points", "residual_from_fraction")]
+SAMPLE_KEYS = [key for key in SMOKE_BIAXIAL if key not in biaxial.LOADING_KEYS]
 
 
 @pytest.fixture(scope="module")

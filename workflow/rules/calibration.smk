@@ -55,7 +55,8 @@ rule calibration_table:
     input:
         unpack(calibration_inputs),
     output:
-        "results/calibration/{fidelity}/phi_of_mu.csv",
+        table="results/calibration/{fidelity}/phi_of_mu.csv",
+        by_pressure="results/calibration/{fidelity}/phi_by_pressure.csv",
     log:
         "logs/calibration/{fidelity}/table.log",
     benchmark:

@@ -1,7 +1,7 @@
 # Helpers shared by the rules: config validation, the figure registry, input functions.
 from pathlib import Path
 
-from narrowbackfill import fidelity_study, scenes
+from narrowbackfill import calibration, fidelity_study, scenes
 from narrowbackfill.config import ConfigError, validate_config
 
 try:
@@ -9,6 +9,23 @@ try:
 except ConfigError as error:
     raise ValueError(f"config error: {error}") from None
 
+
+def refuse_scenes_beyond_the_built_calibration():
+    """A scene's declared phi beyond the reachable range of an already built calibration table of
+    this very grid fails while the DAG is built (a dry run too), not after the calibration."""
+    path = Path(f"results/calibration/{config['fidelity']}/phi_of_mu.csv")
+    if not path.exists():
+        return
+    table = calibration.read_table(path)
+    if not calibration.table_matches_calibration(table, config["calibration"]):
+        return  # another grid: the table will be rebuilt, and scene_angles judges the scenes then
+    problems = calibration.unreachable_scenes(config["dem"]["scenes"], table, config["calibration"]["basis"])
+    if problems:
+        raise ValueError(f"config error: {problems[0]}" + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
+                         + f"; declare a reachable phi or mu_s (remove {path} to rebuild the calibration first)")
+
+
+refuse_scenes_beyond_the_built_calibration()
 
 
 
@@ -393,9 +410,10 @@ def biaxial_inputs(wildcards):
 
 
 def calibration_inputs(wildcards):
-    return {"metas": [f"results/calibration/biaxial/{wildcards.fidelity}/{test}/meta.json"
-                      for test in biaxial_tests()],
-            "code": "src/narrowbackfill/calibration.py"}
+    folders = [f"results/calibration/biaxial/{wildcards.fidelity}/{test}" for test in biaxial_tests()]
+    return {"metas": [f"{folder}/meta.json" for folder in folders],
+            "curves": [f"{folder}/curve.csv" for folder in folders],
+            "code": ["src/narrowbackfill/calibration.py", "src/narrowbackfill/biaxial.py"]}
 
 
 # Scheduler resources (issue 8)

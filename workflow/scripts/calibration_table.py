@@ -4,11 +4,14 @@ sys.stderr = open(snakemake.log[0], "w")
 
 import json
 
-from narrowbackfill.calibration import phi_of_mu_table, record_of_test
+import pandas as pd
+
+from narrowbackfill.calibration import phi_by_pressure, phi_of_mu_table, record_of_test
 from narrowbackfill.io import write_csv
 
 records = []
-for path in snakemake.input.metas:
-    with open(path) as stream:
-        records.append(record_of_test(json.load(stream)))
-write_csv(phi_of_mu_table(records), snakemake.output[0])
+for meta_path, curve_path in zip(snakemake.input.metas, snakemake.input.curves):
+    with open(meta_path) as stream:
+        records.append(record_of_test(json.load(stream), curve=pd.read_csv(curve_path)))
+write_csv(phi_of_mu_table(records), snakemake.output.table)
+write_csv(phi_by_pressure(records), snakemake.output.by_pressure)

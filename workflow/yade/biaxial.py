@@ -232,6 +232,54 @@ class Guard:
                                f"{now:.6g} m left [0.05, 20] x {start:.6g} m")
 
 
+def lateral_rate_at_cap():
+    """Whether the lateral servo's strain rate sits at its cap (it cannot follow the stress)."""
+    tri = triax()
+    return abs(tri.strainRate[0]) >= 0.999 * tri.maxStrainRate[0]
+
+
+class Sigma3Record:
+    """What the lateral servo held during loading: running statistics of the true sigma_3
+    (Love-formula stress of the cell) sampled every sigma_3_sample_steps, kept in the
+    checkpointed phase info (a plain dict) so that a resumed test goes on counting. A sample
+    that deviates from the confining stress by more than the tolerance stops the test."""
+
+    def __init__(self, record, target_kPa, tolerance):
+        self.record, self.target, self.tolerance = record, target_kPa, tolerance
+
+    @staticmethod
+    def empty():
+        return {"n": 0, "sum_rel": 0.0, "sum_abs_rel": 0.0, "sum_sq_rel": 0.0, "max_abs_rel": 0.0,
+                "min_kPa": math.inf, "max_kPa": -math.inf, "at_cap": 0}
+
+    def sample(self, sigma_3_kPa, at_cap, step):
+        rel = sigma_3_kPa / self.target - 1.0
+        r = self.record
+        r["n"] += 1
+        r["sum_rel"] += rel
+        r["sum_abs_rel"] += abs(rel)
+        r["sum_sq_rel"] += rel * rel
+        r["max_abs_rel"] = max(r["max_abs_rel"], abs(rel))
+        r["min_kPa"] = min(r["min_kPa"], sigma_3_kPa)
+        r["max_kPa"] = max(r["max_kPa"], sigma_3_kPa)
+        r["at_cap"] += int(at_cap)
+        if not abs(rel) <= self.tolerance:
+            raise RunError(f"loading: sigma_3 = {sigma_3_kPa:.5g} kPa at step {step} deviates from the "
+                           f"confining stress {self.target:g} kPa by {rel:+.2%}, beyond sigma_3_tolerance "
+                           f"= {self.tolerance:g}: the lateral servo does not hold it (raise "
+                           f"lateral_servo_damping or lower the strain rate)")
+
+    def summary(self):
+        r, n = self.record, max(self.record["n"], 1)
+        return {"samples": r["n"], "mean_kPa": self.target * (1.0 + r["sum_rel"] / n),
+                "mean_rel_deviation": r["sum_rel"] / n, "mean_abs_rel_deviation": r["sum_abs_rel"] / n,
+                "rms_rel_deviation": math.sqrt(r["sum_sq_rel"] / n), "max_abs_rel_deviation": r["max_abs_rel"],
+                "min_kPa": r["min_kPa"], "max_kPa": r["max_kPa"], "fraction_at_rate_cap": r["at_cap"] / n,
+                "tolerance": self.tolerance,
+                "definition": "true sigma_3 (Love formula, cell area x 1 m) every sigma_3_sample_steps "
+                              "steps of the loading, relative to confining_kPa"}
+
+
 def step_n(n, where):
     try:
         _scene.run_steps(n)
@@ -403,8 +451,10 @@ def main(argv):
                 tri.goal = (-p * 1000.0, strain_y0 + math.log(1.0 - spec["axial_strain_max"])
                             - 0.05, 0.0)  # beyond the end: constant rate; stop by steps
                 tri.maxStrainRate = (max(LATERAL_RATE_FACTOR * rate, LATERAL_RATE_MIN), rate, 0.0)
+                tri.growDamping = spec["lateral_servo_damping"]
+                tri.globUpdate = spec["lateral_servo_update_steps"]
                 info.update({"dt_s": dt, "targets": row_targets(spec, rate, dt), "next": 0,
-                             "start_time": O.time})
+                             "start_time": O.time, "sigma_3": Sigma3Record.empty()})
                 state["rows"] = [curve_row(state, O.iter, O.time)]
                 log(f"[biaxial] loading: axial true strain rate {rate:.4g} 1/s, dt {dt:.4g} s "
                     f"(frozen), {info['targets'][-1]} steps to axial strain "
@@ -428,10 +478,15 @@ def main(argv):
             targets, every = info["targets"], spec["check_every_steps"]
             start = info["start_iter"]
             last_check = O.iter
+            sample_every = spec["sigma_3_sample_steps"]
+            sigma_3 = Sigma3Record(info["sigma_3"], p, spec["sigma_3_tolerance"])
             while info["next"] < len(targets):
                 done = O.iter - start
-                chunk = min(every - (O.iter - last_check), targets[info["next"]] - done)
+                chunk = min(every - (O.iter - last_check), targets[info["next"]] - done,
+                            sample_every - done % sample_every)
                 step_n(max(chunk, 0), phase)
+                if (O.iter - start) % sample_every == 0:
+                    sigma_3.sample(stresses_kPa()[0], lateral_rate_at_cap(), O.iter)
                 while info["next"] < len(targets) and O.iter - start >= targets[info["next"]]:
                     state["rows"].append(curve_row(state, start, info["start_time"]))
                     info["next"] += 1
@@ -449,7 +504,8 @@ def main(argv):
                         state["wall_clock_s"] = elapsed()
                         checkpointer.save(state)
             record = {"steps": O.iter - start, "dt_s": info["dt_s"],
-                      "unbalanced_force": _scene.U.unbalancedForce()}
+                      "unbalanced_force": _scene.U.unbalancedForce(),
+                      "sigma_3": sigma_3.summary()}
         clock = elapsed() - info["start_clock"]
         record["wall_clock_s"] = clock
         record["particle_steps_per_s"] = state["n_particles"] * record["steps"] / max(clock, 1e-9)
@@ -509,7 +565,9 @@ def main(argv):
         "sigma_3_during_loading_kPa": {"mean": float(np.mean(sigma3)),
                                        "min": float(np.min(sigma3)),
                                        "max": float(np.max(sigma3)),
-                                       "max_rel_deviation": float(np.max(np.abs(sigma3 / p - 1)))},
+                                       "max_rel_deviation": float(np.max(np.abs(sigma3 / p - 1))),
+                                       "of": "the curve rows after the start row"},
+        "sigma_3_held": phases["loading"]["sigma_3"],
         "peak": summary["peak"],
         "residual": summary["residual"],
         "final": {"axial_strain": float(columns["axial_strain"][-1]),
