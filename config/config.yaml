@@ -132,7 +132,7 @@ dem:
       tolerance: 1.0e-3
       history_points: 200
       max_steps: 200000000
-      biaxial: {width: 4.2, height: 8.4, inertial_number: 2.5e-4, axial_strain_max: 0.15, output_points: 150}
+      biaxial: {width: 4.2, height: 8.4, inertial_number: 6.25e-5, axial_strain_max: 0.15, output_points: 150}
     default:
       geometry_scale: 1.0
       radius_scale: 1.5
@@ -151,7 +151,9 @@ dem:
       cloud_solid_fraction: 0.5
       history_points: 100
       max_steps: 50000000
-      biaxial: {width: 2.7, height: 5.4, inertial_number: 2.5e-4, axial_strain_max: 0.10, output_points: 100}
+      # The calibration's rate: the fastest whose seed-mean peak lies within 0.5 deg of an eight times
+      # slower test's (workflow/yade/BIAXIAL.md, "Rate"); the peaks lie at 0.4-1.5 % of axial strain.
+      biaxial: {width: 2.7, height: 5.4, inertial_number: 6.25e-5, axial_strain_max: 0.05, output_points: 50}
     smoke:
       geometry_scale: 0.25
       radius_scale: 0.8
@@ -163,9 +165,9 @@ dem:
       tolerance: 1.0e-2
       history_points: 50
       max_steps: 5000000
-      # At I = 1e-3 (four times the default's rate) the servo lags the dilation by up to 1.5 % of sigma_3.
+      # At I = 1e-3 (16 times the default's rate) the servo lags the dilation by up to 1.5 % of sigma_3.
       biaxial: {width: 1.0, height: 2.0, inertial_number: 1.0e-3, axial_strain_max: 0.03, output_points: 30,
-                sigma_3_tolerance: 0.02}
+                sigma_3_tolerance: 0.02, seeds: [1]}
 
 # Slip surfaces read off the DEM displacement fields (narrowbackfill.slip): a particle moves
 # when the median of |u| / u_wall over its neighbours reaches threshold; the uncertainty
@@ -176,15 +178,20 @@ slip:
   seed: 0
 
 # Calibration by biaxial tests (section 2.3): one test per mu_s, confining pressure (kPa)
-# and seed; phi from the line through the origin in the q-p' plane. basis: which phi maps
-# to mu_s (peak: the dense, small-strain strength; residual: large strain). check_mu_s:
-# the mu_s of the paper's q/p' = 0.588 (Table 1).
+# and seed; phi from the line through the origin in the q-p' plane, per seed, then the seed
+# mean. basis: which phi maps to mu_s (peak: the dense, small-strain strength; residual: large
+# strain). check_mu_s: the mu_s of the paper's q/p' = 0.588 (Table 1).
 calibration:
   basis: peak
-  # 0 (frictionless discs) keeps phi = 20 deg inside the reachable range at every fidelity.
-  mu_s: [0.0, 0.1, 0.3, 0.6, 1.0, 1.5]
-  pressures: [10, 20, 40]
-  seeds: [1]
+  # 0 (frictionless discs) keeps phi = 20 deg inside the reachable range; 3.0 reaches about
+  # 38 deg (Figure 4 declares 36; at mu_s = 10 the discs reach about 40 deg, BIAXIAL.md).
+  mu_s: [0.0, 0.1, 0.3, 0.6, 1.0, 1.5, 3.0]
+  # The mean stress of the sliding wedge at the active state (about 30-90 kPa at H = 8.5 m);
+  # the peak phi rises with the pressure of the isotropic compression (denser samples: 1-2 deg
+  # from 20 to 80 kPa, BIAXIAL.md "Pressure"), so the calibration spans the fill's range
+  # rather than the paper's 10-40 kPa.
+  pressures: [20, 40, 80]
+  seeds: [1, 2, 3]
   check_mu_s: 1.5
 
 # Issue 7: the DEM's speed/accuracy trade. One reference scene run at a set of fidelity

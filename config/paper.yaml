@@ -103,7 +103,7 @@ dem_model:
   H: 8.5
   cushion: 0.5
   wall_stop: 0.001
-  wall_speed: "not stated"
+  wall_speed: "1e-4 m/s (section 2.4: quasi-static, close to Jiang et al. [30])"
   biaxial_sample: "4.2 m x 8.4 m between walls, 3,422 discs"
   figure5_scenes: "b = 2, 3, 4, 5, 6, 7, 8 m at phi = 30 deg"
   figure6_scenes: "phi = 20, 25, 30, 35 deg at b = 3 m"

@@ -2,12 +2,14 @@ fig03:
   title: "Figure 3. Biaxial calibration"
   caption: >-
     Periodic 2-D biaxial tests at fidelity "{{ config.fidelity }}" with the wall scenes' particles and contact model,
-    prepared with grain friction {{ config.dem.material.mu_deposit }}: q against axial strain at mu_s =
-    {{ config.calibration.check_mu_s }} for {{ config.calibration.pressures | join(', ') }} kPa; the peak states with the
-    line through the origin, q/p' = sin(phi) (dashed: the paper's 0.588); phi against mu_s for the grid
-    {{ config.calibration.mu_s | join(', ') }} ({{ config.calibration.seeds | length }} seed(s)), peak and residual
-    (mean over the last 20 % of the strain). Scenes that declare phi take mu_s from the {{ config.calibration.basis }}
-    curve.
+    prepared with grain friction {{ config.dem.material.mu_deposit }}, sigma_3 held by the lateral servo (its largest
+    deviation is in the methods' list of differences): q against axial strain at mu_s =
+    {{ config.calibration.check_mu_s }} for {{ config.calibration.pressures | join(', ') }} kPa (the first seed); the
+    peak states of every seed with the line q/p' = sin(phi) of the seed-mean fit and its standard error (dashed: the
+    paper's 0.588); phi against mu_s for the grid {{ config.calibration.mu_s | join(', ') }}, the mean over
+    n = {{ config.calibration.seeds | length }} seed(s) with bars of one standard error of that mean, peak (a moving mean
+    over 0.5 % of axial strain) and residual (mean over the last 20 % of the strain). Scenes that declare phi take
+    mu_s from the {{ config.calibration.basis }} curve.
 fig02:
   title: "Figure 2. The DEM model as built"
   caption: >-

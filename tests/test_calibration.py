@@ -233,8 +233,8 @@ def test_target_outside_range_names_target_and_range():
     text = str(info.value)
     assert "12.0" in text and "[16.000, 30.000]" in text and "smaller mu_s" in text
     with pytest.raises(ValueError) as info:
-        cal.mu_for_phi(LINEAR, 36.0)
-    assert "36.0" in str(info.value) and "rolling resistance" in str(info.value)
+        cal.mu_for_phi(LINEAR, 39.0)
+    assert "39.0" in str(info.value) and "rolling resistance" in str(info.value)
     with pytest.raises(ValueError) as info:
         cal.mu_for_phi(LINEAR, 31.0)
     assert "larger mu_s" in str(info.value) and "not implemented" not in str(info.value)

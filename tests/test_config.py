@@ -36,6 +36,8 @@ def test_default_config_is_valid_and_defaults_are_filled():
     (lambda c: c["analytic"]["sweeps"]["delta"].append(40), "analytic.sweeps.delta[4]: delta = 40"),
     (lambda c: c["analytic"]["location"]["phi"].update(to=10), "analytic.location.phi.to = 10: must exceed"),
     (lambda c: c["analytic"]["cases"]["case1"].pop("H"), "analytic.cases.case1: 'H' is a required property"),
+    # beyond what discs without rolling resistance reach at any mu_s: refused before any job
+    (lambda c: c["dem"]["scenes"]["b3_phi30"].update(phi=60.0), "dem.scenes.b3_phi30.phi = 60.0: above"),
 ])
 def test_bad_config_gives_one_line_naming_the_key(change, message):
     with pytest.raises(ConfigError) as error:

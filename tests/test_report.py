@@ -11,8 +11,10 @@ from narrowbackfill import report
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 PUBLISHED = yaml.safe_load((ROOT / "config/paper.yaml").read_text())["dem_model"]
-ANGLES = pd.DataFrame({"scene": ["fig4_b1", "b3_phi20"], "b_m": [1.0, 3.0], "mu_s": [1.2, 0.1],
-                       "phi_deg": [36.0, 20.0], "phi_source": ["declared"] * 2})
+ANGLES = pd.DataFrame({"scene": ["fig4_b1", "b3_phi20"], "b_m": [1.0, 3.0], "declared": ["phi = 36 deg", "phi = 20 deg"],
+                       "phi_declared_deg": [36.0, 20.0], "mu_s": [1.2, 0.1], "phi_deg": [36.0, 20.0],
+                       "phi_se_deg": [0.2, 0.1], "phi_source": ["calibration (peak)"] * 2})
+TABLE = pd.DataFrame({"mu_s": [0.1, 1.2], "sigma_3_max_abs_rel_deviation": [0.0011, 0.0023]})
 RUNS = pd.DataFrame({"stop": ["paper", "plateau", "paper"], "plateau_reached": [False, True, True]})
 
 
@@ -33,12 +35,19 @@ def test_differences_follow_the_configured_fidelity():
 
 
 def test_differences_state_the_measured_friction_angles_and_plateaus():
-    rows = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
-    assert "declare phi = 20.0-36.0 deg" in rows["friction angle of the fill"]["here"]
-    assert "mu_s = 0.1-1.2" in rows["friction angle of the fill"]["here"]
+    rows = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS, TABLE))
+    fill = rows["friction angle of the fill"]
+    assert "declare phi = 20.0-36.0 deg" in fill["here"] and "mu_s = 0.1-1.2" in fill["here"]
+    assert "standard error up to 0.20 deg" in fill["here"]
     assert "in 1 of 2 runs" in rows["wall stop"]["why"]
-    # The calibration's rate sensitivity (bench_biaxial_rate.py) is stated with the configured rate.
-    assert "inertial number 0.00025" in rows["friction angle of the fill"]["why"]
+    # The configured rate against the one measured converged (bench_biaxial_rate.py), and the servo.
+    rate = CONFIG["dem"]["fidelities"]["default"]["biaxial"]["inertial_number"]
+    assert f"inertial number {rate:g} is at or below" in fill["why"]
+    assert "held sigma_3 within 0.23%" in fill["why"]
+    fast = copy.deepcopy(CONFIG)
+    fast["dem"]["fidelities"]["default"]["biaxial"]["inertial_number"] = 1e-3
+    assert "is above" in items(report.differences_from_paper(fast, PUBLISHED, ANGLES, RUNS))["friction angle of the fill"]["why"]
+    assert "not stated" in rows["preparation"]["paper"] and "reading" in rows["preparation"]["why"]
 
 
 def test_the_default_build_has_the_paper_widths_and_friction_angles():
@@ -57,4 +66,5 @@ def test_scene_rows_name_the_figures_that_show_each_scene():
     rows = report.scene_rows(CONFIG, ANGLES).set_index("scene")
     assert rows.loc["fig4_b1", "shown_in"] == "Figure 2, Figure 4"
     assert rows.loc["b3_phi20", "declared"] == "phi = 20 deg" and rows.loc["b3_phi20", "seed"] == CONFIG["dem"]["seed"]
+    assert rows.loc["b3_phi20", "phi_se_deg"] == 0.1
     assert rows.loc["b3_phi20", "shown_in"] == "Figure 6"

@@ -34,6 +34,11 @@ PEAK_DEFINITION = (
     "the largest centred moving mean of q and p over the loaded curve rows within a window of "
     "PEAK_WINDOW_STRAIN axial strain (an odd number of rows, at least one); q_over_p = mean q / "
     "mean p of that window, phi_deg = asin(q_over_p); raw_*: the single row with the largest q/p")
+#: The fastest inertial number whose seed-mean peak phi lies within 0.5 deg of the peak at an
+#: eight times slower rate, at mu_s 0.3 and 1.0 (three seeds, 20 kPa, the default sample;
+#: tests/benchmarks/bench_biaxial_rate.py, the table in workflow/yade/BIAXIAL.md). At 1.0 the peak
+#: falls by 0.3-0.5 deg per halving above it.
+CONVERGED_INERTIAL_NUMBER = 6.25e-5
 INERTIAL_NUMBER_DEFINITION = (
     "I = strain_rate x d x sqrt(density / p), d = radius_min_m + radius_max_m (mean "
     "diameter), p = confining pressure (Pa), density = particle density (kg/m3)")

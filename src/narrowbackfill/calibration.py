@@ -18,10 +18,12 @@ import numpy as np
 
 from narrowbackfill.biaxial import curve_summary
 
-#: Above this friction angle, disc assemblies without rolling resistance are not expected
-#: to reach the target (measured here: a peak of only 16-18 deg at mu_s = 1.5 with the
-#: default preparation, see BIAXIAL.md and the README's findings).
-ROLLING_RESISTANCE_HINT_DEG = 36.0
+#: The largest peak friction angle of the dense (frictionless-prepared) disc assemblies of
+#: this model at any grain friction: 39.9 +- 0.5 deg (three seeds, 40.9 the largest) at
+#: mu_s = 10, the schema's largest, at 40 kPa (34.99 at mu_s 1.5, 38.2 at 3.0; BIAXIAL.md,
+#: "Reach"). Discs without rolling resistance roll instead of sliding: a scene declaring more
+#: is refused by the config check, before any job.
+DISC_PHI_LIMIT_DEG = 40.0
 
 
 # --- friction angle from several states ------------------------------------------------
@@ -240,10 +242,10 @@ def mu_for_phi(table, target_phi_deg: float, basis: str = "peak") -> float:
         message = (f"target phi = {target_phi_deg!r} deg ({basis}) is outside the reachable "
                    f"range [{lo:.3f}, {hi:.3f}] deg of the calibration table (mu_s "
                    f"{curve['mu_s'][0]:g} .. {curve['mu_s'][-1]:g})")
-        if math.isfinite(target) and target > hi and target >= ROLLING_RESISTANCE_HINT_DEG - 1.0:
-            message += ("; disc assemblies without rolling resistance rarely exceed about "
-                        "36-37 deg at any mu_s: the documented option is rolling resistance "
-                        "(spec key rolling_resistance, not implemented in the ViscElMat model)")
+        if math.isfinite(target) and target > hi and target >= DISC_PHI_LIMIT_DEG - 2.0:
+            message += (f"; the discs of this model reach about {DISC_PHI_LIMIT_DEG:g} deg at most (mu_s "
+                        "= 10): beyond, only rolling resistance would help (spec key "
+                        "rolling_resistance, not implemented)")
         elif math.isfinite(target) and target > hi:
             message += ("; extend the table to larger mu_s (if phi has levelled off with "
                         "mu_s, only rolling resistance or a denser preparation raises it)")

@@ -127,6 +127,12 @@ def _check_dem(config: dict, schema: dict) -> None:
     if calibration["check_mu_s"] not in calibration["mu_s"]:
         raise ConfigError(f"calibration.check_mu_s = {calibration['check_mu_s']!r}: must be one of "
                           f"calibration.mu_s {calibration['mu_s']}")
+    from .calibration import DISC_PHI_LIMIT_DEG
+    for name, scene in dem["scenes"].items():
+        if scene.get("phi") is not None and scene["phi"] > DISC_PHI_LIMIT_DEG:
+            raise ConfigError(f"dem.scenes.{name}.phi = {scene['phi']!r}: above {DISC_PHI_LIMIT_DEG:g} deg, the "
+                              f"peak friction angle that dense discs without rolling resistance reach at any mu_s "
+                              f"(workflow/yade/BIAXIAL.md); allowed (0, {DISC_PHI_LIMIT_DEG:g}] deg")
     runs = [(f"dem.scenes.{name}", scene, fidelity_name) for name, scene in dem["scenes"].items()]
     study = config.get("fidelity_study")
     if study:

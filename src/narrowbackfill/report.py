@@ -120,7 +120,8 @@ def sample_rows(samples: dict[str, dict]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, dem_runs: pd.DataFrame) -> list[dict]:
+def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, dem_runs: pd.DataFrame,
+                           calibration_table: pd.DataFrame | None = None) -> list[dict]:
     """What this reproduction does differently from the paper's DEM (paper.yaml dem_model), each
     with the paper's choice, the configured one and the reason; generated from the config, the
     scene angles and the DEM summary, so that a changed config changes the list."""
@@ -160,12 +161,14 @@ def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, 
     rows.append({"item": "calibration sample", "paper": published["biaxial_sample"],
                  "here": f"periodic cell {biaxial['width']:g} m x {biaxial['height']:g} m, no walls",
                  "why": "no wall effects; servo on the cell (workflow/yade/BIAXIAL.md)"})
-    rows.append({"item": "preparation", "paper": "grain friction raised to its final value after the last layer",
+    rows.append({"item": "preparation", "paper": "walls frictionless while the layers settle, grain friction raised to "
+                                                 "its final value after the last layer; the grain friction while the "
+                                                 "layers settle is not stated",
                  "here": f"grain friction {material['mu_deposit']:g} while the layers settle and in the biaxial "
                          "compression, then mu_s",
-                 "why": "a frictionless preparation is dense (as the calibration's samples) and reaches the paper's "
-                        "friction angles; its at-rest K (the DEM table's K0) is near 1, the preparation's, not a "
-                        "soil's at-rest coefficient"})
+                 "why": "this project's reading of the paper; a frictionless preparation is dense (as the calibration's "
+                        "samples) and reaches the paper's friction angles; its at-rest K (the DEM table's K0) is near 1, "
+                        "the preparation's, not a soil's at-rest coefficient"})
     figures, scenes = dem["figures"], dem["scenes"]
     widths = sorted({float(scenes[name]["b"]) for name in figures["width_scenes"]})
     missing = [b for b in published["figure5_widths"] if b not in widths]
@@ -179,29 +182,44 @@ def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, 
         rows.append({"item": "Figure 6 friction angles", "paper": ", ".join(f"{p:g}" for p in published["figure6_phis"])
                      + " deg", "here": (", ".join(f"{p:g}" for p in phis) + " deg declared") if phis else
                      "scenes state mu_s", "why": "as configured in dem.figures.phi_scenes"})
-    # Measured by tests/benchmarks/bench_biaxial_rate.py (BIAXIAL.md): the peak is not converged in rate.
-    rate_note = ""
-    if biaxial.get("inertial_number") is not None:
-        rate_note = (f"; the peak phi is rate-sensitive at the calibration's inertial number "
-                     f"{biaxial['inertial_number']:g}: at 2.5e-4 an eight times slower test peaked 3.8 deg lower and "
-                     "was still falling, so the fill's quasi-static friction angle lies below the declared one")
-    if len(angles):
-        declared = angles[angles["phi_source"] == "declared"]
-        calibrated = angles[angles["phi_source"] != "declared"]
-        here = []
-        if len(declared):
-            here.append(f"scenes declare phi = {declared['phi_deg'].min():.1f}-{declared['phi_deg'].max():.1f} deg; "
-                        f"the calibration gives their mu_s = {declared['mu_s'].min():.3g}-{declared['mu_s'].max():.3g}")
-        if len(calibrated):
-            here.append(f"scenes stating mu_s get phi = {calibrated['phi_deg'].min():.1f}-"
-                        f"{calibrated['phi_deg'].max():.1f} deg from the calibration")
-        rows.append({"item": "friction angle of the fill",
-                     "paper": f"{published['friction_angle_at_mu_s_1_5']:g} deg at mu_s = 1.5; "
-                              f"{published['figure5_scenes']}; {published['figure6_scenes']}",
-                     "here": "; ".join(here),
-                     "why": "mu_s is calibrated by periodic biaxial tests with the Cundall-Strack law (YADE's ViscEl "
-                            "law errs across a periodic boundary; workflow/yade/BIAXIAL.md)" + rate_note})
+    rows.append(fill_friction_row(fidelity, published, angles, calibration_table))
     return rows
+
+
+def fill_friction_row(fidelity: dict, published: dict, angles: pd.DataFrame,
+                      calibration_table: pd.DataFrame | None) -> dict:
+    """The friction angle of the fill: what the scenes declare, the mu_s the calibration gives them
+    and the angle that mu_s has, and how far the calibration can be trusted (its rate against the
+    rate measured to be converged, what the lateral servo held)."""
+    from .biaxial import CONVERGED_INERTIAL_NUMBER
+    here = []
+    declared = angles[angles["phi_declared_deg"].notna()] if "phi_declared_deg" in angles else angles.iloc[0:0]
+    stated = angles.drop(declared.index)
+    if len(declared):
+        here.append(f"scenes declare phi = {declared['phi_declared_deg'].min():.1f}-{declared['phi_declared_deg'].max():.1f}"
+                    f" deg; the calibration gives their mu_s = {declared['mu_s'].min():.3g}-{declared['mu_s'].max():.3g},"
+                    f" whose calibrated phi is {declared['phi_deg'].min():.1f}-{declared['phi_deg'].max():.1f} deg"
+                    + (f" (standard error up to {declared['phi_se_deg'].max():.2f} deg)"
+                       if declared["phi_se_deg"].notna().any() else " (one seed: no standard error)"))
+    if len(stated):
+        here.append(f"scenes stating mu_s get phi = {stated['phi_deg'].min():.1f}-{stated['phi_deg'].max():.1f} deg "
+                    "from the calibration")
+    why = ("mu_s is calibrated by periodic biaxial tests with the Cundall-Strack law (YADE's ViscEl law errs across a "
+           "periodic boundary; workflow/yade/BIAXIAL.md)")
+    rate = fidelity["biaxial"].get("inertial_number")
+    if rate is not None and rate <= CONVERGED_INERTIAL_NUMBER * (1 + 1e-9):
+        why += (f"; its inertial number {rate:g} is at or below {CONVERGED_INERTIAL_NUMBER:g}, the rate whose seed-mean "
+                "peak lies within 0.5 deg of an eight times slower test's (tests/benchmarks/bench_biaxial_rate.py)")
+    elif rate is not None:
+        why += (f"; its inertial number {rate:g} is above {CONVERGED_INERTIAL_NUMBER:g}, the rate measured to be "
+                "converged: the peak phi comes out high by up to a degree (fidelity level's choice, for speed)")
+    if calibration_table is not None and "sigma_3_max_abs_rel_deviation" in calibration_table:
+        worst = float(calibration_table["sigma_3_max_abs_rel_deviation"].max())
+        why += f"; the lateral servo held sigma_3 within {worst:.2%} of the confining stress in every test"
+    return {"item": "friction angle of the fill",
+            "paper": f"{published['friction_angle_at_mu_s_1_5']:g} deg at mu_s = 1.5; "
+                     f"{published['figure5_scenes']}; {published['figure6_scenes']}",
+            "here": "; ".join(here), "why": why}
 
 
 def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:

@@ -110,6 +110,12 @@ def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | No
     return spec, choice
 
 
+def calibration_seeds(calibration: dict, fidelity: dict) -> list[int]:
+    """The seeds of the biaxial tests at a fidelity: its biaxial.seeds, else calibration.seeds
+    (the number of seeds is a numerical choice: the smoke level runs one)."""
+    return list(fidelity["biaxial"].get("seeds") or calibration["seeds"])
+
+
 def biaxial_name(mu_s: float, pressure_kPa: float, seed: int) -> str:
     """Name of one biaxial test, e.g. 'mu1.5_p20_seed1'."""
     return f"mu{mu_s:g}_p{pressure_kPa:g}_seed{seed}"

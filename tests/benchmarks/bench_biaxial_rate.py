@@ -9,7 +9,7 @@ Every test is the workflow's own (the spec of narrowbackfill.scenes.biaxial_spec
 fidelity of config/config.yaml) but for the inertial number, the pressure and the --set
 overrides (JSON values, e.g. --set lateral_servo_update_steps=5 lateral_servo_damping=0.25
 for the servo before issue 14). One compressed sample per pressure and seed is built in
-DIR/samples (and reused by a later run with the same DIR), the tests in DIR/tests; DIR/runs.csv
+DIR/samples, the tests in DIR/tests (both reused by a later run with the same DIR and spec); DIR/runs.csv
 has one row per test. Printed: per mu_s, pressure and I the peak phi of each seed, their mean
 and standard error, the residual phi, the largest deviation of sigma_3 from the confining
 stress, and the loading steps; then, per mu_s and pressure, the fastest rate whose seed-mean
@@ -59,16 +59,24 @@ def ensure_sample(spec: dict, folder: Path, yade_python: str) -> Path:
 
 
 def run_test(spec: dict, sample: Path, out: Path, yade_python: str) -> dict:
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "spec.json").write_text(json.dumps(spec, indent=2, sort_keys=True))
-    start = time.perf_counter()
-    code = run_engine(["--spec", str(out / "spec.json"), "--sample", str(sample), "--out", str(out)],
-                      out / "log.txt", yade_python)
-    wall = time.perf_counter() - start
-    if code:
-        last = (out / "log.txt").read_text().strip().splitlines()[-1:]
-        return {"failed": f"exit {code}: {' '.join(last)}", "wall_s": wall}
-    meta = json.loads((out / "meta.json").read_text())
+    """Run one test, or read it back when out holds a finished test of the same spec and sample."""
+    meta_path = out / "meta.json"
+    sample_hash = json.loads((sample / "sample.json").read_text())["spec_hash"]
+    if (meta_path.exists() and json.loads(meta_path.read_text())["spec"] == biaxial.validate_biaxial(spec)
+            and json.loads(meta_path.read_text())["sample"]["spec_hash"] == sample_hash):
+        meta = json.loads(meta_path.read_text())
+        wall = meta["timing"]["total_wall_clock_s_this_run"]
+    else:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "spec.json").write_text(json.dumps(spec, indent=2, sort_keys=True))
+        start = time.perf_counter()
+        code = run_engine(["--spec", str(out / "spec.json"), "--sample", str(sample), "--out", str(out)],
+                          out / "log.txt", yade_python)
+        wall = time.perf_counter() - start
+        if code:
+            last = (out / "log.txt").read_text().strip().splitlines()[-1:]
+            return {"failed": f"exit {code}: {' '.join(last)}", "wall_s": wall}
+        meta = json.loads(meta_path.read_text())
     held = meta["sigma_3_held"]
     return {"peak_phi_deg": meta["peak"]["phi_deg"], "raw_peak_phi_deg": meta["peak"]["raw_phi_deg"],
             "peak_strain": meta["peak"]["axial_strain"], "residual_phi_deg": meta["residual"]["phi_deg"],

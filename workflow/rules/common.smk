@@ -17,7 +17,9 @@ def refuse_scenes_beyond_the_built_calibration():
     if not path.exists():
         return
     table = calibration.read_table(path)
-    if not calibration.table_matches_calibration(table, config["calibration"]):
+    grid = {**config["calibration"], "seeds": scenes.calibration_seeds(config["calibration"],
+                                                                       config["dem"]["fidelities"][config["fidelity"]])}
+    if not calibration.table_matches_calibration(table, grid):
         return  # another grid: the table will be rebuilt, and scene_angles judges the scenes then
     problems = calibration.unreachable_scenes(config["dem"]["scenes"], table, config["calibration"]["basis"])
     if problems:
@@ -213,6 +215,7 @@ def report_inputs(wildcards):
         "resultants": expand("results/analytic/cases/{case}_resultants.csv", case=ANALYTIC["cases"]),
         "dem_summary": f"results/dem/{FIDELITY}/summary.csv",
         "scene_angles": f"results/dem/{FIDELITY}/scene_angles.csv",
+        "calibration_table": f"results/calibration/{FIDELITY}/phi_of_mu.csv",
         # What the methods section and the DEM cost in the provenance are computed from.
         "samples": [f"results/dem/{FIDELITY}/deposits/{deposit}/sample.json" for deposit in main_deposits()],
         "wall_metas": [f"{scene_run(scene, stop)}/meta.json" for scene, stop in dem_runs()],
@@ -376,14 +379,17 @@ def study_table_inputs(wildcards):
                if STUDY.get("rankine_phi") is None else {})}
 
 
+CALIBRATION_SEEDS = scenes.calibration_seeds(CALIBRATION, FIDELITIES[FIDELITY])
+
+
 def biaxial_tests():
     return [scenes.biaxial_name(mu, pressure, seed) for mu in CALIBRATION["mu_s"]
-            for pressure in CALIBRATION["pressures"] for seed in CALIBRATION["seeds"]]
+            for pressure in CALIBRATION["pressures"] for seed in CALIBRATION_SEEDS]
 
 
 def biaxial_samples():
     return [scenes.biaxial_sample_name(pressure, seed) for pressure in CALIBRATION["pressures"]
-            for seed in CALIBRATION["seeds"]]
+            for seed in CALIBRATION_SEEDS]
 
 
 def biaxial_test_grid(test):

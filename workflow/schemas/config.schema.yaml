@@ -54,6 +54,7 @@ $defs:
           inertial_number: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "(-)"}
           axial_strain_max: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
           output_points: {type: integer, minimum: 2, maximum: 100000}
+          seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}, description: "seeds of the biaxial tests at this level (default: calibration.seeds)"}
           sigma_3_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1, description: "largest relative deviation of sigma_3 during loading (default: the biaxial spec's)"}
   range:
     type: object

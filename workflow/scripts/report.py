@@ -65,7 +65,8 @@ dem_cost = cost_rows(list(samples.values()), records["wall_metas"], records["bia
                      records["biaxial_samples"])
 angles = pd.read_csv(snakemake.input.scene_angles)
 scene_table = report.scene_rows(config, angles)
-differences = report.differences_from_paper(config, paper["dem_model"], angles, dem_runs)
+differences = report.differences_from_paper(config, paper["dem_model"], angles, dem_runs,
+                                            pd.read_csv(snakemake.input.calibration_table))
 fidelity = {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]}
 
 study = None

@@ -439,7 +439,7 @@ def main(argv):
                     f"material and {changed} contacts")
             elif phase == "loading":
                 tri = triax()
-                tri.dynCell = False  # stiffness servo: the dynamic cell oscillates at mu_s
+                tri.dynCell = False  # static-cell servo: the dynamic cell oscillates at mu_s
                 step = stepper()
                 step.dead = True  # dt frozen: rows fall on exact step counts
                 dt = O.dt
@@ -539,7 +539,9 @@ def main(argv):
         "yade_version": _scene.yade_version(),
         "method": "periodic cell (PeriTriaxController, z size 1 m): dynamic cell for the "
                   "isotropic compression and the relaxation after the friction change, "
-                  "stiffness servo (static cell) on the lateral stress during loading",
+                  "static-cell servo on the lateral stress during loading (stress from the "
+                  "contacts every lateral_servo_update_steps, growDamping lateral_servo_damping; "
+                  "what it held: sigma_3_held)",
         "n_particles": state["n_particles"],
         "disc_area_m2": state["disc_area_m2"],
         "cell_after_compression_m": phases["compression"]["cell_m"],
