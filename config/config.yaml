@@ -200,8 +200,8 @@ calibration:
 # seed-to-seed scatter of both (the standard error of the difference of the two means).
 # Outside the default build: `make study` builds it and puts it in the report
 # (include_in_report). The reference scene states mu_s (each study point is a fidelity
-# without a calibration of its own): 0.5 gives about 30 deg, the paper's Figure 5 angle, by
-# the default calibration. rankine_phi: the friction angle (deg) of the Rankine
+# without a calibration of its own): 0.5 gives about 27 deg by the calibration of issue 14 (30
+# deg, the paper's Figure 5 angle, by the one before, whose servo inflated the peak). rankine_phi: the friction angle (deg) of the Rankine
 # normalisation of the profile error; null takes the calibration's phi at the scene's mu_s.
 fidelity_study:
   include_in_report: false

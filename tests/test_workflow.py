@@ -236,8 +236,9 @@ def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
     jobs = {line.split()[0]: int(line.split()[1]) for line in output.splitlines()
             if re.match(r"^[a-z_]+\s+\d+$", line.strip())}
     calibration = config["calibration"]
+    seeds = config["dem"]["fidelities"]["smoke"]["biaxial"].get("seeds", calibration["seeds"])
     assert jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(
-        calibration["seeds"]) and jobs["calibration_table"] == 1
+        seeds) and jobs["calibration_table"] == 1
     assert jobs["dem_translate"] == 1 and jobs["dem_deposit"] == 1
     assert "results/calibration/smoke/phi_of_mu.csv" in output
 

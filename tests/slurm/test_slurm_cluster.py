@@ -46,8 +46,9 @@ pytestmark = [pytest.mark.workflow, pytest.mark.dem,
 
 PARTITION = "nbfill"
 SMOKE = ("--config", "fidelity=smoke")
-# mu_s 0 and 1.5 span every scene's declared phi (20-36 deg) at the smoke fidelity.
-OVERRIDE = {"calibration": {"mu_s": [0.0, 1.5], "pressures": [20]}}
+# mu_s 0 to 3.0 span every scene's declared phi (20-36 deg) at the smoke fidelity (with the held
+# servo of issue 14, mu_s = 1.5 peaks near 35 deg).
+OVERRIDE = {"calibration": {"mu_s": [0.0, 1.5, 3.0], "pressures": [20]}}
 SCENE = "fig4_b1"
 TARGETS = (
     "results/analytic/table2.csv",
@@ -197,7 +198,7 @@ def test_dem_jobs_asked_for_their_estimated_resources(slurm_build):
                 "rule_dem_translate": resources.translate_resources(
                     deposit, scenes.translate_settings(dem, fidelity, dem["scenes"][SCENE], "plateau")),
                 "rule_calibration_biaxial": resources.biaxial_resources(
-                    scenes.biaxial_spec(dem, fidelity, 1.5, 20, 1)),
+                    scenes.biaxial_spec(dem, fidelity, 3.0, 20, 1)),
                 "rule_calibration_sample": resources.biaxial_sample_resources(
                     scenes.biaxial_sample_spec(dem, fidelity, 20, 1))}
     seen = set()
@@ -209,7 +210,7 @@ def test_dem_jobs_asked_for_their_estimated_resources(slurm_build):
             continue
         if rule == "rule_dem_translate" and "plateau" not in job["comment"]:
             continue
-        if rule == "rule_calibration_biaxial" and "mu1.5" not in job["comment"]:
+        if rule == "rule_calibration_biaxial" and "mu3_" not in job["comment"]:
             continue
         if rule == "rule_calibration_sample" and "p20" not in job["comment"]:
             continue
