@@ -261,3 +261,14 @@ def test_snakemake_report_collects_every_figure(built):
     html = (built / "snakemake-report.html").read_text()
     for figure in FIGURES:
         assert f"{figure}.png" in html
+
+
+def test_a_dry_run_refuses_a_phi_beyond_the_built_calibration_table(built):
+    config = yaml.safe_load((built / "config/config.yaml").read_text())
+    config["dem"]["scenes"]["b3_phi5"] = {"b": 3.0, "phi": 5.0}  # below what the smoke table reaches (mu_s = 0)
+    (built / "low_phi.yaml").write_text(yaml.safe_dump(config))
+    completed = snakemake(built, "--configfile", "low_phi.yaml", *SMOKE, "-n", check=False)
+    output = completed.stdout + completed.stderr
+    assert completed.returncode != 0
+    assert "dem.scenes.b3_phi5.phi = 5.0 deg is outside the reachable range" in output
+    assert "built calibration table" in output and "remove results/calibration/smoke/phi_of_mu.csv" in output
