@@ -84,8 +84,10 @@ dem:
     stops:
       paper: 0.001
       plateau: 0.004
-  # Seeds of the deposits (one deposit per width, seed and fidelity).
-  seed: 1
+  # Seeds of every wall scene (issue 15): a seed is a deposit, so every DEM result is a mean
+  # over these packings with its scatter (one deposit per width, seed and fidelity). A fidelity
+  # level may set its own (smoke: two).
+  seeds: [1, 2, 3]
   # Wall scenes: width b (m) and either the grain friction mu_s, or the friction angle phi
   # (deg), which the calibration turns into mu_s. With the frictionless (dense) preparation
   # the calibrated discs reach the paper's 20-36 deg (README, "What the calibration found"),
@@ -159,6 +161,10 @@ dem:
       radius_scale: 0.8
       min_particles_across: 5
       n_layers: 3
+      # Two seeds: enough for the ensemble statistics to be exercised, not for their numbers. The
+      # narrower fills of a seed are cut from its widest deposit (b = 1 m has smaller particles).
+      seeds: [1, 2]
+      deposit_cut: true
       inertial_number: 1.0e-4
       damping: 0.7
       dt_safety: 0.8

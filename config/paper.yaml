@@ -90,6 +90,10 @@ dem_checks:
   biaxial_q_over_p: {mu_s: 1.5, published: 0.588, tolerance: 0.03,
                      source: "Section 2.3, equation 2: q/p' = sin(phi) = 0.588 at mu_s = 1.5"}
   slip_angle_tolerance_deg: 3.0
+  # The paper calls its method close to the DEM without a number: the DEM's E_h within 15 % of
+  # the method's and h0/H within 0.03 are this project's reading, checked on the seed ensemble's
+  # 95 % interval at both stops.
+  method_against_dem: {stops: [paper, plateau], E_h_ratio_tolerance: 0.15, h0_over_H_tolerance: 0.03}
 
 # The DEM model as the paper describes it (section 2, Table 1), for the report's list of what
 # this reproduction does differently. Not compared numerically: the report sets each beside

@@ -13,7 +13,7 @@ fig03:
 fig02:
   title: "Figure 2. The DEM model as built"
   caption: >-
-    Scene {{ config.dem.figures.model_scene }} at fidelity "{{ config.fidelity }}": discs at the start of loading coloured
+    Scene {{ config.dem.figures.model_scene }} at fidelity "{{ config.fidelity }}", its first seed ({{ seeds[0] }}): discs at the start of loading coloured
     by deposition layer ({{ config.dem.fidelities[config.fidelity].n_layers }} layers), the fixed cushion in grey, the
     retaining wall (red, translating to the left) with its {{ config.dem.loading.zones }} measurement zones, and the
     stable wall. Radii {{ config.dem.material.radius_min }}-{{ config.dem.material.radius_max }} m times the fidelity's
@@ -23,10 +23,11 @@ fig04:
   caption: >-
     Scene {{ config.dem.figures.profile_scene }} (b = {{ config.dem.scenes[config.dem.figures.profile_scene].b }} m) at
     fidelity "{{ config.fidelity }}": the DEM stress on the retaining wall after relaxation, at the paper's stop and at
-    the plateau stop; the arching solution (equation 6) and the presented approach with phi =
+    the plateau stop, as the mean over n = {{ seeds | length }} seeds (deposits) with a band of one standard error of
+    that mean; the arching solution (equation 6) and the presented approach with phi =
     {{ config.dem.figures.profile_phi }} deg and delta = {{ config.dem.figures.profile_delta }} deg (the centrifuge
-    tests' interface), and the presented approach with the wall friction the DEM mobilised. gamma is the DEM sample's
-    measured unit weight. {{ measured_note }}
+    tests' interface), and the presented approach with the wall friction the DEM mobilised (its seed mean). gamma is the
+    first seed's measured unit weight. {{ measured_note }}
 # Figure captions of the HTML report: Jinja templates rendered with the configuration
 # (config), the figure's case parameters (case) and the study parameters (study).
 fig07:
@@ -88,10 +89,10 @@ fig14:
 figS1:
   title: "Figure S1. DEM: retaining-wall force against wall displacement"
   caption: >-
-    From at rest to the active state in every wall run at fidelity "{{ config.fidelity }}" (dashed: the run
-    that stops at {{ config.dem.loading.stops.paper * 100 }} % of H; solid: the run to
+    From at rest to the active state at fidelity "{{ config.fidelity }}", the first seed ({{ seeds[0] }}) of every scene
+    (dashed: the run that stops at {{ config.dem.loading.stops.paper * 100 }} % of H; solid: the run to
     {{ config.dem.loading.stops.plateau * 100 }} % of H); circles: the force after the wall stopped and the fill
-    relaxed. Scenes: {% for name, scene in config.dem.scenes.items() %}{{ name }} (b = {{ scene.b }} m,
+    relaxed, for each of the n = {{ seeds | length }} seeds. Scenes: {% for name, scene in config.dem.scenes.items() %}{{ name }} (b = {{ scene.b }} m,
     {% if scene.phi is defined %}phi = {{ scene.phi }} deg{% else %}mu_s = {{ scene.mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Beyond the paper.
 fig05:
   title: "Figure 5. Slip surfaces for several widths, wall at the paper's stop"
@@ -100,7 +101,8 @@ fig05:
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.paper * 100 }} % of H and relaxed. Lines:
     the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
     dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
-    {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}.
+    {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean over the seeds with a surface or a band, one standard error of that mean; the label k/n: how many of the n = {{ seeds | length }} seeds showed one), against b, with 45 + phi/2 at the scenes' calibrated phi.
+
 fig05b:
   title: "Figure 5b. Slip surfaces for several widths, wall at the plateau stop"
   caption: >-
@@ -108,7 +110,8 @@ fig05b:
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.plateau * 100 }} % of H and relaxed. Lines:
     the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
     dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
-    {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}.
+    {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean over the seeds with a surface or a band, one standard error of that mean; the label k/n: how many of the n = {{ seeds | length }} seeds showed one), against b, with 45 + phi/2 at the scenes' calibrated phi.
+
 fig06:
   title: "Figure 6. Slip surfaces for several friction angles, wall at the paper's stop"
   caption: >-
@@ -116,7 +119,8 @@ fig06:
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.paper * 100 }} % of H and relaxed. Lines:
     the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
     dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
-    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. The last panel: theta against phi (declared, or from the calibration) for every wall scene at this stop (circles: surfaces; squares: centre lines of diffuse bands, which are not surfaces), with 45 + phi/2.
+    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean over the seeds with a surface or a band, one standard error of that mean; the label k/n: how many of the n = {{ seeds | length }} seeds showed one), against the calibrated phi, with 45 + phi/2.
+
 fig06b:
   title: "Figure 6b. Slip surfaces for several friction angles, wall at the plateau stop"
   caption: >-
@@ -124,10 +128,12 @@ fig06b:
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.plateau * 100 }} % of H and relaxed. Lines:
     the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
     dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
-    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. The last panel: theta against phi (declared, or from the calibration) for every wall scene at this stop (circles: surfaces; squares: centre lines of diffuse bands, which are not surfaces), with 45 + phi/2.
+    {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean over the seeds with a surface or a band, one standard error of that mean; the label k/n: how many of the n = {{ seeds | length }} seeds showed one), against the calibrated phi, with 45 + phi/2.
+
 figS2:
   title: "Figure S2. DEM wall stress for every width against the presented approach and Coulomb"
   caption: >-
     Relaxed DEM stress on the retaining wall at fidelity "{{ config.fidelity }}" (circles: paper's stop; squares: plateau
-    stop) for the scenes of Figure 5, with the presented approach and Coulomb at the measured unit weight, the scene's
-    phi and the wall friction angle mobilised in the DEM (capped at phi). Beyond the paper.
+    stop) for the scenes of Figure 5, the mean over n = {{ seeds | length }} seeds with bars of one standard error of
+    that mean, with the presented approach and Coulomb at the measured unit weight (seed mean), the scene's calibrated
+    phi and the wall friction angle mobilised in the DEM (seed mean, capped at phi). Beyond the paper.

@@ -47,22 +47,14 @@ def test_minimum_widths_of_section_3():
     assert reproduce(by_name["Section 3: minimum width for a full Coulomb wedge (m)"]) == pytest.approx(5.7368, abs=1e-4)
 
 
-def test_slip_checks_report_surfaces_bands_and_absences_without_inventing_numbers():
+def test_a_dem_slip_check_without_any_surface_reports_no_number():
+    import pandas as pd
+
     from narrowbackfill.checks import slip_checks
 
-    band = {"theta_deg": 58.0, "band_width_m": 1.4, "contrast": 0.3}
-    slips = {("b2", "plateau"): {"found": True, "theta_deg": 54.0, "diffuse_band": None},
-             ("b4", "plateau"): {"found": False, "theta_deg": None, "reason": "contrast", "diffuse_band": band},
-             ("b6", "plateau"): {"found": False, "theta_deg": None, "reason": "nothing moving", "diffuse_band": None},
-             ("b8", "plateau"): {"found": True, "theta_deg": 51.0, "diffuse_band": None}}
-    rows = {row["check"].split(" (deg)")[0]: row for row in
-            slip_checks(slips, {"b2": 16.0, "b4": 16.0, "b6": 16.0, "b8": 16.0}, ["b2", "b4", "b6", "b8"], 3.0)}
-    surface = rows["DEM slip angle, b2 at the plateau stop"]
-    assert surface["reproduced"] == 54.0 and surface["deviation"] == pytest.approx(1.0) and surface["passed"]
-    banded = next(row for name, row in rows.items() if name.startswith("DEM slip angle, b4"))
-    assert "diffuse band 1.40 m wide, not a surface" in banded["check"] and banded["deviation"] == pytest.approx(5.0)
-    assert not banded["passed"] and not banded["strict"]
-    absent = next(row for name, row in rows.items() if name.startswith("DEM slip angle, b6"))
-    assert "no clear surface (nothing moving)" in absent["check"] and absent["reproduced"] != absent["reproduced"]
-    # the spread over the widths counts surfaces only
-    assert rows["DEM slip angle spread over the widths of Figure 5, plateau stop"]["reproduced"] == pytest.approx(3.0)
+    row = {"scene": "b6", "stop": "plateau", "b_m": 6.0, "n_seeds": 3, "n_surface": 0, "n_band": 0,
+           "theta_deg_n": 0, "theta_deg_mean": float("nan"), "theta_deg_low": float("nan"),
+           "theta_deg_high": float("nan"), "theta_deg_se": float("nan")}
+    (check,) = slip_checks(pd.DataFrame([row]), {"b6": 30.0}, ["b6"], 3.0)
+    assert "0 surface(s), 0 diffuse band(s), 3 neither, of 3 seeds" in check["check"]
+    assert check["reproduced"] != check["reproduced"] and not check["passed"] and check["verdict"] == "no value"

@@ -75,8 +75,10 @@ def test_dry_run_builds_the_whole_dag(tmp_path):
     config = yaml.safe_load((directory / "config/config.yaml").read_text())
     scenes, calibration = config["dem"]["scenes"], config["calibration"]
     widths = {scene["b"] for scene in scenes.values()}
-    assert jobs["dem_deposit"] == len(widths)  # one deposit per width serves every friction
-    assert jobs["dem_translate"] == jobs["slip"] == 2 * len(scenes) and jobs["dem_summary"] == 1
+    seeds = config["dem"]["seeds"]
+    assert jobs["dem_deposit"] == len(widths) * len(seeds)  # one deposit per width and seed serves every friction
+    assert jobs["dem_translate"] == jobs["slip"] == 2 * len(scenes) * len(seeds) and jobs["dem_summary"] == 1
+    assert jobs["dem_ensemble"] == 1
     assert jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(
         calibration["seeds"])
     # one compressed sample per pressure and seed serves the tests of every mu_s
@@ -158,7 +160,8 @@ def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
     jobs = planned_jobs(built, "--configfile", "changed_scene.yaml", *SMOKE)
     # The friction angle changes that scene's translations (its mu_s from the calibration),
     # not its deposit, not the calibration, not the other scenes and not the analytical stage.
-    assert jobs["dem_translate"] == 2 and jobs["slip"] == 2
+    seeds = config["dem"]["fidelities"]["smoke"]["seeds"]
+    assert jobs["dem_translate"] == 2 * len(seeds) and jobs["slip"] == 2 * len(seeds) and jobs["dem_ensemble"] == 1
     assert not {"dem_deposit", "calibration_sample", "calibration_biaxial", "calibration_table", "analytic_case", "analytic_sweep",
                 "analytic_location", "analytic_table2"} & set(jobs)
 
@@ -179,7 +182,7 @@ def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path)
 
 
 def test_dem_rules_write_every_documented_output(built):
-    run = built / "results/dem/smoke/scenes/fig4_b1"
+    run = built / "results/dem/smoke/scenes/fig4_b1/seed1"
     for stop in ("paper", "plateau"):
         profile = pd.read_csv(run / stop / "profile.csv")
         assert list(profile.columns) == ["wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa",
@@ -194,9 +197,18 @@ def test_dem_rules_write_every_documented_output(built):
         assert meta["wall_displacement_m"] == pytest.approx({"paper": 0.001, "plateau": 0.004}[stop] * 8.5 * 0.25)
         assert meta["wall_force_relaxed_kN_per_m"] < meta["at_rest"]["retaining"]["normal_force_kN_per_m"]
     summary = pd.read_csv(built / "results/dem/smoke/summary.csv")
-    assert list(summary.loc[summary["scene"] == "fig4_b1", "stop"]) == ["paper", "plateau"]
-    assert len(summary) == 2 * len(yaml.safe_load((built / "config/config.yaml").read_text())["dem"]["scenes"])
+    config = yaml.safe_load((built / "config/config.yaml").read_text())
+    seeds = config["dem"]["fidelities"]["smoke"]["seeds"]
+    assert list(summary.loc[summary["scene"] == "fig4_b1", "stop"]) == ["paper", "plateau"] * len(seeds)
+    assert list(summary.loc[summary["scene"] == "fig4_b1", "seed"]) == [seed for seed in seeds for _ in range(2)]
+    assert len(summary) == 2 * len(config["dem"]["scenes"]) * len(seeds)
     assert summary["gamma_kN_m3"].to_numpy() == pytest.approx(15.2, abs=0.2)
+    # the ensemble: one row per scene and stop, n = the seeds
+    scenes = pd.read_csv(built / "results/dem/smoke/ensemble.csv")
+    assert len(scenes) == 2 * len(config["dem"]["scenes"]) and set(scenes["n_seeds"]) == {len(seeds)}
+    assert scenes["E_relaxed_kN_per_m_se"].notna().all()
+    profiles = pd.read_csv(built / "results/dem/smoke/ensemble_profiles.csv")
+    assert len(profiles) == 2 * len(config["dem"]["scenes"]) * 2 * config["dem"]["loading"]["zones"]
 
 
 def test_a_dem_scene_too_narrow_for_its_particles_fails_before_any_job(tmp_path):
@@ -231,7 +243,7 @@ def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
     config = yaml.safe_load((directory / "config/config.yaml").read_text())
     config["dem"]["scenes"]["b3_phi28"] = {"b": 3.0, "phi": 28.0}
     (directory / "phi_scene.yaml").write_text(yaml.safe_dump(config))
-    target = "results/dem/smoke/scenes/b3_phi28/paper/meta.json"
+    target = "results/dem/smoke/scenes/b3_phi28/seed1/paper/meta.json"
     output = snakemake(directory, target, "--configfile", "phi_scene.yaml", *SMOKE, "-n").stdout
     jobs = {line.split()[0]: int(line.split()[1]) for line in output.splitlines()
             if re.match(r"^[a-z_]+\s+\d+$", line.strip())}
@@ -245,7 +257,7 @@ def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
 
 def test_slip_surfaces_of_the_smoke_runs_are_reported(built):
     for stop in ("paper", "plateau"):
-        slip = yaml.safe_load((built / f"results/dem/smoke/scenes/b3_phi30/{stop}/slip.json").read_text())
+        slip = yaml.safe_load((built / f"results/dem/smoke/scenes/b3_phi30/seed1/{stop}/slip.json").read_text())
         assert {"found", "reason", "theta_deg", "theta_uncertainty_deg", "start_height_m", "end_height_m",
                 "ends_on", "quality", "counts", "threshold"} <= set(slip)
         if slip["found"]:

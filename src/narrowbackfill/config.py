@@ -140,8 +140,8 @@ def _check_dem(config: dict, schema: dict) -> None:
                   level) for level, seeds in _study_level_seeds(study) for seed in seeds]
     for key, scene, level in runs:
         try:
-            deposit = spec.validate_deposit(scenes.deposit_spec(dem, levels[level], scene["b"],
-                                                                scene.get("seed", dem["seed"])))
+            seed = scene["seed"] if "seed" in scene else scenes.wall_seeds(dem, levels[level])[0]
+            deposit = spec.validate_deposit(scenes.deposit_spec(dem, levels[level], scene["b"], seed))
             _check_scale(deposit, levels[level], dem)
         except spec.SpecError as error:
             raise ConfigError(f"{key} (b = {scene['b']!r} m) at fidelity {level!r}: {error}") from None

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 COLUMNS = (
-    "scene", "stop", "b_m", "H_m", "n_particles", "gamma_kN_m3", "porosity", "mu_s", "mu_w",
+    "scene", "seed", "stop", "b_m", "H_m", "n_particles", "gamma_kN_m3", "porosity", "mu_s", "mu_w",
     "wall_speed_m_s", "inertial_number", "wall_displacement_m", "displacement_over_H", "K0",
     "E_at_rest_kN_per_m", "E_end_of_motion_kN_per_m", "E_relaxed_kN_per_m", "K_relaxed",
     "h0_over_H_relaxed", "mobilised_friction_retaining", "mobilised_friction_stable",
@@ -11,12 +11,12 @@ COLUMNS = (
 )
 
 
-def summary_row(meta: dict, scene: str, stop: str) -> dict:
+def summary_row(meta: dict, scene: str, seed: int, stop: str) -> dict:
     """Measured quantities of one translate run; forces per metre of wall (kN/m)."""
     retaining = meta["relaxed"]["retaining"]
     H = meta["H_m"]
     return {
-        "scene": scene, "stop": stop, "b_m": meta["b_m"], "H_m": H,
+        "scene": scene, "seed": int(seed), "stop": stop, "b_m": meta["b_m"], "H_m": H,
         "n_particles": meta["n_particles"], "gamma_kN_m3": meta["gamma_kN_m3"],
         "porosity": meta["porosity"], "mu_s": meta["spec"]["mu_s"], "mu_w": meta["spec"]["mu_w"],
         "wall_speed_m_s": meta["spec"]["wall_speed_m_s"], "inertial_number": meta["inertial_number"],

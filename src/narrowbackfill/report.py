@@ -77,11 +77,12 @@ def environment_summary() -> dict:
             "built": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
 
 
-def table2_frame(reproduced: pd.DataFrame, published: dict, dem: pd.DataFrame | None = None,
+def table2_frame(reproduced: pd.DataFrame, published: dict, ensemble: pd.DataFrame | None = None,
                  dem_widths: dict | None = None, fidelity: str = "") -> pd.DataFrame:
     """Table 2 with the published rows and the reproduced ones, widths as columns, plus averages.
-    dem (the DEM summary) adds one row per stop with h0/H of the scenes of dem_widths (scene ->
-    configured width b, m, before any geometry scaling of the fidelity)."""
+    ensemble (the DEM seed ensemble) adds per stop a row of the seed-mean h0/H of the scenes of
+    dem_widths (scene -> configured width b, m, before any geometry scaling of the fidelity) and a
+    row of its standard error (n seeds)."""
     widths = [float(width) for width in published["widths"]]
     labels = {"coulomb": "Coulomb theory (published)", "experiment": "Experimental study [1] (published)",
               "presented_approach": "Presented approach (published)"}
@@ -95,13 +96,17 @@ def table2_frame(reproduced: pd.DataFrame, published: dict, dem: pd.DataFrame | 
         subset = reproduced[reproduced["method"] == method]
         values = {f"{w:g} m": v for w, v in zip(subset["b_m"], subset["h0_over_H"])}
         rows.append({"method": label, **values, "average": subset["h0_over_H"].mean()})
-    if dem is not None:
-        shown = dem[dem["scene"].isin(list(dem_widths or {}))]
+    if ensemble is not None:
+        shown = ensemble[ensemble["scene"].isin(list(dem_widths or {}))]
         for stop in sorted(shown["stop"].unique()):
             subset = shown[shown["stop"] == stop]
-            values = {f"{dem_widths[scene]:g} m": v for scene, v in zip(subset["scene"], subset["h0_over_H_relaxed"])}
-            rows.append({"method": f"DEM, {stop} stop (fidelity {fidelity})", **values,
-                         "average": subset["h0_over_H_relaxed"].mean()})
+            n = int(subset["n_seeds"].min())
+            means = {f"{dem_widths[scene]:g} m": v for scene, v in zip(subset["scene"], subset["h0_over_H_relaxed_mean"])}
+            errors = {f"{dem_widths[scene]:g} m": v for scene, v in zip(subset["scene"], subset["h0_over_H_relaxed_se"])}
+            rows.append({"method": f"DEM, {stop} stop (fidelity {fidelity}, mean of {n} seeds)", **means,
+                         "average": subset["h0_over_H_relaxed_mean"].mean()})
+            rows.append({"method": f"DEM, {stop} stop: standard error of the mean", **errors,
+                         "average": float((subset["h0_over_H_relaxed_se"] ** 2).sum() ** 0.5 / len(subset))})
     frame = pd.DataFrame(rows)
     widths_shown = sorted((column for column in frame.columns if column.endswith(" m")),
                           key=lambda column: float(column[:-2]))
@@ -225,7 +230,9 @@ def fill_friction_row(fidelity: dict, published: dict, angles: pd.DataFrame,
 def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
     """The wall scenes: width, what they declare, the mu_s they run at, the friction angle
     that mu_s has by the calibration (with its standard error) and the figures that show them."""
+    from . import scenes
     figures = config["dem"]["figures"]
+    fidelity = config["dem"]["fidelities"][config["fidelity"]]
     shown_in = {"Figure 2": [figures["model_scene"]], "Figure 4": [figures["profile_scene"]],
                 "Figures 5, S2, Table 2": figures["width_scenes"], "Figure 6": figures["phi_scenes"]}
     rows = []
@@ -233,6 +240,66 @@ def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
         scene = config["dem"]["scenes"][row.scene]
         rows.append({"scene": row.scene, "b_m": scene["b"], "declared": row.declared, "mu_s": row.mu_s,
                      "phi_deg": row.phi_deg, "phi_se_deg": row.phi_se_deg, "phi_source": row.phi_source,
-                     "seed": scene.get("seed", config["dem"]["seed"]),
+                     "seeds": ", ".join(str(seed) for seed in ([scene["seed"]] if "seed" in scene else
+                                                               scenes.wall_seeds(config["dem"], fidelity))),
                      "shown_in": ", ".join(name for name, members in shown_in.items() if row.scene in members)})
     return pd.DataFrame(rows)
+
+
+def _verdict_counts(rows: pd.DataFrame) -> str:
+    counts = rows["verdict"].value_counts()
+    parts = [f"excludes the claim for {counts.get('excludes', 0)}", f"contains it for {counts.get('consistent', 0)}"]
+    if counts.get("undecided", 0):
+        parts.append(f"cannot tell for {counts['undecided']} (one seed)")
+    if counts.get("no value", 0):
+        parts.append(f"{counts['no value']} with no surface or band in any seed")
+    return ", ".join(parts)
+
+
+def claim_sentences(checks: pd.DataFrame, width_scenes, phi_scenes) -> list[dict]:
+    """Per claim of the paper the DEM ensemble tests, one sentence with numbers, from the checks'
+    intervals (checks.CLAIMS; the checks table's claim, scene and stop columns)."""
+    from .checks import CLAIMS
+    out = []
+    checks = checks.fillna({"claim": "", "scene": "", "stop": ""})
+    for stop in sorted(stop for stop in checks["stop"].unique() if stop):
+        at_stop = checks[checks["stop"] == stop]
+        for group, figure in ((width_scenes, "the widths of Figure 5"), (phi_scenes, "the friction angles of Figure 6")):
+            rows = at_stop[(at_stop["claim"] == "slip_angle") & at_stop["scene"].isin(list(group))]
+            found = rows[rows["reproduced"].notna()]
+            if len(rows) and len(found):
+                out.append({"claim": CLAIMS["slip_angle"], "sentence":
+                            f"At the {stop} stop, over {figure}, the seed-mean theta lies at "
+                            f"{_span(found['reproduced'], '.1f')} deg against {_span(found['published'], '.1f')} deg; "
+                            f"its 95 % interval {_verdict_counts(rows)} of {len(rows)} scenes."})
+        slope = at_stop[at_stop["claim"] == "slip_angle_width"]
+        for row in slope.itertuples():
+            out.append({"claim": CLAIMS["slip_angle_width"], "sentence":
+                        f"At the {stop} stop theta changes by {row.reproduced:+.1f} deg over the widths of Figure 5 "
+                        f"(95 % interval {row.interval_low:+.1f} to {row.interval_high:+.1f} deg): the interval "
+                        f"{'excludes' if row.verdict == 'excludes' else 'contains'} no change."})
+        for tag, what, fmt in (("method_E_h", "the DEM's E_h is {lo:.2f}-{hi:.2f} x the method's", "{:.2f}"),
+                               ("method_h0", "the DEM's h0/H exceeds the method's by {lo:+.3f} to {hi:+.3f}", "{:+.3f}")):
+            rows = at_stop[at_stop["claim"] == tag]
+            if not len(rows):
+                continue
+            values = rows["reproduced"] - (0.0 if tag == "method_E_h" else rows["published"])
+            out.append({"claim": CLAIMS[tag], "sentence":
+                        f"At the {stop} stop, over {len(rows)} widths, {what.format(lo=values.min(), hi=values.max())};"
+                        f" the 95 % interval {_verdict_counts(rows)} (equality with the method)."})
+    for row in checks[checks["claim"] == "calibration"].itertuples():
+        if row.verdict == "undecided":
+            judged = f"({int(row.n)} seed: no interval) against the published {row.published:.3f}."
+        else:
+            judged = (f"(95 % interval {row.interval_low:.3f}-{row.interval_high:.3f}, {int(row.n)} seeds) against the "
+                      f"published {row.published:.3f}: the interval {'contains' if row.verdict == 'consistent' else 'excludes'}"
+                      " it.")
+        out.append({"claim": CLAIMS["calibration"], "sentence": f"The calibration gives q/p' = {row.reproduced:.3f} at "
+                                                                f"mu_s = 1.5 {judged}"})
+    return out
+
+
+def _span(values, fmt: str) -> str:
+    """'a-b' of a column's range, or 'a' when it is one value."""
+    low, high = format(float(values.min()), fmt), format(float(values.max()), fmt)
+    return low if low == high else f"{low}-{high}"

@@ -18,6 +18,33 @@ def deposit_name(b_m: float, seed: int) -> str:
     return f"b{b_m:g}_seed{seed}"
 
 
+def parse_deposit_name(name: str) -> tuple[float, int]:
+    """(b_m, seed) of a deposit name made by deposit_name."""
+    width, seed = name[1:].split("_seed")
+    return float(width), int(seed)
+
+
+#: Keys of a deposit spec in which a cut fill may differ from its source (workflow/yade/cut.py).
+CUT_KEYS = ("b_m", "checkpoint_every_s")
+
+
+def cut_source(dem: dict, fidelity: dict, b_m: float, seed: int, widths) -> str | None:
+    """The deposit a fill of width b_m (configured, unscaled) at this seed is cut from when the
+    fidelity sets deposit_cut: the widest of widths whose deposit spec equals this one's but for
+    b_m (the same particles: a fill whose radius scale the across-b cap lowered is deposited on its
+    own); None when there is no such wider deposit or the level deposits every width."""
+    if not fidelity.get("deposit_cut"):
+        return None
+    own = deposit_spec(dem, fidelity, b_m, seed)
+    for width in sorted(widths, reverse=True):
+        if width <= b_m:
+            return None
+        other = deposit_spec(dem, fidelity, width, seed)
+        if all(other[key] == value for key, value in own.items() if key not in CUT_KEYS):
+            return deposit_name(width, seed)
+    return None
+
+
 def radius_scale(dem: dict, fidelity: dict, b_m: float) -> float:
     """The fidelity's radius scale, reduced so that at least min_particles_across mean
     diameters fit across the scaled width b (narrow fills keep enough particles across)."""
@@ -108,6 +135,11 @@ def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | No
               "chosen_by": "wall_speed" if settings["wall_speed"] is not None else "inertial_number",
               "definition": "I = (v / b) d sqrt(rho / p), p = gamma H / 2"}
     return spec, choice
+
+
+def wall_seeds(dem: dict, fidelity: dict) -> list[int]:
+    """The deposit seeds of the wall scenes at a fidelity: its seeds, else dem.seeds."""
+    return list(fidelity.get("seeds") or dem["seeds"])
 
 
 def calibration_seeds(calibration: dict, fidelity: dict) -> list[int]:

@@ -63,7 +63,11 @@ def main():
     work = Path(tempfile.mkdtemp(prefix="bench_cores_"))
     copy = work / "project"
     copy_project(copy)
-    targets = [f"results/dem/{args.fidelity}/scenes/{scene}/{args.stop}/meta.json" for scene in scenes]
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    level = config["dem"]["fidelities"][args.fidelity]
+    seeds = level.get("seeds") or config["dem"]["seeds"]
+    targets = [f"results/dem/{args.fidelity}/scenes/{scene}/seed{seed}/{args.stop}/meta.json" for scene in scenes
+               for seed in seeds]
     times = {}
     for cores in (1, 2):
         load = os.getloadavg()[0]

@@ -57,7 +57,7 @@ TARGETS = (
     *[f"results/analytic/location/{parameter}.csv" for parameter in ("phi", "delta")],
     "results/figures/fig14.png",
     "results/dem/smoke/scene_angles.csv",
-    *[f"results/dem/smoke/scenes/{SCENE}/{stop}/{name}.json" for stop in ("paper", "plateau") for name in ("meta", "slip")],
+    *[f"results/dem/smoke/scenes/{SCENE}/seed1/{stop}/{name}.json" for stop in ("paper", "plateau") for name in ("meta", "slip")],
 )
 # The plugin checks the job states every 2 s (default 40 s) after a job has finished, and
 # keeps the SLURM log of every job (default: only of failed ones) as evidence.
@@ -193,7 +193,7 @@ def parse_memory_mb(text: str) -> float:
 def test_dem_jobs_asked_for_their_estimated_resources(slurm_build):
     config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     dem, fidelity = config["dem"], config["dem"]["fidelities"]["smoke"]
-    deposit = scenes.deposit_spec(dem, fidelity, dem["scenes"][SCENE]["b"], dem["seed"])
+    deposit = scenes.deposit_spec(dem, fidelity, dem["scenes"][SCENE]["b"], scenes.wall_seeds(dem, fidelity)[0])
     expected = {"rule_dem_deposit": resources.deposit_resources(deposit),
                 "rule_dem_translate": resources.translate_resources(
                     deposit, scenes.translate_settings(dem, fidelity, dem["scenes"][SCENE], "plateau")),
@@ -245,7 +245,7 @@ def test_results_equal_a_local_run(slurm_build, local_build):
     on_slurm, local = slurm_build["dir"] / "results", local_build["dir"] / "results"
     exact = sorted(path.relative_to(local) for pattern in
                    ("analytic/**/*.csv", "calibration/smoke/*.csv", "calibration/biaxial/smoke/*/curve.csv",
-                    "dem/smoke/*.csv", "dem/smoke/scenes/*/*/*.csv", "figures/fig14.csv")
+                    "dem/smoke/*.csv", "dem/smoke/scenes/*/*/*/*.csv", "figures/fig14.csv")
                    for path in local.glob(pattern))
     assert len(exact) >= 10 + 1 + 2 + 1 + 4 + 1
     for relative in exact:
@@ -255,7 +255,7 @@ def test_results_equal_a_local_run(slurm_build, local_build):
         read_json(local / deposit / "sample.json")["state_digest"]
     npz_equal(on_slurm / deposit / "layers.npz", local / deposit / "layers.npz")
     for stop in ("paper", "plateau"):
-        run = Path("dem/smoke/scenes") / SCENE / stop
+        run = Path("dem/smoke/scenes") / SCENE / "seed1" / stop
         npz_equal(on_slurm / run / "field.npz", local / run / "field.npz")
         for name in ("meta.json", "slip.json", "spec.json"):
             assert stable(read_json(on_slurm / run / name)) == stable(read_json(local / run / name)), run / name

@@ -5,7 +5,7 @@ rule checks:
     input:
         paper="config/paper.yaml",
         solver=SOLVER_SOURCES,
-        slips=slip_files,
+        ensemble=f"results/dem/{FIDELITY}/ensemble.csv",
         angles=f"results/dem/{FIDELITY}/scene_angles.csv",
         calibration=f"results/calibration/{FIDELITY}/phi_of_mu.csv",
     output:
@@ -15,7 +15,6 @@ rule checks:
     benchmark:
         "results/benchmarks/checks.tsv"
     params:
-        runs=dem_runs,
         width_scenes=DEM["figures"]["width_scenes"],
     conda:
         "../envs/narrowbackfill.yaml"

@@ -90,6 +90,7 @@ wildcard_constraints:
     scene="|".join(SCENES) or "(?!)",
     stop="|".join(DEM_STOPS),
     deposit=r"b[0-9.]+_seed[0-9]+",
+    seed=r"[0-9]+",
     test=r"mu[0-9.]+_p[0-9.]+_seed[0-9]+",
 
 
@@ -131,15 +132,14 @@ def figure_inputs(wildcards):
                 "delta": "results/analytic/location/delta.csv",
                 "paper": "config/paper.yaml"}
     if figure == "fig02":
-        run = scene_run(DEM["figures"]["model_scene"], "paper")
+        run = first_run(DEM["figures"]["model_scene"], "paper")
         return {"notebook": "notebooks/fig_dem_model.ipynb", "field": f"{run}/field.npz", "meta": f"{run}/meta.json"}
     if figure == "fig04":
         scene = DEM["figures"]["profile_scene"]
-        paper, plateau = scene_run(scene, "paper"), scene_run(scene, "plateau")
         return {"notebook": "notebooks/fig_dem_profile.ipynb",
-                "paper_profile": f"{paper}/profile.csv", "paper_meta": f"{paper}/meta.json",
-                "plateau_profile": f"{plateau}/profile.csv", "plateau_meta": f"{plateau}/meta.json",
-                "measured": measured_points("fig04")}
+                "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
+                "ensemble_profiles": f"results/dem/{FIDELITY}/ensemble_profiles.csv",
+                "meta": f"{first_run(scene, 'paper')}/meta.json", "measured": measured_points("fig04")}
     if figure == "fig03":
         folders = [f"results/calibration/biaxial/{FIDELITY}/{test}" for test in biaxial_tests()]
         return {"notebook": "notebooks/fig_calibration.ipynb",
@@ -148,26 +148,23 @@ def figure_inputs(wildcards):
                 "table": f"results/calibration/{FIDELITY}/phi_of_mu.csv", "paper": "config/paper.yaml"}
     if figure in FIELD_FIGURES:
         group, stop = FIELD_FIGURES[figure]
-        folders = [scene_run(scene, stop) for scene in DEM["figures"][group]]
-        # Figure 6's theta panel: every wall scene at this stop.
-        others = [scene_run(scene, stop) for scene in DEM["scenes"]] if group == "phi_scenes" else folders
+        folders = [first_run(scene, stop) for scene in DEM["figures"][group]]
         return {"notebook": "notebooks/fig_dem_fields.ipynb", "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
+                "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
                 "fields": [f"{folder}/field.npz" for folder in folders],
-                "metas": sorted({f"{folder}/meta.json" for folder in folders + others}),
-                "slips": sorted({f"{folder}/slip.json" for folder in folders + others})}
+                "metas": [f"{folder}/meta.json" for folder in folders],
+                "slips": [f"{folder}/slip.json" for folder in folders]}
     if figure == "figS2":
-        folders = [scene_run(scene, stop) for scene in DEM["figures"]["width_scenes"] for stop in DEM_STOPS]
         return {"notebook": "notebooks/fig_dem_theory.ipynb", "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
-                "profiles": [f"{folder}/profile.csv" for folder in folders],
-                "metas": [f"{folder}/meta.json" for folder in folders]}
+                "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
+                "ensemble_profiles": f"results/dem/{FIDELITY}/ensemble_profiles.csv"}
     if figure == "figStudy":
         return {"notebook": "notebooks/fig_study.ipynb", "table": "results/study/table.csv",
                 "points": "results/study/points.csv"}
     if figure == "figS1":
         return {"notebook": "notebooks/fig_dem_history.ipynb",
                 "summary": f"results/dem/{FIDELITY}/summary.csv",
-                "histories": [f"results/dem/{FIDELITY}/scenes/{scene}/{stop}/history.csv"
-                              for scene, stop in dem_runs()]}
+                "histories": [f"{first_run(scene, stop)}/history.csv" for scene in DEM["scenes"] for stop in DEM_STOPS]}
     raise ValueError(f"figure = {figure!r} is not one of {', '.join(FIGURES)}")
 
 
@@ -183,17 +180,16 @@ def figure_parameters(wildcards, input, output):
         scenes_shown = DEM["figures"][group]
         for name in ("fields", "metas", "slips"):
             parameters.pop(name)
-        parameters.update(runs=" ".join(scene_run(scene, stop) for scene in scenes_shown),
-                          labels=" ".join(scenes_shown), theta_panel=group == "phi_scenes")
-        if group == "phi_scenes":
-            parameters.update(theta_runs=" ".join(scene_run(scene, stop) for scene in DEM["scenes"]),
-                              theta_labels=" ".join(DEM["scenes"]))
+        parameters.update(runs=" ".join(first_run(scene, stop) for scene in scenes_shown),
+                          labels=" ".join(scenes_shown), stop=stop,
+                          summary="phi" if group == "phi_scenes" else "b")
     if wildcards.figure == "figS2":
-        pairs = [(scene, stop) for scene in DEM["figures"]["width_scenes"] for stop in DEM_STOPS]
-        for name in ("profiles", "metas"):
-            parameters.pop(name)
-        parameters.update(runs=" ".join(scene_run(scene, stop) for scene, stop in pairs),
-                          labels=" ".join(scene for scene, _ in pairs))
+        parameters.update(scenes=" ".join(DEM["figures"]["width_scenes"]))
+    if wildcards.figure == "fig04":
+        parameters.update(scene=DEM["figures"]["profile_scene"])
+    if wildcards.figure == "figS1":
+        parameters.update(history_runs=" ".join(f"{scene}/{scene_seeds(scene)[0]}/{stop}" for scene in DEM["scenes"]
+                                                for stop in DEM_STOPS))
     if wildcards.figure == "fig03":
         for name in ("curves", "metas"):
             parameters[name] = " ".join(str(path) for path in input[name])
@@ -218,7 +214,8 @@ def report_inputs(wildcards):
         "calibration_table": f"results/calibration/{FIDELITY}/phi_of_mu.csv",
         # What the methods section and the DEM cost in the provenance are computed from.
         "samples": [f"results/dem/{FIDELITY}/deposits/{deposit}/sample.json" for deposit in main_deposits()],
-        "wall_metas": [f"{scene_run(scene, stop)}/meta.json" for scene, stop in dem_runs()],
+        "wall_metas": [f"{scene_run(*run)}/meta.json" for run in dem_runs()],
+        "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
         "biaxial_metas": [f"results/calibration/biaxial/{FIDELITY}/{test}/meta.json" for test in biaxial_tests()],
         "biaxial_samples": [f"results/calibration/samples/{FIDELITY}/{sample}/sample.json"
                             for sample in biaxial_samples()],
@@ -256,9 +253,10 @@ def benchmark_files():
         "results/benchmarks/checks.tsv",
         *expand("results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv", fidelity=FIDELITY,
                 deposit=main_deposits()),
-        *[f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_{stop}.tsv" for scene, stop in dem_runs()],
+        *[f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_seed{seed}_{stop}.tsv" for scene, seed, stop in dem_runs()],
         f"results/benchmarks/dem_summary/{FIDELITY}.tsv",
-        *[f"results/benchmarks/slip/{FIDELITY}_{scene}_{stop}.tsv" for scene, stop in dem_runs()],
+        f"results/benchmarks/dem_ensemble/{FIDELITY}.tsv",
+        *[f"results/benchmarks/slip/{FIDELITY}_{scene}_seed{seed}_{stop}.tsv" for scene, seed, stop in dem_runs()],
         *[f"results/benchmarks/calibration_sample/{FIDELITY}_{sample}.tsv" for sample in biaxial_samples()],
         *[f"results/benchmarks/calibration_biaxial/{FIDELITY}_{test}.tsv" for test in biaxial_tests()],
         f"results/benchmarks/calibration_table/{FIDELITY}.tsv",
@@ -266,50 +264,81 @@ def benchmark_files():
     ]
 
 
-def scene_run(scene, stop, fidelity=FIDELITY):
+def scene_seeds(scene, fidelity=FIDELITY):
+    """The deposit seeds a scene runs at: its own seed (the study's scenes), else the fidelity's."""
+    if "seed" in SCENES[scene]:
+        return [SCENES[scene]["seed"]]
+    return scenes.wall_seeds(DEM, FIDELITIES[fidelity])
+
+
+def scene_run(scene, seed, stop, fidelity=FIDELITY):
     """Folder of one wall run."""
-    return f"results/dem/{fidelity}/scenes/{scene}/{stop}"
+    return f"results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}"
+
+
+def first_run(scene, stop):
+    """The run of a scene's first seed: what the one-seed panels (displacement fields) show."""
+    return scene_run(scene, scene_seeds(scene)[0], stop)
 
 
 def main_deposits():
     """The deposits of the main workflow's scenes (one per width and seed)."""
-    return sorted({deposit_of_scene(scene) for scene in DEM["scenes"]})
+    return sorted({deposit_of(scene, seed) for scene in DEM["scenes"] for seed in scene_seeds(scene)})
 
 
-def scene_seed(scene):
-    """The seed of a scene's deposit: its own, or dem.seed."""
-    return SCENES[scene].get("seed", DEM["seed"])
+def scene_deposit_spec(fidelity, scene, seed):
+    """The spec of the deposit a scene's wall runs at this seed start from, at a fidelity."""
+    return scenes.deposit_spec(DEM, FIDELITIES[fidelity], SCENES[scene]["b"], seed)
 
 
-def scene_deposit_spec(fidelity, scene):
-    """The spec of the deposit a scene's wall runs start from, at a fidelity."""
-    return scenes.deposit_spec(DEM, FIDELITIES[fidelity], SCENES[scene]["b"], scene_seed(scene))
+def deposit_of(scene, seed):
+    return scenes.deposit_name(SCENES[scene]["b"], seed)
 
 
-def deposit_of_scene(scene):
-    return scenes.deposit_name(SCENES[scene]["b"], scene_seed(scene))
-
-
-def deposit_fidelity(fidelity, scene):
+def deposit_fidelity(fidelity, scene, seed):
     """The fidelity whose deposit a wall run uses: its own, or for a study fidelity the first
     study fidelity with the same deposit spec (points that differ only in the wall run, e.g. the
     wall speed, share one deposit)."""
     if not fidelity.startswith(fidelity_study.PREFIX):
         return fidelity
-    own = scene_deposit_spec(fidelity, scene)
+    own = scene_deposit_spec(fidelity, scene, seed)
     return next(name for name in sorted(FIDELITIES) if name.startswith(fidelity_study.PREFIX)
-                and scene_deposit_spec(name, scene) == own)
+                and scene_deposit_spec(name, scene, seed) == own)
 
 
 def deposit_spec_of(wildcards):
     """The deposit spec of a deposit name b{b}_seed{seed} at a fidelity."""
-    width, seed = wildcards.deposit[1:].split("_seed")
-    return scenes.deposit_spec(DEM, FIDELITIES[wildcards.fidelity], float(width), int(seed))
+    width, seed = scenes.parse_deposit_name(wildcards.deposit)
+    return scenes.deposit_spec(DEM, FIDELITIES[wildcards.fidelity], width, seed)
+
+
+def deposit_source(fidelity, deposit):
+    """The name of the wider deposit a deposit is cut from (fidelity key deposit_cut: one packing
+    per seed, at the widest b of the scenes that run at that seed, serves every width of the same
+    particles), or None: deposited on its own."""
+    level = FIDELITIES[fidelity]
+    width, seed = scenes.parse_deposit_name(deposit)
+    widths = {SCENES[scene]["b"] for scene in SCENES if seed in scene_seeds(scene, fidelity)}
+    return scenes.cut_source(DEM, level, width, seed, widths)
+
+
+def deposit_inputs(wildcards):
+    source = deposit_source(wildcards.fidelity, wildcards.deposit)
+    if source is None:
+        return {"engine": DEM_ENGINE_SOURCES}
+    folder = f"results/dem/{wildcards.fidelity}/deposits/{source}"
+    return {"engine": DEM_ENGINE_SOURCES, "source_state": f"{folder}/state.yade.gz",
+            "source_sample": f"{folder}/sample.json", "source_layers": f"{folder}/layers.npz"}
+
+
+def deposit_source_of(wildcards):
+    return deposit_source(wildcards.fidelity, wildcards.deposit) or ""
 
 
 def translate_inputs(wildcards):
-    deposit = (f"results/dem/{deposit_fidelity(wildcards.fidelity, wildcards.scene)}/deposits/"
-               f"{deposit_of_scene(wildcards.scene)}")
+    seed = int(wildcards.seed)
+    deposit = (f"results/dem/{deposit_fidelity(wildcards.fidelity, wildcards.scene, seed)}/deposits/"
+               f"{deposit_of(wildcards.scene, seed)}")
     inputs = {"engine": DEM_ENGINE_SOURCES, "deposit_spec": f"{deposit}/spec.json",
               "state": f"{deposit}/state.yade.gz", "sample": f"{deposit}/sample.json"}
     if "phi" in SCENES[wildcards.scene]:
@@ -323,28 +352,36 @@ def translate_settings_of(wildcards):
 
 
 def dem_scene_outputs(fidelity=FIDELITY):
-    """meta.json and slip.json of every scene at every stop: the DEM part of the default target."""
-    return expand("results/dem/{fidelity}/scenes/{scene}/{stop}/{name}.json", fidelity=fidelity,
-                  scene=DEM["scenes"], stop=DEM_STOPS, name=["meta", "slip"])
+    """meta.json and slip.json of every run, and the ensemble tables: the DEM part of the default target."""
+    return [f"{scene_run(scene, seed, stop, fidelity)}/{name}.json" for scene, seed, stop in dem_runs()
+            for name in ("meta", "slip")] + [f"results/dem/{fidelity}/ensemble.csv"]
 
 
 def dem_runs(wildcards=None):
-    """(scene, stop) of every wall run, in the order of the summary table."""
-    return [[scene, stop] for scene in DEM["scenes"] for stop in DEM_STOPS]
+    """(scene, seed, stop) of every wall run, in the order of the summary table."""
+    return [[scene, seed, stop] for scene in DEM["scenes"] for seed in scene_seeds(scene) for stop in DEM_STOPS]
 
 
 def dem_summary_inputs(wildcards):
-    return {"metas": [f"results/dem/{wildcards.fidelity}/scenes/{scene}/{stop}/meta.json"
-                      for scene, stop in dem_runs()]}
+    return {"metas": [f"{scene_run(scene, seed, stop, wildcards.fidelity)}/meta.json"
+                      for scene, seed, stop in dem_runs()]}
+
+
+def dem_ensemble_inputs(wildcards):
+    runs = dem_runs()
+    return {"summary": f"results/dem/{wildcards.fidelity}/summary.csv",
+            "slips": [f"{scene_run(*run, wildcards.fidelity)}/slip.json" for run in runs],
+            "profiles": [f"{scene_run(*run, wildcards.fidelity)}/profile.csv" for run in runs],
+            "code": "src/narrowbackfill/ensemble.py"}
 
 
 def slip_files(wildcards=None):
-    return [f"{scene_run(scene, stop)}/slip.json" for scene, stop in dem_runs()]
+    return [f"{scene_run(*run)}/slip.json" for run in dem_runs()]
 
 
 def study_run_folders():
     """(point, seed, stop, folder) of every run of the fidelity study."""
-    return [(point, seed, stop, scene_run(scene, stop, fidelity))
+    return [(point, seed, stop, scene_run(scene, seed, stop, fidelity))
             for point, fidelity, scene, stop, seed in fidelity_study.study_runs(STUDY)] if STUDY else []
 
 
@@ -359,10 +396,10 @@ def study_table_runs(wildcards=None):
         fidelity, scene = fidelity_study.fidelity_name(point), fidelity_study.scene_name(seed)
         records.append({
             "point": point, "seed": seed, "stop": stop, "fidelity": fidelity, "folder": folder,
-            "sample": f"results/dem/{deposit_fidelity(fidelity, scene)}/deposits/{deposit_of_scene(scene)}/sample.json",
-            "deposit_benchmark": f"results/benchmarks/dem_deposit/{deposit_fidelity(fidelity, scene)}_"
-                                 f"{deposit_of_scene(scene)}.tsv",
-            "translate_benchmark": f"results/benchmarks/dem_translate/{fidelity}_{scene}_{stop}.tsv",
+            "sample": f"results/dem/{deposit_fidelity(fidelity, scene, seed)}/deposits/{deposit_of(scene, seed)}/sample.json",
+            "deposit_benchmark": f"results/benchmarks/dem_deposit/{deposit_fidelity(fidelity, scene, seed)}_"
+                                 f"{deposit_of(scene, seed)}.tsv",
+            "translate_benchmark": f"results/benchmarks/dem_translate/{fidelity}_{scene}_seed{seed}_{stop}.tsv",
         })
     return records
 
@@ -435,7 +472,7 @@ def deposit_job_resources(wildcards):
 
 
 def translate_job_resources(wildcards):
-    deposit = scene_deposit_spec(wildcards.fidelity, wildcards.scene)
+    deposit = scene_deposit_spec(wildcards.fidelity, wildcards.scene, int(wildcards.seed))
     return scheduler_resources.translate_resources(deposit, translate_settings_of(wildcards))
 
 

@@ -4,7 +4,7 @@
 
 rule dem_deposit:
     input:
-        engine=DEM_ENGINE_SOURCES,
+        unpack(deposit_inputs),
     output:
         spec="results/dem/{fidelity}/deposits/{deposit}/spec.json",
         state="results/dem/{fidelity}/deposits/{deposit}/state.yade.gz",
@@ -15,6 +15,7 @@ rule dem_deposit:
         "results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv"
     params:
         spec=deposit_spec_of,
+        source=deposit_source_of,
         yade_python=YADE_PYTHON,
     threads: 1
     resources:
@@ -32,15 +33,15 @@ rule dem_translate:
     input:
         unpack(translate_inputs),
     output:
-        spec="results/dem/{fidelity}/scenes/{scene}/{stop}/spec.json",
-        profile="results/dem/{fidelity}/scenes/{scene}/{stop}/profile.csv",
-        history="results/dem/{fidelity}/scenes/{scene}/{stop}/history.csv",
-        field="results/dem/{fidelity}/scenes/{scene}/{stop}/field.npz",
-        meta="results/dem/{fidelity}/scenes/{scene}/{stop}/meta.json",
+        spec="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/spec.json",
+        profile="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/profile.csv",
+        history="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/history.csv",
+        field="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/field.npz",
+        meta="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/meta.json",
     log:
-        "logs/dem/{fidelity}/translate_{scene}_{stop}.log",
+        "logs/dem/{fidelity}/translate_{scene}_seed{seed}_{stop}.log",
     benchmark:
-        "results/benchmarks/dem_translate/{fidelity}_{scene}_{stop}.tsv"
+        "results/benchmarks/dem_translate/{fidelity}_{scene}_seed{seed}_{stop}.tsv"
     params:
         settings=translate_settings_of,
         calibration_basis=CALIBRATION["basis"],
@@ -72,18 +73,38 @@ rule dem_summary:
         "../scripts/dem_summary.py"
 
 
+# Every DEM result as an ensemble over the seeds (issue 15): per scene and stop the seed mean, the
+# scatter, the standard error, n and the 95 % interval, of the scalars and of the wall profiles.
+rule dem_ensemble:
+    input:
+        unpack(dem_ensemble_inputs),
+    output:
+        scenes="results/dem/{fidelity}/ensemble.csv",
+        profiles="results/dem/{fidelity}/ensemble_profiles.csv",
+    log:
+        "logs/dem/{fidelity}/ensemble.log",
+    benchmark:
+        "results/benchmarks/dem_ensemble/{fidelity}.tsv"
+    params:
+        runs=dem_runs,
+    conda:
+        "../envs/narrowbackfill.yaml"
+    script:
+        "../scripts/dem_ensemble.py"
+
+
 # Stage 4: the slip surface read off each run's displacement field.
 rule slip:
     input:
-        field="results/dem/{fidelity}/scenes/{scene}/{stop}/field.npz",
-        meta="results/dem/{fidelity}/scenes/{scene}/{stop}/meta.json",
+        field="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/field.npz",
+        meta="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/meta.json",
         code="src/narrowbackfill/slip.py",
     output:
-        "results/dem/{fidelity}/scenes/{scene}/{stop}/slip.json",
+        "results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/slip.json",
     log:
-        "logs/dem/{fidelity}/slip_{scene}_{stop}.log",
+        "logs/dem/{fidelity}/slip_{scene}_seed{seed}_{stop}.log",
     benchmark:
-        "results/benchmarks/slip/{fidelity}_{scene}_{stop}.tsv"
+        "results/benchmarks/slip/{fidelity}_{scene}_seed{seed}_{stop}.tsv"
     params:
         settings=SLIP,
     conda:

@@ -44,6 +44,8 @@ $defs:
       cloud_solid_fraction: {type: number, minimum: 0.05, maximum: 0.5, description: "(-)"}
       history_points: {type: integer, minimum: 2, maximum: 100000}
       max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
+      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}, description: "deposit seeds of every wall scene at this level (default: dem.seeds)"}
+      deposit_cut: {type: boolean, default: false, description: "cut the narrower fills of a seed from its widest deposit of the same particles"}
       biaxial:
         type: object
         additionalProperties: false
@@ -115,7 +117,7 @@ properties:
   dem:
     type: object
     additionalProperties: false
-    required: [geometry, material, loading, seed, scenes, figures, fidelities]
+    required: [geometry, material, loading, seeds, scenes, figures, fidelities]
     properties:
       geometry:
         type: object
@@ -152,7 +154,7 @@ properties:
             properties:
               paper: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "fraction of H"}
               plateau: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "fraction of H"}
-      seed: {type: integer, minimum: 0, maximum: 20000000}
+      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}}
       scenes:
         type: object
         propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}

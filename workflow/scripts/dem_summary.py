@@ -10,7 +10,7 @@ from narrowbackfill.dem_summary import COLUMNS, summary_row
 from narrowbackfill.io import write_csv
 
 rows = []
-for path, (scene, stop) in zip(snakemake.input.metas, snakemake.params.runs):
+for path, (scene, seed, stop) in zip(snakemake.input.metas, snakemake.params.runs):
     with open(path) as stream:
-        rows.append(summary_row(json.load(stream), scene, stop))
+        rows.append(summary_row(json.load(stream), scene, seed, stop))
 write_csv(pd.DataFrame(rows, columns=COLUMNS), snakemake.output[0])

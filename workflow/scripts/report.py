@@ -19,6 +19,9 @@ with open(snakemake.input.paper) as stream:
 with open(snakemake.input.captions) as stream:
     captions = yaml.safe_load(stream)
 
+from narrowbackfill.scenes import wall_seeds
+
+seeds = wall_seeds(config["dem"], config["dem"]["fidelities"][config["fidelity"]])
 cases_by_figure = {f"fig{case['figure']:02d}": (name, case) for name, case in config["analytic"]["cases"].items()}
 # Figures drawn against measurements, by the name of their file in config/measured/.
 measured_keys = {figure: name for figure, (name, _) in cases_by_figure.items()}
@@ -34,7 +37,7 @@ for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
                          f"No measured points were supplied (no {measured}); the paper's measurements "
                          "are not available to this project and none are invented.")
     variables = {"config": config, "case": case, "study": config["analytic"]["study"],
-                 "measured_note": measured_note}
+                 "measured_note": measured_note, "seeds": seeds}
     entry = captions[name]
     figures.append({
         "name": name, "title": entry["title"],
@@ -45,7 +48,8 @@ for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
 
 checks = pd.read_csv(snakemake.input.checks)
 dem_runs = pd.read_csv(snakemake.input.dem_summary)
-table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"], dem_runs,
+ensemble = pd.read_csv(snakemake.input.ensemble)
+table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"], ensemble,
                              {scene: config["dem"]["scenes"][scene]["b"]
                               for scene in config["dem"]["figures"]["width_scenes"]}, config["fidelity"])
 resultants = pd.concat([pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", ""))
@@ -65,6 +69,7 @@ dem_cost = cost_rows(list(samples.values()), records["wall_metas"], records["bia
                      records["biaxial_samples"])
 angles = pd.read_csv(snakemake.input.scene_angles)
 scene_table = report.scene_rows(config, angles)
+claims = report.claim_sentences(checks, config["dem"]["figures"]["width_scenes"], config["dem"]["figures"]["phi_scenes"])
 differences = report.differences_from_paper(config, paper["dem_model"], angles, dem_runs,
                                             pd.read_csv(snakemake.input.calibration_table))
 fidelity = {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]}
@@ -93,6 +98,7 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     figures=figures, checks=checks.to_dict("records"),
     strict_failed=int(((~checks["passed"]) & checks["strict"]).sum()),
     table2=table2, resultants=resultants, runtimes=runtimes, dem_runs=dem_runs, fidelity=fidelity,
+    ensemble=ensemble, claims=claims,
     total_seconds=float(runtimes["seconds"].sum()),
     packages=report.locked_packages("environment.lock"), debian=report.debian_pins("environment.lock"),
     commit=report.git_commit(), environment=report.environment_summary(),

@@ -16,5 +16,6 @@ result = extract_slip_surface(load_field(snakemake.input.field), meta["b_m"], me
                               seed=settings["seed"])
 summary = (f"theta = {result['theta_deg']:.2f} +- {result['theta_uncertainty_deg']:.2f} deg"
            if result["found"] else f"no clear surface: {result['reason']}")
-print(f"slip surface of {snakemake.wildcards.scene} ({snakemake.wildcards.stop}): {summary}", file=sys.stderr)
+print(f"slip surface of {snakemake.wildcards.scene}, seed {snakemake.wildcards.seed} ({snakemake.wildcards.stop}): "
+      f"{summary}", file=sys.stderr)
 write_text(json_text(result), snakemake.output[0])

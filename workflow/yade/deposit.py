@@ -125,7 +125,6 @@ def main(argv):
         if (out / name).exists():
             (out / name).unlink()  # an old complete marker must not survive a rerun
     yade, O, W = _scene.import_yade()
-    import numpy as np
 
     wall_start = time.time()
     spec_hash = specmod.spec_hash(spec)
@@ -220,7 +219,19 @@ def main(argv):
         progress.update((state["phase"]) / len(programme),
                         f"{label} settled in {steps} steps, unbalanced {unbalanced:.3g}")
 
-    # measurements of the final sample
+    save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed)
+    checkpointer.remove()
+
+
+def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, extra=None):
+    """Measure the settled sample and write DIR/state.yade.gz, DIR/layers.npz and, last,
+    DIR/sample.json (the completion marker); extra keys go into sample.json (a cut deposit's
+    source). Shared with cut.py."""
+    O = _scene.O
+    import numpy as np
+
+    r_min, r_max, b, H, cushion = (spec["radius_min_m"], spec["radius_max_m"], spec["b_m"],
+                                   spec["H_m"], spec["cushion_m"])
     ids, ys, rs = packing_arrays()
     porosity = measured_porosity(spec, cushion, cushion + H)
     interior_low, interior_high = cushion + 2 * r_max, cushion + H - 2 * r_max
@@ -232,7 +243,7 @@ def main(argv):
     y = np.array(ys)
     unbalanced = _scene.U.unbalancedForce()
     wall_clock = elapsed()
-    steps_total = O.iter
+    steps_total = O.iter - state.get("first_iter", 0)
 
     _scene.save_state_atomic(out / "state.yade.gz")
     runtime.atomic_save_npz(out / "layers.npz", id=np.array(ids, dtype=np.int64),
@@ -270,13 +281,13 @@ def main(argv):
         "unbalanced_force": unbalanced,
         "n_contacts": O.interactions.countReal(),
         "state_digest": _scene.state_digest(),
+        **(extra or {}),
         "timing": {"wall_clock_s": wall_clock,
                    "particle_steps_per_s": len(ids) * steps_total / max(wall_clock, 1e-9),
                    "resumed": state["resumed"],
                    "total_wall_clock_s_this_run": time.time() - wall_start},
     }
     runtime.atomic_write_json(out / "sample.json", sample)  # completion marker, last
-    checkpointer.remove()
     log(f"[deposit] done: {len(ids)} discs ({sample['n_cushion']} cushion), porosity "
         f"{porosity:.4f}, gamma {gamma:.3f} kN/m3, {steps_total} steps, "
         f"{runtime.format_duration(wall_clock)}")

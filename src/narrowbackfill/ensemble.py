@@ -1,0 +1,125 @@
+"""Seed ensembles (issue 15): a DEM number is a sample, so every DEM result is reported as the
+mean over its seeds (a seed is a deposit: the packing is what varies) with the scatter of the
+seeds, the standard error of the mean, n, and a two-sided 95 % Student-t interval of the mean.
+
+Pure functions on tables (pandas), no YADE. Angles in degrees, forces in kN/m, lengths in m.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Iterable, Mapping
+
+import numpy as np
+
+#: Confidence of the intervals the checks decide on.
+CONFIDENCE = 0.95
+
+STATISTICS_DEFINITION = (
+    "over the seeds of a scene and stop: mean, std (sample standard deviation: what one run can "
+    "be off by), se = std / sqrt(n) (the uncertainty of the mean), n, and the 95 % interval of the "
+    "mean, mean +- t(0.975, n - 1) se (nan with one seed)")
+
+
+def t_quantile(n: int, confidence: float = CONFIDENCE) -> float:
+    """Two-sided Student-t factor of a mean over n samples (nan for n < 2)."""
+    if n < 2:
+        return float("nan")
+    from scipy.stats import t
+    return float(t.ppf(0.5 + confidence / 2.0, n - 1))
+
+
+def seed_statistics(values: Iterable[float]) -> dict:
+    """n, mean, std, se and the 95 % interval (low, high) of the finite values; nan where
+    undefined (no value: every entry nan; one value: no scatter)."""
+    array = np.asarray([v for v in values if v is not None], dtype=float)
+    array = array[np.isfinite(array)]
+    n = int(array.size)
+    if n == 0:
+        return {"n": 0, "mean": math.nan, "std": math.nan, "se": math.nan, "low": math.nan, "high": math.nan}
+    mean = float(array.mean())
+    std = float(array.std(ddof=1)) if n > 1 else math.nan
+    se = std / math.sqrt(n) if n > 1 else math.nan
+    half = t_quantile(n) * se
+    return {"n": n, "mean": mean, "std": std, "se": se, "low": mean - half, "high": mean + half}
+
+
+def slip_angle(slip: Mapping) -> tuple[float, str]:
+    """(theta in deg, kind) of a slip.json: a surface, a diffuse band's centre line, or (nan, 'none')."""
+    if slip.get("found"):
+        return float(slip["theta_deg"]), "surface"
+    if slip.get("diffuse_band"):
+        return float(slip["diffuse_band"]["theta_deg"]), "band"
+    return math.nan, "none"
+
+
+#: Scalar columns of the per-run summary (dem_summary) that the ensemble table averages.
+RUN_QUANTITIES = {
+    "E_relaxed_kN_per_m": "relaxed wall force E_h (kN/m)",
+    "h0_over_H_relaxed": "resultant height h0/H of the relaxed wall force",
+    "delta_mobilised_deg": "mobilised wall friction atan(shear / normal) on the retaining wall (deg)",
+    "plateau_onset_over_H": "wall displacement where the active plateau starts, over H",
+    "E_end_of_motion_kN_per_m": "wall force at the end of the motion (kN/m)",
+    "gamma_kN_m3": "measured unit weight of the deposit (kN/m3)",
+    "porosity": "porosity of the deposit",
+    "K0": "at-rest coefficient of the preparation, E0 / (gamma H^2 / 2)",
+    "wall_speed_m_s": "wall speed (m/s)",
+}
+
+
+def run_quantities(summary) -> "pandas.DataFrame":  # noqa: F821
+    """The per-run table with the derived columns of RUN_QUANTITIES (mobilised delta in deg,
+    plateau onset over H)."""
+    runs = summary.copy()
+    runs["delta_mobilised_deg"] = np.degrees(np.arctan(runs["mobilised_friction_retaining"].astype(float)))
+    runs["plateau_onset_over_H"] = runs["plateau_onset_m"].astype(float) / runs["H_m"].astype(float)
+    return runs
+
+
+def scene_ensemble(summary, slips: Mapping) -> "pandas.DataFrame":  # noqa: F821
+    """One row per scene and stop: n and the seed statistics of RUN_QUANTITIES, and of theta over
+    the seeds with a surface or band (n_surface, n_band, n_none counted). summary: dem_summary's
+    table with a seed column; slips: (scene, seed, stop) -> slip.json."""
+    import pandas as pd
+    runs = run_quantities(summary)
+    rows = []
+    for (scene, stop), group in runs.groupby(["scene", "stop"], sort=False):
+        row = {"scene": scene, "stop": stop, "b_m": float(group["b_m"].iloc[0]), "H_m": float(group["H_m"].iloc[0]),
+               "mu_s": float(group["mu_s"].iloc[0]), "n_seeds": int(group["seed"].nunique()),
+               "seeds": ";".join(str(int(seed)) for seed in sorted(group["seed"]))}
+        for column in RUN_QUANTITIES:
+            for key, value in seed_statistics(group[column]).items():
+                row[f"{column}_{key}"] = value
+        angles = [slip_angle(slips[(scene, int(seed), stop)]) for seed in group["seed"]]
+        kinds = [kind for _, kind in angles]
+        row.update({"n_surface": kinds.count("surface"), "n_band": kinds.count("band"), "n_none": kinds.count("none")})
+        for key, value in seed_statistics([theta for theta, _ in angles]).items():
+            row[f"theta_deg_{key}"] = value
+        row["plateau_reached"] = int(group["plateau_reached"].astype(bool).sum())
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def profile_ensemble(profiles) -> "pandas.DataFrame":  # noqa: F821
+    """Per scene, stop, wall and zone: the seed statistics of sigma_x and tau (kPa). profiles:
+    the runs' profile.csv rows with scene, stop and seed columns."""
+    import pandas as pd
+    rows = []
+    keys = ["scene", "stop", "wall", "zone"]
+    for key, group in profiles.groupby(keys, sort=False):
+        row = dict(zip(keys, key))
+        row.update({"z_top_m": float(group["z_top_m"].iloc[0]), "z_bottom_m": float(group["z_bottom_m"].iloc[0]),
+                    "z_centre_m": float(group["z_centre_m"].iloc[0])})
+        for column in ("sigma_x_kPa", "tau_kPa"):
+            for name, value in seed_statistics(group[column]).items():
+                row[f"{column}_{name}"] = value
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def interval_verdict(low: float, high: float, claim: float) -> str:
+    """Whether a 95 % interval of the mean contains a claimed value: 'consistent', 'excludes', or
+    'undecided' (no interval: one seed, or no value)."""
+    if not (math.isfinite(low) and math.isfinite(high)):
+        return "undecided"
+    return "consistent" if low <= claim <= high else "excludes"

@@ -1,0 +1,65 @@
+"""Benchmark (prints, not a test): the DEM cost of a built default report in particle-steps, by
+stage, against the one-seed build before issue 15 (5.28e9 particle-steps: 1.37e9 biaxial tests,
+0.24e9 compressed samples, 3.05e9 deposition, 0.61e9 wall runs; measured at commit 53409c6).
+
+    .venv/bin/python tests/benchmarks/bench_build_cost.py [--results results] [--fidelity default]
+        [--throughput PARTICLE_STEPS_PER_S]
+
+Reads every sample.json and meta.json of the build (the ones the report's cost table reads) and
+prints particle-steps per stage, the ratio to the one-seed build, and the CPU time this host
+would need at its measured YADE throughput (--throughput, e.g. from
+`/usr/bin/python3 tests/benchmarks/bench_dem.py`; default: the build's own median).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from pathlib import Path
+
+import yaml
+
+from narrowbackfill import scenes
+from narrowbackfill.dem_cost import cost_rows
+
+REPO = Path(__file__).resolve().parents[2]
+ONE_SEED_BUILD = {"calibration (compressed samples)": 2.387e8, "calibration (biaxial tests)": 1.375e9,
+                  "deposition": 3.054e9, "wall translation": 6.148e8, "total": 5.282e9}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--results", type=Path, default=REPO / "results")
+    parser.add_argument("--fidelity", default="default")
+    parser.add_argument("--throughput", type=float, help="this host's YADE particle-steps per second (one core)")
+    args = parser.parse_args()
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    dem, calibration = config["dem"], config["calibration"]
+    level = dem["fidelities"][args.fidelity]
+    dem_dir = args.results / "dem" / args.fidelity
+    samples = [json.loads(path.read_text()) for path in sorted((dem_dir / "deposits").glob("*/sample.json"))]
+    walls = [json.loads(path.read_text()) for path in sorted((dem_dir / "scenes").glob("*/seed*/*/meta.json"))]
+    seeds = scenes.calibration_seeds(calibration, level)
+    tests = [json.loads((args.results / "calibration" / "biaxial" / args.fidelity / scenes.biaxial_name(mu, p, s)
+                         / "meta.json").read_text())
+             for mu in calibration["mu_s"] for p in calibration["pressures"] for s in seeds]
+    compressed = [json.loads((args.results / "calibration" / "samples" / args.fidelity
+                              / scenes.biaxial_sample_name(p, s) / "sample.json").read_text())
+                  for p in calibration["pressures"] for s in seeds]
+    table = cost_rows(samples, walls, tests, compressed)
+    rates = [meta["timing"]["particle_steps_per_s"] for meta in walls + tests if meta["timing"].get("particle_steps_per_s")]
+    throughput = args.throughput or statistics.median(rates)
+    print(f"{args.results} (fidelity {args.fidelity}): {len(samples)} deposits, {len(walls)} wall runs, "
+          f"{len(tests)} biaxial tests, {len(compressed)} compressed samples")
+    print(f"{'stage':34s} {'runs':>5s} {'particle-steps':>15s} {'one-seed build':>15s} {'ratio':>6s} {'CPU h at rate':>13s}")
+    for row in table.itertuples():
+        before = ONE_SEED_BUILD.get(row.stage, float("nan"))
+        print(f"{row.stage:34s} {row.runs:5d} {row.particle_steps:15.3e} {before:15.3e} "
+              f"{row.particle_steps / before:6.2f} {row.particle_steps / throughput / 3600:13.2f}")
+    print(f"throughput {throughput:.3g} particle-steps/s per core ({'given' if args.throughput else 'median of the build'}); "
+          f"the target of issue 15: at most 1.2 x the one-seed build's {ONE_SEED_BUILD['total']:.3g}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,90 @@
+"""Benchmark (prints, not a test): two DEM seed ensembles of the same scenes, scene by scene, with
+the fidelity study's noise floors: is a lever (another deposition route, wall speed, ...) within
+the seed scatter of the route it would replace?
+
+    .venv/bin/python tests/benchmarks/compare_ensembles.py REFERENCE_ENSEMBLE.csv OTHER_ENSEMBLE.csv
+        [--stops plateau paper] [--scenes b2_phi30 b5_phi30 ...]
+
+Reads two results/dem/{fidelity}/ensemble.csv files (per scene and stop: means, standard
+deviations, n). For relaxed E_h, h0/H, theta, the mobilised wall friction and the porosity it
+prints the difference of the means, the noise floor (Welch's standard error of that difference,
+narrowbackfill.fidelity_study.noise_floor) and the difference in floors; a scene agrees when every
+difference is within NOISE_K floors and below what the figures resolve (FIGURES_FRAC of E_h,
+FIGURES_H0 of h0/H, FIGURES_THETA_DEG of theta), the study's rule for the figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import pandas as pd
+
+from narrowbackfill.fidelity_study import FIGURES_FRAC, FIGURES_H0, FIGURES_THETA_DEG, NOISE_K, noise_floor
+
+QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute, or a fraction of the reference)
+    "E_relaxed_kN_per_m": ("E_h (kN/m)", ("fraction", FIGURES_FRAC)),
+    "h0_over_H_relaxed": ("h0/H", ("absolute", FIGURES_H0)),
+    "theta_deg": ("theta (deg)", ("absolute", FIGURES_THETA_DEG)),
+    "delta_mobilised_deg": ("delta (deg)", None),
+    "porosity": ("porosity", None),
+}
+
+
+def compare(reference: pd.DataFrame, other: pd.DataFrame, scenes, stops) -> list[dict]:
+    rows = []
+    for (scene, stop), ref in reference.set_index(["scene", "stop"]).iterrows():
+        if stop not in stops or (scenes and scene not in scenes) or (scene, stop) not in other.set_index(
+                ["scene", "stop"]).index:
+            continue
+        oth = other.set_index(["scene", "stop"]).loc[(scene, stop)]
+        row = {"scene": scene, "stop": stop, "b_m": ref["b_m"], "agrees": True}
+        for column, (label, resolution) in QUANTITIES.items():
+            if f"{column}_mean" not in ref or f"{column}_mean" not in oth:
+                continue
+            a, b = float(ref[f"{column}_mean"]), float(oth[f"{column}_mean"])
+            floor = float(noise_floor(float(ref[f"{column}_std"]), int(oth[f"{column}_n"]), int(ref[f"{column}_n"]),
+                                      float(oth[f"{column}_std"])))
+            difference = b - a
+            score = abs(difference) / floor if floor > 0 else math.inf
+            row[label] = (a, b, difference, floor, score)
+            if not math.isfinite(difference):
+                continue
+            limit = None if resolution is None else (resolution[1] * abs(a) if resolution[0] == "fraction"
+                                                     else resolution[1])
+            if score > NOISE_K or (limit is not None and abs(difference) > limit):
+                if resolution is not None:
+                    row["agrees"] = False
+        rows.append(row)
+    return rows
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("reference")
+    parser.add_argument("other")
+    parser.add_argument("--stops", nargs="+", default=["plateau", "paper"])
+    parser.add_argument("--scenes", nargs="*")
+    args = parser.parse_args()
+    rows = compare(pd.read_csv(args.reference), pd.read_csv(args.other), args.scenes, args.stops)
+    labels = [label for label, _ in QUANTITIES.values()]
+    print(f"reference {args.reference}; other {args.other}; cells: reference -> other (difference, in noise floors)")
+    print("| Scene | Stop | " + " | ".join(labels) + " | within 2 floors and the figures' resolution |")
+    print("| --- | --- | " + " | ".join("---" for _ in labels) + " | --- |")
+    for row in rows:
+        cells = []
+        for label in labels:
+            if label not in row:
+                cells.append("")
+                continue
+            a, b, difference, floor, score = row[label]
+            digits = 3 if label in ("h0/H", "porosity") else 1
+            cells.append(f"{a:.{digits}f} -> {b:.{digits}f} ({score:.1f})" if math.isfinite(difference) else "n/a")
+        print(f"| {row['scene']} | {row['stop']} | " + " | ".join(cells) + f" | {'yes' if row['agrees'] else 'no'} |")
+    agreeing = sum(row["agrees"] for row in rows)
+    print(f"\n{agreeing} of {len(rows)} scene-stops agree (NOISE_K = {NOISE_K:g}; figures: E_h {FIGURES_FRAC:.0%}, "
+          f"h0/H {FIGURES_H0:g}, theta {FIGURES_THETA_DEG:g} deg)")
+
+
+if __name__ == "__main__":
+    main()
