@@ -15,10 +15,11 @@ CORES ?= 2
 # Extra Snakemake arguments, e.g. make report SNAKEMAKE_ARGS="--config fidelity=paper"
 SNAKEMAKE_ARGS ?=
 
-.PHONY: report study test setup debian-packages debian-test-packages lock clean
+.PHONY: report study test setup debian-packages debian-test-packages lock clean unlock
 
 # The design keeps the profile in workflow/profiles/default; with the Snakefile at the top
-# level Snakemake only looks in ./profiles/default, so it is named here.
+# level Snakemake looks in ./profiles/default, a link to it (plain `snakemake --cores 2` finds
+# it); it is named here all the same.
 report: setup
 	$(VENV)/bin/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) $(SNAKEMAKE_ARGS)
 
@@ -91,6 +92,12 @@ lock:
 	@rm environment.lock.body
 	@mv environment.lock.new environment.lock
 	@echo "environment.lock regenerated; run make setup to install it"
+
+# After a kill (power cut, kill -9) Snakemake's lock on the working directory stays and the next
+# make report refuses to start: this removes the lock; make report then reruns the jobs that were
+# cut off (rerun-incomplete, in the profile), the DEM ones from their last checkpoint.
+unlock: setup
+	$(VENV)/bin/snakemake --workflow-profile workflow/profiles/default --unlock
 
 clean:
 	rm -rf results logs .snakemake

@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 FIGURES = ("fig02", "fig03", "fig04", "fig05", "fig05b", "fig06", "fig06b", "fig07", "fig08", "fig09", "fig10",
            "fig11", "fig12", "fig13", "fig14", "figS1", "figS2")
-PROJECT_FILES = ("Snakefile", "config", "workflow", "notebooks", "report", "src", "environment.lock")
+PROJECT_FILES = ("Snakefile", "config", "workflow", "profiles", "notebooks", "report", "src", "environment.lock")
 
 pytestmark = pytest.mark.workflow
 
@@ -64,6 +64,14 @@ def test_lint_reports_nothing(tmp_path):
     completed = subprocess.run([*SNAKEMAKE, "--lint"], cwd=copy_project(tmp_path), capture_output=True, text=True)
     assert completed.returncode == 0, completed.stdout + completed.stderr
     assert "good condition" in completed.stdout + completed.stderr, completed.stdout + completed.stderr
+
+
+def test_plain_snakemake_from_the_root_uses_the_default_profile(tmp_path):
+    directory = copy_project(tmp_path)
+    completed = subprocess.run([*SNAKEMAKE, "-n", "--cores", "2", "--quiet", "rules"], cwd=directory,
+                               capture_output=True, text=True)
+    assert completed.returncode == 0, completed.stderr
+    assert "Using workflow specific profile profiles/default" in completed.stdout + completed.stderr
 
 
 def test_dry_run_builds_the_whole_dag(tmp_path):

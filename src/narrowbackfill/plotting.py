@@ -47,8 +47,64 @@ def depth_axis(ax, H: float) -> None:
     ax.set_ylabel("Depth below the top of the wall, $z$ (m)")
 
 
+def layout_problems(fig) -> list[str]:
+    """What makes a figure hard to read at the size the report shows it, found from the drawn
+    extents (matplotlib's tight bounding boxes): a label of an axes (its texts and annotations)
+    that straddles the axes' frame (half inside, half out: cut by the spine), a legend over the
+    axes' tick labels, and a label over an arrow that is not its own. One line per problem."""
+    from matplotlib.patches import FancyArrowPatch
+
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    problems = []
+
+    def extent(artist):
+        box = artist.get_window_extent(renderer)
+        return box if box.width > 0 and box.height > 0 else None
+
+    for index, ax in enumerate(fig.axes):
+        frame = ax.get_window_extent(renderer)
+        labels = [text for text in ax.texts if text.get_visible() and text.get_text().strip()]
+        arrows = [text.arrow_patch for text in ax.texts if getattr(text, "arrow_patch", None) is not None]
+        arrows += [patch for patch in ax.patches if isinstance(patch, FancyArrowPatch)]
+        for text in labels:
+            box = extent(text)
+            if box is None:
+                continue
+            inside = frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1
+            if ax.axison and box.overlaps(frame) and not inside:
+                problems.append(f"axes {index}: the label {text.get_text()!r} is cut by the axes' frame")
+            for arrow in arrows:
+                own = getattr(text, "arrow_patch", None) is arrow
+                arrow_box = extent(arrow)
+                if not own and arrow_box is not None and _boxes_cross(box, arrow_box):
+                    problems.append(f"axes {index}: the label {text.get_text()!r} lies over an arrow")
+        legend = ax.get_legend()
+        if legend is not None and legend.get_visible():
+            box = extent(legend)
+            ticks = [label for label in ax.get_xticklabels() + ax.get_yticklabels()
+                     if label.get_visible() and label.get_text()]
+            for label in ticks:
+                tick_box = extent(label)
+                if box is not None and tick_box is not None and box.overlaps(tick_box):
+                    problems.append(f"axes {index}: the legend lies over the tick label {label.get_text()!r}")
+                    break
+    return sorted(set(problems))
+
+
+def _boxes_cross(text_box, arrow_box, margin_px: float = 1.0) -> bool:
+    """Whether a text's box and an arrow's box overlap by more than a pixel in both directions."""
+    dx = min(text_box.x1, arrow_box.x1) - max(text_box.x0, arrow_box.x0)
+    dy = min(text_box.y1, arrow_box.y1) - max(text_box.y0, arrow_box.y0)
+    return dx > margin_px and dy > margin_px
+
+
 def save_figure(fig, png_path, pdf_path) -> None:
-    """Save PNG and PDF atomically, without time stamps, so a rerun gives identical bytes."""
+    """Save PNG and PDF atomically, without time stamps, so a rerun gives identical bytes. A
+    figure with layout problems (layout_problems) is refused: it would be saved unreadable."""
+    problems = layout_problems(fig)
+    if problems:
+        raise ValueError(f"figure {png_path} has {len(problems)} layout problem(s): " + "; ".join(problems))
     with atomic_path(png_path) as temporary:
         fig.savefig(temporary, format="png", metadata={"Software": None})
     with atomic_path(pdf_path) as temporary:

@@ -1,0 +1,41 @@
+"""The figures' layout check (narrowbackfill.plotting.layout_problems): every notebook's
+save_figure refuses a figure whose labels cannot be read at the size the report shows it."""
+
+import matplotlib.pyplot as plt
+import pytest
+
+from narrowbackfill import plotting
+
+
+def test_a_clean_figure_has_no_layout_problem():
+    fig, ax = plt.subplots(figsize=(3, 3))
+    ax.plot([0, 1], [0, 1], label="line")
+    ax.text(0.5, 0.5, "inside")
+    ax.legend(loc="lower right")
+    assert plotting.layout_problems(fig) == []
+    plt.close(fig)
+
+
+def test_a_label_cut_by_the_frame_and_a_legend_over_the_ticks_are_found():
+    fig, ax = plt.subplots(figsize=(3, 3))
+    ax.plot([0, 1], [0, 1], label="a long legend entry that reaches the tick labels")
+    ax.text(-0.1, 0.5, "half out of the axes", ha="center")
+    ax.legend(loc="center left", bbox_to_anchor=(-0.25, 0.2))
+    problems = plotting.layout_problems(fig)
+    assert any("'half out of the axes' is cut by the axes' frame" in line for line in problems)
+    assert any("the legend lies over the tick label" in line for line in problems)
+    plt.close(fig)
+
+
+def test_a_label_over_another_arrow_is_found_and_save_figure_refuses_it(tmp_path):
+    fig, ax = plt.subplots(figsize=(3, 3))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    plotting.force_arrow(ax, (0.5, 0.1), (0.5, 0.9))
+    ax.text(0.3, 0.5, "across the shaft")
+    problems = plotting.layout_problems(fig)
+    assert problems == ["axes 0: the label 'across the shaft' lies over an arrow"]
+    with pytest.raises(ValueError, match="1 layout problem"):
+        plotting.save_figure(fig, tmp_path / "bad.png", tmp_path / "bad.pdf")
+    assert not (tmp_path / "bad.png").exists()
+    plt.close(fig)
