@@ -327,8 +327,9 @@ def deposit_inputs(wildcards):
     if source is None:
         return {"engine": DEM_ENGINE_SOURCES}
     folder = f"results/dem/{wildcards.fidelity}/deposits/{source}"
+    # layers.npz is written before sample.json, the completion marker: the source is complete with it.
     return {"engine": DEM_ENGINE_SOURCES, "source_state": f"{folder}/state.yade.gz",
-            "source_sample": f"{folder}/sample.json", "source_layers": f"{folder}/layers.npz"}
+            "source_sample": f"{folder}/sample.json"}
 
 
 def deposit_source_of(wildcards):
