@@ -276,3 +276,27 @@ def test_the_figures_need_small_errors_not_only_a_wide_noise_floor():
     noisy = points.set_index("point").loc["noisy"]
     assert noisy["within_noise"] and noisy["score"] == pytest.approx(6.0 / np.sqrt(36 / 3 + 0.25 / 3))
     assert fs.recommend(points, "ref")["figures"]["point"] == "ref"
+
+
+def _run_files(resultant_height_m, spec):
+    meta = {"n_particles": 10, "steps": {"total": 100}, "dt_s": 1e-4, "spec": {"wall_speed_m_s": 1e-3},
+            "inertial_number": 1e-5, "plateau": {"reached": False}, "K0": 0.7,
+            "wall_force_relaxed_kN_per_m": 0.0, "wall_force_end_of_motion_kN_per_m": 0.0,
+            "relaxed": {"retaining": {"resultant_height_m": resultant_height_m}}, "timing": {"wall_clock_s": 1.0}}
+    sample = {"radius_min_m": 0.03, "radius_max_m": 0.05, "steps": 50, "n_particles": 10, "n_cushion": 1,
+              "layer_counts": [9], "phase_steps": [{"phase": "layer 1/1", "steps": 50}],
+              "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": 1.0}, "spec": spec}
+    profile = pd.DataFrame({"wall": "retaining", "zone": [0], "z_centre_m": [1.0], "sigma_x_kPa": [1.0],
+                            "contacts": [0]})
+    return meta, sample, profile
+
+
+def test_h0_over_H_divides_by_the_height_the_deposit_was_built_at():
+    """A study point that scales the geometry has its own H: the configured one would be wrong."""
+    meta, sample, profile = _run_files(1.7, {"H_m": 4.25, "mu_deposit": 0.0})
+    assert fs.run_row(meta, sample, None, profile, 8.5)["h0_over_H"] == pytest.approx(0.4)
+
+
+def test_a_wall_that_no_contact_touches_has_no_h0_over_H():
+    meta, sample, profile = _run_files(None, {"H_m": 8.5, "mu_deposit": 0.0})
+    assert np.isnan(fs.run_row(meta, sample, None, profile, 8.5)["h0_over_H"])

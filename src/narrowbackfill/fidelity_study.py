@@ -112,8 +112,13 @@ def read_benchmark(path) -> dict:
 
 
 def run_row(meta: dict, sample: dict, slip: dict | None, profile: pd.DataFrame, H_m: float) -> dict:
-    """The measured numbers of one wall run (and its deposit) that the study compares."""
+    """The measured numbers of one wall run (and its deposit) that the study compares.
+    H_m (m): the configured wall height, used only for a deposit whose sample.json has no spec;
+    otherwise h0/H divides by the height the deposit was built at (a point may scale the geometry)."""
     retaining = profile[profile["wall"] == "retaining"]
+    height_m = float(sample["spec"]["H_m"]) if "H_m" in sample.get("spec", {}) else H_m
+    # meta.json stores null when no contact touches the wall after relaxation.
+    resultant_m = meta["relaxed"]["retaining"]["resultant_height_m"]
     fit = (slip or {}).get("fit") or {}
     theta = fit.get("theta_deg") if (slip or {}).get("found") else None
     timing = sample["timing"]
@@ -136,7 +141,7 @@ def run_row(meta: dict, sample: dict, slip: dict | None, profile: pd.DataFrame, 
         "K0": float(meta["K0"]),
         "E_h_kN_per_m": float(meta["wall_force_relaxed_kN_per_m"]),
         "E_h_end_of_motion_kN_per_m": float(meta["wall_force_end_of_motion_kN_per_m"]),
-        "h0_over_H": float(meta["relaxed"]["retaining"]["resultant_height_m"]) / H_m,
+        "h0_over_H": float(resultant_m) / height_m if resultant_m is not None else np.nan,
         "theta_deg": float(theta) if theta is not None else np.nan,
         "contacts_per_zone_mean": float(retaining["contacts"].mean()),
         "contacts_per_zone_min": int(retaining["contacts"].min()),
