@@ -15,7 +15,7 @@ CORES ?= 2
 # Extra Snakemake arguments, e.g. make report SNAKEMAKE_ARGS="--config fidelity=paper"
 SNAKEMAKE_ARGS ?=
 
-.PHONY: report study test setup debian-packages debian-test-packages lock clean unlock
+.PHONY: report study test lint format setup debian-packages debian-test-packages lock clean unlock
 
 # The design keeps the profile in workflow/profiles/default; with the Snakefile at the top
 # level Snakemake looks in ./profiles/default, a link to it (plain `snakemake --cores 2` finds
@@ -27,8 +27,20 @@ report: setup
 study: setup
 	$(VENV)/bin/snakemake --workflow-profile workflow/profiles/default --cores $(CORES) --configfile config/config.yaml config/study.yaml $(SNAKEMAKE_ARGS)
 
-test: setup debian-test-packages
+test: setup debian-test-packages lint
 	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
+
+# ruff (lint and format) and snakefmt, configured in pyproject.toml and pinned in the lock;
+# `make format` rewrites what `make lint` would refuse.
+lint: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/snakefmt --check .
+
+format: setup
+	$(VENV)/bin/ruff check --fix .
+	$(VENV)/bin/ruff format .
+	$(VENV)/bin/snakefmt .
 
 setup: debian-packages $(STAMP)
 

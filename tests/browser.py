@@ -12,9 +12,18 @@ import tempfile
 import time
 from pathlib import Path
 
-FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--remote-debugging-pipe", "--window-size=1280,2000")
+FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--remote-debugging-pipe",
+    "--window-size=1280,2000",
+)
 
 
 def chromium_path():
@@ -32,9 +41,14 @@ class Browser:
             os.dup2(commands_read, 3)
             os.dup2(responses_write, 4)
 
-        self.process = subprocess.Popen([executable, *FLAGS, f"--user-data-dir={self.profile}", "about:blank"],
-                                        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                        stderr=subprocess.DEVNULL, preexec_fn=wire_pipes, close_fds=False)
+        self.process = subprocess.Popen(
+            [executable, *FLAGS, f"--user-data-dir={self.profile}", "about:blank"],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            preexec_fn=wire_pipes,
+            close_fds=False,
+        )
         os.close(commands_read)
         os.close(responses_write)
         self._buffer = b""
@@ -109,8 +123,11 @@ def inspect_page(path: Path, screenshot: Path) -> dict:
             browser.call(domain, session=session)
         browser.call("Page.navigate", session=session, url=path.resolve().as_uri())
         browser.wait_for("Page.loadEventFired")
-        report = json.loads(browser.call("Runtime.evaluate", session=session, expression=CHECK_PAGE,
-                                         returnByValue=True)["result"]["value"])
+        report = json.loads(
+            browser.call("Runtime.evaluate", session=session, expression=CHECK_PAGE, returnByValue=True)["result"][
+                "value"
+            ]
+        )
         shot = browser.call("Page.captureScreenshot", session=session, format="png")
         screenshot.parent.mkdir(parents=True, exist_ok=True)
         screenshot.write_bytes(base64.b64decode(shot["data"]))

@@ -3,7 +3,6 @@ import os
 from hypothesis import HealthCheck, settings
 
 # CI gets more examples than a developer's quick run; both are deterministic.
-settings.register_profile("ci", max_examples=300, derandomize=True,
-                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("ci", max_examples=300, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("dev", max_examples=100, derandomize=True)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")

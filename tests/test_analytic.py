@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
@@ -19,24 +19,26 @@ def quadrature(H, b, gamma, phi, delta, q=0.0):
         return float(analytic.lateral_stress(z, H, b, gamma, phi, delta, q))
 
     force = sum(quad(sigma, a, c, epsabs=0, epsrel=1e-12, limit=500)[0] for a, c in pieces)
-    moment = sum(quad(lambda z: sigma(z) * (H - z), a, c, epsabs=0, epsrel=1e-12, limit=500)[0]
-                 for a, c in pieces)
+    moment = sum(quad(lambda z: sigma(z) * (H - z), a, c, epsabs=0, epsrel=1e-12, limit=500)[0] for a, c in pieces)
     return result, force, moment
 
 
-@pytest.mark.parametrize("case", [
-    dict(STUDY),
-    dict(STUDY, b=2.0),
-    dict(H=4.0, b=1.2, gamma=17.658, phi=37.0, delta=10.0),
-    dict(H=1.0, b=1.02, gamma=15.4, phi=34.0, delta=17.0),
-    dict(STUDY, b=10.0),
-    dict(STUDY, delta=0.0),
-    dict(STUDY, phi=30.0, delta=30.0),
-    dict(STUDY, phi=19.8, delta=19.8),
-    dict(STUDY, b=1e-4 * 8.5),
-    dict(STUDY, q=25.0),
-    dict(STUDY, phi=60.0, delta=55.0, q=5.0),
-])
+@pytest.mark.parametrize(
+    "case",
+    [
+        dict(STUDY),
+        dict(STUDY, b=2.0),
+        dict(H=4.0, b=1.2, gamma=17.658, phi=37.0, delta=10.0),
+        dict(H=1.0, b=1.02, gamma=15.4, phi=34.0, delta=17.0),
+        dict(STUDY, b=10.0),
+        dict(STUDY, delta=0.0),
+        dict(STUDY, phi=30.0, delta=30.0),
+        dict(STUDY, phi=19.8, delta=19.8),
+        dict(STUDY, b=1e-4 * 8.5),
+        dict(STUDY, q=25.0),
+        dict(STUDY, phi=60.0, delta=55.0, q=5.0),
+    ],
+)
 def test_closed_form_resultant_matches_quadrature_of_the_profile(case):
     result, force, moment = quadrature(**case)
     assert float(result.E_h) == pytest.approx(force, rel=1e-9)
@@ -81,8 +83,12 @@ def test_results_are_continuous_as_wall_friction_vanishes():
         assert float(getattr(near, field)) == pytest.approx(float(getattr(exact, field)), rel=1e-6)
     # Away from the heel (where any delta > 0 makes sigma_x vanish like r^p) the profile too.
     z = np.linspace(0.0, 8.5, 200)[:-1]
-    np.testing.assert_allclose(analytic.lateral_stress(z, 8.5, 3.0, 18.0, 30.0, 1e-7),
-                               analytic.lateral_stress(z, 8.5, 3.0, 18.0, 30.0, 0.0), rtol=1e-6, atol=1e-12)
+    np.testing.assert_allclose(
+        analytic.lateral_stress(z, 8.5, 3.0, 18.0, 30.0, 1e-7),
+        analytic.lateral_stress(z, 8.5, 3.0, 18.0, 30.0, 0.0),
+        rtol=1e-6,
+        atol=1e-12,
+    )
 
 
 def test_wall_friction_equal_to_soil_friction_is_finite():
@@ -94,6 +100,7 @@ def test_wall_friction_equal_to_soil_friction_is_finite():
 
 def test_wedge_coefficient_minus_one_is_regular():
     from scipy.optimize import brentq
+
     phi_at_minus_one = brentq(lambda p: float(analytic.wedge_coefficient(p, p)) + 1.0, 15.0, 25.0, xtol=1e-14)
     assert 19.0 < phi_at_minus_one < 20.5
     # At b0 = -1 equation 14's exponent vanishes; the limit is sigma_z = r (sigma_h - gamma u_h ln r).
@@ -105,8 +112,9 @@ def test_wedge_coefficient_minus_one_is_regular():
     r = (H - z) / wedge_height
     sigma_h = float(analytic.vertical_stress(h, H, b, gamma, phi_at_minus_one, phi_at_minus_one))
     limit = r * (sigma_h - gamma * wedge_height * np.log(r))
-    np.testing.assert_allclose(analytic.vertical_stress(z, H, b, gamma, phi_at_minus_one, phi_at_minus_one),
-                               limit, rtol=1e-10)
+    np.testing.assert_allclose(
+        analytic.vertical_stress(z, H, b, gamma, phi_at_minus_one, phi_at_minus_one), limit, rtol=1e-10
+    )
     result, force, _ = quadrature(8.5, 3.0, 18.0, phi_at_minus_one, phi_at_minus_one)
     assert float(result.E_h) == pytest.approx(force, rel=1e-9)
 
@@ -161,17 +169,20 @@ def test_broadcast_agrees_with_scalar_evaluation():
         assert float(scalar.h0_over_H) == vector.h0_over_H[i]
 
 
-@pytest.mark.parametrize("arguments, message", [
-    (dict(STUDY, H=0.0), "H = 0 is outside the allowed range (0, inf) m"),
-    (dict(STUDY, b=-1.0), "b = -1 is outside the allowed range (0, inf] m"),
-    (dict(STUDY, gamma=-18.0), "gamma = -18 is outside the allowed range (0, inf) kN/m3"),
-    (dict(STUDY, phi=95.0), "phi = 95 is outside the allowed range (0, 90) deg"),
-    (dict(STUDY, phi=0.0, delta=0.0), "phi = 0 is outside the allowed range (0, 90) deg"),
-    (dict(STUDY, delta=-1.0), "delta = -1 is outside the allowed range [0, phi] deg"),
-    (dict(STUDY, delta=35.0), "delta = 35 is outside the allowed range [0, phi] deg with phi = 30"),
-    (dict(STUDY, q=-1.0), "q = -1 is outside the allowed range [0, inf) kPa"),
-    (dict(STUDY, b=float("nan")), "b = nan"),
-])
+@pytest.mark.parametrize(
+    "arguments, message",
+    [
+        (dict(STUDY, H=0.0), "H = 0 is outside the allowed range (0, inf) m"),
+        (dict(STUDY, b=-1.0), "b = -1 is outside the allowed range (0, inf] m"),
+        (dict(STUDY, gamma=-18.0), "gamma = -18 is outside the allowed range (0, inf) kN/m3"),
+        (dict(STUDY, phi=95.0), "phi = 95 is outside the allowed range (0, 90) deg"),
+        (dict(STUDY, phi=0.0, delta=0.0), "phi = 0 is outside the allowed range (0, 90) deg"),
+        (dict(STUDY, delta=-1.0), "delta = -1 is outside the allowed range [0, phi] deg"),
+        (dict(STUDY, delta=35.0), "delta = 35 is outside the allowed range [0, phi] deg with phi = 30"),
+        (dict(STUDY, q=-1.0), "q = -1 is outside the allowed range [0, inf) kPa"),
+        (dict(STUDY, b=float("nan")), "b = nan"),
+    ],
+)
 def test_invalid_input_names_parameter_value_and_range(arguments, message):
     with pytest.raises(ValueError) as error:
         analytic.solve(**arguments)

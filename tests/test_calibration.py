@@ -11,19 +11,36 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from narrowbackfill import biaxial, calibration as cal
+from narrowbackfill import biaxial
+from narrowbackfill import calibration as cal
 from narrowbackfill.dem.spec import SpecError
 
 REPO = Path(__file__).resolve().parents[1]
 
-SMOKE = {"width_m": 0.8, "height_m": 1.6, "radius_min_m": 0.03, "radius_max_m": 0.05,
-         "seed": 1, "mu_deposit": 0.5, "mu_s": 1.5, "kn_particle_N_m": 75e6,
-         "ks_particle_N_m": 62.5e6, "confining_kPa": 20, "axial_strain_max": 0.03,
-         "strain_rate_1_s": 0.05, "damping": 0.7, "dt_safety": 0.8, "tolerance": 1e-3,
-         "checkpoint_every_s": 600, "max_steps": 2000000, "output_points": 30}
+SMOKE = {
+    "width_m": 0.8,
+    "height_m": 1.6,
+    "radius_min_m": 0.03,
+    "radius_max_m": 0.05,
+    "seed": 1,
+    "mu_deposit": 0.5,
+    "mu_s": 1.5,
+    "kn_particle_N_m": 75e6,
+    "ks_particle_N_m": 62.5e6,
+    "confining_kPa": 20,
+    "axial_strain_max": 0.03,
+    "strain_rate_1_s": 0.05,
+    "damping": 0.7,
+    "dt_safety": 0.8,
+    "tolerance": 1e-3,
+    "checkpoint_every_s": 600,
+    "max_steps": 2000000,
+    "output_points": 30,
+}
 
 
 # --- q-p' fit --------------------------------------------------------------------------
+
 
 def test_fit_exact_line_gives_phi_and_zero_error():
     p = np.array([10.0, 20.0, 40.0])
@@ -39,13 +56,12 @@ def test_fit_is_least_squares_through_origin_with_standard_error():
     q = np.array([7.0, 11.0, 24.0])
     slope = (10 * 7.0 + 20 * 11 + 40 * 24) / (100 + 400 + 1600)
     resid = q - slope * p
-    se = math.sqrt(np.sum(resid ** 2) / 2 / 2100)
+    se = math.sqrt(np.sum(resid**2) / 2 / 2100)
     fit = cal.fit_friction_angle(p, q)
     assert fit["sin_phi"] == pytest.approx(slope, rel=1e-12)
     assert fit["sin_phi_se"] == pytest.approx(se, rel=1e-12)
     assert fit["phi_deg"] == pytest.approx(math.degrees(math.asin(slope)), rel=1e-12)
-    assert fit["phi_se_deg"] == pytest.approx(math.degrees(se / math.sqrt(1 - slope ** 2)),
-                                              rel=1e-12)
+    assert fit["phi_se_deg"] == pytest.approx(math.degrees(se / math.sqrt(1 - slope**2)), rel=1e-12)
     # no intercept: an ordinary regression with intercept would give another slope
     assert abs(fit["sin_phi"] - np.polyfit(p, q, 1)[0]) > 1e-3
 
@@ -64,10 +80,11 @@ def test_fit_single_point_and_refusals():
 
 # --- peak and residual of one curve ----------------------------------------------------
 
+
 def synthetic_curve():
     eps = np.linspace(0.0, 0.10, 101)
     ratio = np.where(eps <= 0.02, 0.6 * eps / 0.02, 0.35 + 0.25 * np.exp(-(eps - 0.02) / 0.01))
-    p = 20.0 / (1.0 - ratio)   # constant sigma_3 = 20 kPa: p = s3 / (1 - q/p)
+    p = 20.0 / (1.0 - ratio)  # constant sigma_3 = 20 kPa: p = s3 / (1 - q/p)
     return {"axial_strain": eps, "q_kPa": ratio * p, "p_kPa": p}, ratio
 
 
@@ -109,7 +126,7 @@ def test_peak_window_rows_is_odd_and_at_least_one():
 def test_residual_state_window():
     curve, ratio = synthetic_curve()
     res = biaxial.residual_state(curve, 0.10, 0.8)
-    window = (curve["axial_strain"] >= 0.08 - 1e-12)
+    window = curve["axial_strain"] >= 0.08 - 1e-12
     assert res["n_rows"] == 21
     assert res["window_axial_strain"] == pytest.approx([0.08, 0.10])
     assert res["q_over_p"] == pytest.approx(np.mean(ratio[window]))
@@ -142,6 +159,7 @@ def test_record_of_test_from_meta_and_from_curve():
 
 # --- table -----------------------------------------------------------------------------
 
+
 def synthetic_records(phi_of_mu, seeds=(1, 2, 3), pressures=(10.0, 20.0, 40.0), spread=1.0):
     records = []
     for mu, phi in phi_of_mu.items():
@@ -149,10 +167,18 @@ def synthetic_records(phi_of_mu, seeds=(1, 2, 3), pressures=(10.0, 20.0, 40.0), 
             peak = math.sin(math.radians(phi + spread * (k - 1)))
             res = math.sin(math.radians(0.6 * phi))
             for p in pressures:
-                records.append({"mu_s": mu, "seed": seed, "confining_kPa": p,
-                                "peak_p_kPa": 1.8 * p, "peak_q_kPa": peak * 1.8 * p,
-                                "peak_axial_strain": 0.02, "residual_p_kPa": 1.4 * p,
-                                "residual_q_kPa": res * 1.4 * p})
+                records.append(
+                    {
+                        "mu_s": mu,
+                        "seed": seed,
+                        "confining_kPa": p,
+                        "peak_p_kPa": 1.8 * p,
+                        "peak_q_kPa": peak * 1.8 * p,
+                        "peak_axial_strain": 0.02,
+                        "residual_p_kPa": 1.4 * p,
+                        "residual_q_kPa": res * 1.4 * p,
+                    }
+                )
     return records
 
 
@@ -204,10 +230,12 @@ def test_phi_by_pressure_shows_a_stress_dependence():
 
 # --- monotone inverse ------------------------------------------------------------------
 
-LINEAR = {"mu_s": [0.1, 0.2, 0.3, 0.5, 0.8, 1.5],
-          "phi_peak_deg": [15 + 10 * m for m in (0.1, 0.2, 0.3, 0.5, 0.8, 1.5)],
-          "phi_residual_deg": [10 + 4 * m for m in (0.1, 0.2, 0.3, 0.5, 0.8, 1.5)],
-          "n_seeds": [1] * 6}
+LINEAR = {
+    "mu_s": [0.1, 0.2, 0.3, 0.5, 0.8, 1.5],
+    "phi_peak_deg": [15 + 10 * m for m in (0.1, 0.2, 0.3, 0.5, 0.8, 1.5)],
+    "phi_residual_deg": [10 + 4 * m for m in (0.1, 0.2, 0.3, 0.5, 0.8, 1.5)],
+    "n_seeds": [1] * 6,
+}
 
 
 def test_mu_for_phi_reproduces_nodes_and_linear_data():
@@ -219,8 +247,11 @@ def test_mu_for_phi_reproduces_nodes_and_linear_data():
 
 
 def test_mu_for_phi_is_monotone_between_nodes():
-    table = {"mu_s": [0.1, 0.2, 0.3, 0.5, 0.8, 1.5],
-             "phi_peak_deg": [14.0, 18.0, 20.5, 23.0, 24.5, 26.0], "n_seeds": [3] * 6}
+    table = {
+        "mu_s": [0.1, 0.2, 0.3, 0.5, 0.8, 1.5],
+        "phi_peak_deg": [14.0, 18.0, 20.5, 23.0, 24.5, 26.0],
+        "n_seeds": [3] * 6,
+    }
     targets = np.linspace(14.0, 26.0, 200)
     mus = [cal.mu_for_phi(table, t) for t in targets]
     assert np.all(np.diff(mus) > 0)
@@ -243,8 +274,7 @@ def test_target_outside_range_names_target_and_range():
 
 
 def test_non_monotone_table_is_made_monotone_by_the_documented_rule():
-    table = {"mu_s": [0.1, 0.2, 0.3, 0.5], "phi_peak_deg": [15.0, 20.0, 19.0, 25.0],
-             "n_seeds": [1, 1, 1, 1]}
+    table = {"mu_s": [0.1, 0.2, 0.3, 0.5], "phi_peak_deg": [15.0, 20.0, 19.0, 25.0], "n_seeds": [1, 1, 1, 1]}
     curve = cal.monotone_curve(table["mu_s"], table["phi_peak_deg"], table["n_seeds"])
     assert curve["adjusted"] is True
     assert curve["mu_s"].tolist() == pytest.approx([0.1, 0.25, 0.5])
@@ -272,38 +302,42 @@ def test_isotonic_regression():
 
 
 def test_table_to_inverse_end_to_end():
-    table = cal.phi_of_mu_table(synthetic_records({0.1: 15.0, 0.5: 22.0, 1.5: 26.0},
-                                                  spread=0.0))
+    table = cal.phi_of_mu_table(synthetic_records({0.1: 15.0, 0.5: 22.0, 1.5: 26.0}, spread=0.0))
     assert cal.mu_for_phi(table, 22.0) == pytest.approx(0.5)
     assert 0.1 < cal.mu_for_phi(table, 20.0) < 0.5
 
 
 # --- biaxial spec ----------------------------------------------------------------------
 
+
 def test_spec_defaults_and_rate():
     spec = biaxial.validate_biaxial(SMOKE)
     assert spec["rolling_resistance"] == 0.0 and spec["check_every_steps"] == 200
     assert spec["inertial_number"] is None
     assert biaxial.strain_rate_of(spec) == 0.05
-    by_i = biaxial.validate_biaxial({**{k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"},
-                                 "inertial_number": 1e-3})
+    by_i = biaxial.validate_biaxial(
+        {**{k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"}, "inertial_number": 1e-3}
+    )
     rate = biaxial.strain_rate_of(by_i)
     assert biaxial.inertial_number(rate, 0.08, 1900.0, 20.0) == pytest.approx(1e-3)
-    assert biaxial.particle_count(spec) == round(0.8 * 1.6 * 0.82 / (math.pi * (0.03 ** 2 + 0.03 * 0.05 + 0.05 ** 2) / 3))
+    assert biaxial.particle_count(spec) == round(0.8 * 1.6 * 0.82 / (math.pi * (0.03**2 + 0.03 * 0.05 + 0.05**2) / 3))
 
 
-@pytest.mark.parametrize("change, key", [
-    ({"colour": 1}, "colour"),
-    ({"mu_s": -1.0}, "mu_s"),
-    ({"confining_kPa": 0}, "confining_kPa"),
-    ({"axial_strain_max": 0.7}, "axial_strain_max"),
-    ({"rolling_resistance": 0.3}, "rolling_resistance"),
-    ({"radius_min_m": 0.06}, "radius_min_m"),
-    ({"width_m": 0.2}, "width_m"),
-    ({"seed": 1.5}, "seed"),
-    ({"inertial_number": 1e-3}, "inertial_number"),
-    ({"output_points": 3}, "output_points"),
-])
+@pytest.mark.parametrize(
+    "change, key",
+    [
+        ({"colour": 1}, "colour"),
+        ({"mu_s": -1.0}, "mu_s"),
+        ({"confining_kPa": 0}, "confining_kPa"),
+        ({"axial_strain_max": 0.7}, "axial_strain_max"),
+        ({"rolling_resistance": 0.3}, "rolling_resistance"),
+        ({"radius_min_m": 0.06}, "radius_min_m"),
+        ({"width_m": 0.2}, "width_m"),
+        ({"seed": 1.5}, "seed"),
+        ({"inertial_number": 1e-3}, "inertial_number"),
+        ({"output_points": 3}, "output_points"),
+    ],
+)
 def test_spec_refusals_name_the_key(change, key):
     with pytest.raises(SpecError) as info:
         biaxial.validate_biaxial({**SMOKE, **change})
@@ -320,15 +354,17 @@ def test_spec_needs_a_rate():
 
 @pytest.mark.skipif(not Path("/usr/bin/python3").exists(), reason="no Debian python")
 def test_biaxial_spec_imports_in_debian_python_without_scipy():
-    code = ("import sys; sys.path.insert(0, %r); import narrowbackfill.biaxial as b; "
-            "print(b.validate_biaxial(%s)['mu_s'])" % (str(REPO / "src"), json.dumps(SMOKE)))
-    out = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
-                         timeout=60)
+    code = (
+        f"import sys; sys.path.insert(0, {str(REPO / 'src')!r}); import narrowbackfill.biaxial as b; "
+        f"print(b.validate_biaxial({json.dumps(SMOKE)})['mu_s'])"
+    )
+    out = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "1.5"
 
 
 # --- the scenes' friction, and refusing what the table cannot reach ---------------------
+
 
 def built_table(tmp_path):
     table = cal.phi_of_mu_table(synthetic_records({0.0: 14.0, 0.5: 25.0, 1.5: 33.0}))
@@ -339,8 +375,9 @@ def built_table(tmp_path):
 
 def test_scene_angles_give_the_calibrated_phi_of_mu_s_with_its_standard_error(tmp_path):
     table, _ = built_table(tmp_path)
-    rows = cal.scene_angle_rows({"a": {"b": 2.0, "phi": 30.0}, "c": {"b": 3.0, "mu_s": 0.5},
-                                 "far": {"b": 3.0, "mu_s": 4.0}}, table, "peak")
+    rows = cal.scene_angle_rows(
+        {"a": {"b": 2.0, "phi": 30.0}, "c": {"b": 3.0, "mu_s": 0.5}, "far": {"b": 3.0, "mu_s": 4.0}}, table, "peak"
+    )
     assert [row["scene"] for row in rows] == ["a", "c", "far"] and set(rows[0]) == set(cal.SCENE_ANGLE_COLUMNS)
     a, c, far = rows
     assert a["declared"] == "phi = 30 deg" and a["phi_declared_deg"] == 30.0

@@ -27,24 +27,39 @@ def test_table2_average_and_figure14_end_points():
 def test_table2_per_width_values_within_their_tolerance():
     widths = PAPER["table2"]["widths"]
     for width, published in zip(widths, PAPER["table2"]["rows"]["presented_approach"]):
-        check = {"name": "w", "quantity": "h0_over_H", "method": "paper", "published": published,
-                 "parameters": {"H": 8.5, "b": width, "gamma": 18.0, "phi": 30.0, "delta": 20.0}}
+        check = {
+            "name": "w",
+            "quantity": "h0_over_H",
+            "method": "paper",
+            "published": published,
+            "parameters": {"H": 8.5, "b": width, "gamma": 18.0, "phi": 30.0, "delta": 20.0},
+        }
         assert reproduce(check) == pytest.approx(published, abs=0.012)
 
 
 def test_a_failed_strict_check_is_listed_readably():
-    check = {"name": "made to fail", "quantity": "h0_over_H", "method": "rankine", "published": 0.5,
-             "tolerance": 0.01, "strict": True,
-             "parameters": {"H": 8.5, "b": 3.0, "gamma": 18.0, "phi": 30.0, "delta": 20.0}}
+    check = {
+        "name": "made to fail",
+        "quantity": "h0_over_H",
+        "method": "rankine",
+        "published": 0.5,
+        "tolerance": 0.01,
+        "strict": True,
+        "parameters": {"H": 8.5, "b": 3.0, "gamma": 18.0, "phi": 30.0, "delta": 20.0},
+    }
     lines = failed_strict(run_checks([check]))
     assert lines == ["made to fail: reproduced 0.333333, published 0.5, deviation -0.167 exceeds +-0.01"]
 
 
 def test_minimum_widths_of_section_3():
     by_name = {check["name"]: check for check in PAPER["checks"]}
-    assert reproduce(by_name["Section 3: minimum width for a full Rankine wedge (m)"]) == pytest.approx(4.9075, abs=1e-4)
+    assert reproduce(by_name["Section 3: minimum width for a full Rankine wedge (m)"]) == pytest.approx(
+        4.9075, abs=1e-4
+    )
     # Coulomb with delta = 20 deg gives 5.737 m; the paper's 5.889 m needs delta near 24 deg.
-    assert reproduce(by_name["Section 3: minimum width for a full Coulomb wedge (m)"]) == pytest.approx(5.7368, abs=1e-4)
+    assert reproduce(by_name["Section 3: minimum width for a full Coulomb wedge (m)"]) == pytest.approx(
+        5.7368, abs=1e-4
+    )
 
 
 def test_a_dem_slip_check_without_any_surface_reports_no_number():
@@ -52,9 +67,19 @@ def test_a_dem_slip_check_without_any_surface_reports_no_number():
 
     from narrowbackfill.checks import slip_checks
 
-    row = {"scene": "b6", "stop": "plateau", "b_m": 6.0, "n_seeds": 3, "n_surface": 0, "n_band": 0,
-           "theta_deg_n": 0, "theta_deg_mean": float("nan"), "theta_deg_low": float("nan"),
-           "theta_deg_high": float("nan"), "theta_deg_se": float("nan")}
+    row = {
+        "scene": "b6",
+        "stop": "plateau",
+        "b_m": 6.0,
+        "n_seeds": 3,
+        "n_surface": 0,
+        "n_band": 0,
+        "theta_deg_n": 0,
+        "theta_deg_mean": float("nan"),
+        "theta_deg_low": float("nan"),
+        "theta_deg_high": float("nan"),
+        "theta_deg_se": float("nan"),
+    }
     (check,) = slip_checks(pd.DataFrame([row]), {"b6": 30.0}, ["b6"], 3.0)
     assert "0 surface(s), 0 diffuse band(s), 3 neither, of 3 seeds" in check["check"]
     assert check["reproduced"] != check["reproduced"] and not check["passed"] and check["verdict"] == "no value"

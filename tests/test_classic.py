@@ -27,8 +27,9 @@ def test_coulomb_coefficient_is_the_maximum_of_the_wedge_force():
     def thrust(rho):  # horizontal component of the wedge force per gamma H^2 / 2
         return np.sin(rho - phi) / np.cos(rho - phi - delta) / np.tan(rho) * np.cos(delta)
 
-    best = minimize_scalar(lambda rho: -thrust(rho), bounds=(phi + 1e-6, np.pi / 2 - 1e-6),
-                           method="bounded", options={"xatol": 1e-12})
+    best = minimize_scalar(
+        lambda rho: -thrust(rho), bounds=(phi + 1e-6, np.pi / 2 - 1e-6), method="bounded", options={"xatol": 1e-12}
+    )
     assert float(classic.coulomb_coefficient(30.0, 20.0)) == pytest.approx(-best.fun, rel=1e-9)
     assert float(classic.coulomb_slip_angle_deg(30.0, 20.0)) == pytest.approx(np.degrees(best.x), abs=1e-5)
 
@@ -52,12 +53,14 @@ def test_arching_profile_saturates_at_the_silo_stress():
 def test_arching_is_the_paper_method_without_the_wedge():
     # Above z = h the paper's method is the arching solution itself.
     z = np.linspace(0.0, 3.3, 20)
-    np.testing.assert_allclose(analytic.lateral_stress(z, **STUDY), classic.arching_lateral_stress(z, **STUDY),
-                               rtol=1e-13)
+    np.testing.assert_allclose(
+        analytic.lateral_stress(z, **STUDY), classic.arching_lateral_stress(z, **STUDY), rtol=1e-13
+    )
 
 
 def test_arching_resultant_matches_the_integrated_profile():
     from scipy.integrate import quad
+
     result = classic.arching(**STUDY)
     force = quad(lambda z: float(classic.arching_lateral_stress(z, **STUDY)), 0.0, 8.5, epsrel=1e-12)[0]
     assert float(result.E_h) == pytest.approx(force, rel=1e-10)

@@ -37,13 +37,15 @@ def test_undefined_fields_are_null_in_json(capsys):
 
 
 def test_bad_argument_exits_non_zero_with_the_message():
-    completed = subprocess.run([sys.executable, "-m", "narrowbackfill", *ARGS[:-2], "--delta", "35"],
-                               capture_output=True, text=True)
+    completed = subprocess.run(
+        [sys.executable, "-m", "narrowbackfill", *ARGS[:-2], "--delta", "35"], capture_output=True, text=True
+    )
     assert completed.returncode != 0
     assert "delta = 35 is outside the allowed range [0, phi] deg with phi = 30" in completed.stderr
 
 
 def test_unknown_method_is_refused_by_the_parser():
-    completed = subprocess.run([sys.executable, "-m", "narrowbackfill", *ARGS, "--method", "terzaghi"],
-                               capture_output=True, text=True)
+    completed = subprocess.run(
+        [sys.executable, "-m", "narrowbackfill", *ARGS, "--method", "terzaghi"], capture_output=True, text=True
+    )
     assert completed.returncode != 0 and "terzaghi" in completed.stderr

@@ -4,10 +4,19 @@ import pytest
 
 from narrowbackfill import dem_cost
 
-SAMPLE = {"n_cushion": 10, "layer_counts": [20, 30], "n_particles": 60,
-          "phase_steps": [{"phase": "layer 1/2", "steps": 100}, {"phase": "layer 2/2", "steps": 50},
-                          {"phase": "trim", "steps": 4}, {"phase": "rescale", "steps": 6}],
-          "steps": 160, "timing": {"wall_clock_s": 2.0}}
+SAMPLE = {
+    "n_cushion": 10,
+    "layer_counts": [20, 30],
+    "n_particles": 60,
+    "phase_steps": [
+        {"phase": "layer 1/2", "steps": 100},
+        {"phase": "layer 2/2", "steps": 50},
+        {"phase": "trim", "steps": 4},
+        {"phase": "rescale", "steps": 6},
+    ],
+    "steps": 160,
+    "timing": {"wall_clock_s": 2.0},
+}
 
 
 def test_deposition_counts_only_the_discs_already_placed():
@@ -32,8 +41,11 @@ def test_cost_rows_add_up_to_the_total():
 
 
 def test_a_biaxial_test_from_a_shared_sample_counts_only_its_own_steps():
-    test = {"n_particles": 4, "steps": {"compression": 90, "friction": 2, "loading": 8, "total": 100,
-                                        "this_job": 10}, "timing": {"wall_clock_s": 1.0}}
+    test = {
+        "n_particles": 4,
+        "steps": {"compression": 90, "friction": 2, "loading": 8, "total": 100, "this_job": 10},
+        "timing": {"wall_clock_s": 1.0},
+    }
     sample = {"n_particles": 4, "steps": 90, "timing": {"wall_clock_s": 3.0}}
     rows = dem_cost.cost_rows([], [], [test, test], [sample]).set_index("stage")
     assert rows.loc["calibration (biaxial tests)", "particle_steps"] == 2 * 40

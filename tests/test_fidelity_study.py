@@ -17,12 +17,18 @@ DEFAULT = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 
 def test_study_fidelities_apply_overrides_and_swap_the_speed_choice():
     dem, study = copy.deepcopy(DEFAULT["dem"]), copy.deepcopy(DEFAULT["fidelity_study"])
-    study["points"] = {"a": {"base": "paper", "overrides": {"inertial_number": 5e-6, "radius_scale": 1.2}},
-                       "b": {"base": "default", "overrides": {}}, "c": {"base": "default", "overrides": {"wall_speed": 1e-3}}}
+    study["points"] = {
+        "a": {"base": "paper", "overrides": {"inertial_number": 5e-6, "radius_scale": 1.2}},
+        "b": {"base": "default", "overrides": {}},
+        "c": {"base": "default", "overrides": {"wall_speed": 1e-3}},
+    }
     levels = fs.study_fidelities(dem, study)
     assert set(levels) == {"study-a", "study-b", "study-c"}
     assert levels["study-a"]["inertial_number"] == 5e-6 and "wall_speed" not in levels["study-a"]
-    assert levels["study-a"]["radius_scale"] == 1.2 and levels["study-a"]["n_layers"] == dem["fidelities"]["paper"]["n_layers"]
+    assert (
+        levels["study-a"]["radius_scale"] == 1.2
+        and levels["study-a"]["n_layers"] == dem["fidelities"]["paper"]["n_layers"]
+    )
     assert levels["study-b"] == dem["fidelities"]["default"]
     assert levels["study-c"]["wall_speed"] == 1e-3 and "inertial_number" not in levels["study-c"]
     assert dem["fidelities"]["paper"]["wall_speed"] == 1e-4  # the base is not modified
@@ -30,12 +36,18 @@ def test_study_fidelities_apply_overrides_and_swap_the_speed_choice():
 
 
 def test_study_scenes_and_runs_cover_every_point_and_seed():
-    study = {"reference_scene": {"b": 2.0, "mu_s": 1.5}, "seeds": [1, 2], "stops": ["plateau"],
-             "points": {"x": {"base": "default"}, "y": {"base": "default", "seeds": [3]}}}
+    study = {
+        "reference_scene": {"b": 2.0, "mu_s": 1.5},
+        "seeds": [1, 2],
+        "stops": ["plateau"],
+        "points": {"x": {"base": "default"}, "y": {"base": "default", "seeds": [3]}},
+    }
     assert fs.study_scenes(study) == {f"study-seed{n}": {"b": 2.0, "mu_s": 1.5, "seed": n} for n in (1, 2, 3)}
-    assert fs.study_runs(study) == [("x", "study-x", "study-seed1", "plateau", 1),
-                                    ("x", "study-x", "study-seed2", "plateau", 2),
-                                    ("y", "study-y", "study-seed3", "plateau", 3)]
+    assert fs.study_runs(study) == [
+        ("x", "study-x", "study-seed1", "plateau", 1),
+        ("x", "study-x", "study-seed2", "plateau", 2),
+        ("y", "study-y", "study-seed3", "plateau", 3),
+    ]
 
 
 def test_pareto_front_against_brute_force():
@@ -47,8 +59,13 @@ def test_pareto_front_against_brute_force():
         error[rng.random(n) < 0.1] = np.nan
         front = fs.pareto_front(cost, error)
         for i in range(n):
-            dominated = any(np.isfinite(error[j]) and cost[j] <= cost[i] and error[j] <= error[i]
-                            and (cost[j] < cost[i] or error[j] < error[i]) for j in range(n))
+            dominated = any(
+                np.isfinite(error[j])
+                and cost[j] <= cost[i]
+                and error[j] <= error[i]
+                and (cost[j] < cost[i] or error[j] < error[i])
+                for j in range(n)
+            )
             assert front[i] == (np.isfinite(error[i]) and not dominated)
 
 
@@ -73,7 +90,8 @@ def test_noise_floor_takes_the_point_scatter_where_it_was_measured():
     assert samples.std() == pytest.approx(fs.noise_floor(1.0, 3, 2, 3.0), rel=0.01)
     # One seed (no scatter of its own, NaN) or no measurement: the reference's scatter stands in.
     assert fs.noise_floor(1.0, [1, 3], 3, [np.nan, np.nan]).tolist() == pytest.approx(
-        [np.sqrt(1 + 1 / 3), np.sqrt(2 / 3)])
+        [np.sqrt(1 + 1 / 3), np.sqrt(2 / 3)]
+    )
 
 
 def test_rankine_profile():
@@ -89,18 +107,37 @@ def _synthetic(reference_scatter=1.0, offset=0.0, n_zones=10, seed=2):
     for point, bias in (("ref", 0.0), ("same", 0.0), ("biased", offset)):
         for s in (1, 2, 3):
             noise = rng.normal(scale=reference_scatter)
-            rows.append({"point": point, "seed": s, "E_h_kN_per_m": 200.0 + bias * 10 + noise,
-                         "h0_over_H": 0.4 + 0.01 * noise, "theta_deg": 60.0 + noise,
-                         "particle_steps": {"ref": 9e8, "same": 3e8, "biased": 1e8}[point] * (1 + 0.01 * s),
-                         "wall_s": 10.0, "cpu_s": 9.0, "engine_wall_s": 8.0, "contacts_per_zone_mean": 3.0,
-                         "inertial_number": 1e-5, "n_particles": 1000, "plateau_reached": True})
+            rows.append(
+                {
+                    "point": point,
+                    "seed": s,
+                    "E_h_kN_per_m": 200.0 + bias * 10 + noise,
+                    "h0_over_H": 0.4 + 0.01 * noise,
+                    "theta_deg": 60.0 + noise,
+                    "particle_steps": {"ref": 9e8, "same": 3e8, "biased": 1e8}[point] * (1 + 0.01 * s),
+                    "wall_s": 10.0,
+                    "cpu_s": 9.0,
+                    "engine_wall_s": 8.0,
+                    "contacts_per_zone_mean": 3.0,
+                    "inertial_number": 1e-5,
+                    "n_particles": 1000,
+                    "plateau_reached": True,
+                }
+            )
             profiles.append(truth + bias + rng.normal(scale=reference_scatter, size=n_zones))
     return pd.DataFrame(rows), np.stack(profiles), fs.rankine_sigma_x_kPa(z, 15.0, 30.0)
 
 
 def test_run_errors_exact_values():
-    table = pd.DataFrame({"point": ["ref", "ref", "p"], "seed": [1, 2, 1], "E_h_kN_per_m": [100.0, 110.0, 120.0],
-                          "h0_over_H": [0.4, 0.5, 0.3], "theta_deg": [60.0, np.nan, 50.0]})
+    table = pd.DataFrame(
+        {
+            "point": ["ref", "ref", "p"],
+            "seed": [1, 2, 1],
+            "E_h_kN_per_m": [100.0, 110.0, 120.0],
+            "h0_over_H": [0.4, 0.5, 0.3],
+            "theta_deg": [60.0, np.nan, 50.0],
+        }
+    )
     profiles = np.array([[1.0, 3.0], [3.0, 5.0], [5.0, 4.0]])
     rankine = np.array([3.0, 4.0])
     errors = fs.run_errors(table, profiles, "ref", rankine)
@@ -128,7 +165,7 @@ def test_point_summary_scores_a_biased_point_and_accepts_an_unbiased_one():
     ref_std = table.loc[table["point"] == "ref", "E_h_kN_per_m"].std(ddof=1)
     same_std = table.loc[table["point"] == "same", "E_h_kN_per_m"].std(ddof=1)
     assert points.loc["same", "scatter_E_h_kN_per_m"] == pytest.approx(same_std)
-    assert points.loc["same", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(same_std ** 2 / 3 + ref_std ** 2 / 3))
+    assert points.loc["same", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(same_std**2 / 3 + ref_std**2 / 3))
     # Pareto on particle-steps against score: the cheap biased point and the unbiased ones.
     assert points["pareto"].to_dict() == {"ref": True, "same": True, "biased": True}
     recommendation = fs.recommend(points.reset_index(), "ref")
@@ -148,37 +185,74 @@ def test_study_tables_from_files(tmp_path):
     """study_tables reads the workflow's files (meta.json, sample.json, slip.json, profile.csv,
     benchmark TSVs) of a synthetic study."""
     rng = np.random.default_rng(3)
-    study = {"reference_scene": {"b": 2.0, "mu_s": 1.5}, "seeds": [1, 2], "stops": ["plateau"],
-             "rankine_phi": 16.2, "reference_point": "ref",
-             "points": {"ref": {"base": "paper", "overrides": {"inertial_number": 5e-6}},
-                        "cheap": {"base": "default", "overrides": {}}}}
+    study = {
+        "reference_scene": {"b": 2.0, "mu_s": 1.5},
+        "seeds": [1, 2],
+        "stops": ["plateau"],
+        "rankine_phi": 16.2,
+        "reference_point": "ref",
+        "points": {
+            "ref": {"base": "paper", "overrides": {"inertial_number": 5e-6}},
+            "cheap": {"base": "default", "overrides": {}},
+        },
+    }
     levels = {**DEFAULT["dem"]["fidelities"], **fs.study_fidelities(DEFAULT["dem"], study)}
     records = []
     for point, force in (("ref", 200.0), ("cheap", 205.0)):
         for seed in (1, 2):
             folder = tmp_path / point / str(seed)
             folder.mkdir(parents=True)
-            meta = {"n_particles": 1000, "steps": {"total": 10_000}, "dt_s": 1e-4, "spec": {"wall_speed_m_s": 1e-3},
-                    "inertial_number": 1e-5, "plateau": {"reached": True}, "K0": 0.7,
-                    "wall_force_relaxed_kN_per_m": force + rng.normal(), "wall_force_end_of_motion_kN_per_m": force,
-                    "relaxed": {"retaining": {"resultant_height_m": 3.4}}, "timing": {"wall_clock_s": 20.0}}
-            sample = {"radius_min_m": 0.03, "radius_max_m": 0.05, "steps": 5000, "n_particles": 1000,
-                      "n_cushion": 100, "layer_counts": [900],
-                      "phase_steps": [{"phase": "layer 1/1", "steps": 5000}],
-                      "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": 10.0}}
+            meta = {
+                "n_particles": 1000,
+                "steps": {"total": 10_000},
+                "dt_s": 1e-4,
+                "spec": {"wall_speed_m_s": 1e-3},
+                "inertial_number": 1e-5,
+                "plateau": {"reached": True},
+                "K0": 0.7,
+                "wall_force_relaxed_kN_per_m": force + rng.normal(),
+                "wall_force_end_of_motion_kN_per_m": force,
+                "relaxed": {"retaining": {"resultant_height_m": 3.4}},
+                "timing": {"wall_clock_s": 20.0},
+            }
+            sample = {
+                "radius_min_m": 0.03,
+                "radius_max_m": 0.05,
+                "steps": 5000,
+                "n_particles": 1000,
+                "n_cushion": 100,
+                "layer_counts": [900],
+                "phase_steps": [{"phase": "layer 1/1", "steps": 5000}],
+                "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": 10.0},
+            }
             (folder / "meta.json").write_text(json.dumps(meta))
             (folder / "sample.json").write_text(json.dumps(sample))
             (folder / "slip.json").write_text(json.dumps({"found": seed == 1, "fit": {"theta_deg": 60.0 + seed}}))
             zones = np.arange(4)
-            pd.DataFrame({"wall": "retaining", "zone": zones, "z_centre_m": 1.0 + 2 * zones,
-                          "sigma_x_kPa": 5.0 * (1 + zones) + rng.normal(size=4), "contacts": 3}).to_csv(
-                folder / "profile.csv", index=False)
+            pd.DataFrame(
+                {
+                    "wall": "retaining",
+                    "zone": zones,
+                    "z_centre_m": 1.0 + 2 * zones,
+                    "sigma_x_kPa": 5.0 * (1 + zones) + rng.normal(size=4),
+                    "contacts": 3,
+                }
+            ).to_csv(folder / "profile.csv", index=False)
             for name in ("deposit", "translate"):
                 (folder / f"{name}.tsv").write_text("s\th:m:s\tcpu_time\n12.5\t0:00:12\t11.0\n")
-            records.append({"point": point, "seed": seed, "stop": "plateau", "meta": folder / "meta.json",
-                            "sample": folder / "sample.json", "slip": folder / "slip.json",
-                            "profile": folder / "profile.csv", "deposit_benchmark": folder / "deposit.tsv",
-                            "translate_benchmark": folder / "translate.tsv"})
+            records.append(
+                {
+                    "point": point,
+                    "seed": seed,
+                    "stop": "plateau",
+                    "meta": folder / "meta.json",
+                    "sample": folder / "sample.json",
+                    "slip": folder / "slip.json",
+                    "profile": folder / "profile.csv",
+                    "deposit_benchmark": folder / "deposit.tsv",
+                    "translate_benchmark": folder / "translate.tsv",
+                }
+            )
     table, points, recommendation = fs.study_tables(records, study, levels, 8.5, 15.2)
     assert len(table) == 4 and table["wall_s"].tolist() == [25.0] * 4
     assert table["particle_steps"].tolist() == [1000 * 10_000 + 1000 * 5000] * 4
@@ -191,8 +265,10 @@ def test_study_tables_from_files(tmp_path):
     calibrated = {**study, "rankine_phi": None}
     _, points_30, recommendation_30 = fs.study_tables(records, calibrated, levels, 8.5, 15.2, rankine_phi_deg=30.0)
     assert recommendation_30["rankine_phi_deg"] == 30.0
-    fraction = {name: frame.set_index("point").loc["cheap", "sigma_x_rms_frac_rankine"]
-                for name, frame in (("16.2", points), ("30", points_30))}
+    fraction = {
+        name: frame.set_index("point").loc["cheap", "sigma_x_rms_frac_rankine"]
+        for name, frame in (("16.2", points), ("30", points_30))
+    }
     ratio = fraction["30"] / fraction["16.2"]
     assert ratio == pytest.approx(fs.rankine_sigma_x_kPa(9.0, 1.0, 16.2) / fs.rankine_sigma_x_kPa(9.0, 1.0, 30.0))
     with pytest.raises(ValueError, match="rankine_phi"):
@@ -215,10 +291,23 @@ def test_a_noisy_point_is_judged_by_its_own_scatter_and_a_quiet_biased_one_is_no
     for point, scatter, bias in (("ref", 0.5, 0.0), ("coarse", 5.0, 2.0), ("quiet_biased", 0.5, 2.0)):
         for seed, offset in zip((1, 2, 3), offsets):
             value = bias + scatter * offset
-            rows.append({"point": point, "seed": seed, "E_h_kN_per_m": 100.0 + value, "h0_over_H": 0.4,
-                         "theta_deg": 60.0, "particle_steps": {"ref": 9e8, "coarse": 1e8, "quiet_biased": 2e8}[point],
-                         "wall_s": 1.0, "cpu_s": 1.0, "engine_wall_s": 1.0, "contacts_per_zone_mean": 3.0,
-                         "inertial_number": 1e-5, "n_particles": 100, "plateau_reached": True})
+            rows.append(
+                {
+                    "point": point,
+                    "seed": seed,
+                    "E_h_kN_per_m": 100.0 + value,
+                    "h0_over_H": 0.4,
+                    "theta_deg": 60.0,
+                    "particle_steps": {"ref": 9e8, "coarse": 1e8, "quiet_biased": 2e8}[point],
+                    "wall_s": 1.0,
+                    "cpu_s": 1.0,
+                    "engine_wall_s": 1.0,
+                    "contacts_per_zone_mean": 3.0,
+                    "inertial_number": 1e-5,
+                    "n_particles": 100,
+                    "plateau_reached": True,
+                }
+            )
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
     table = pd.DataFrame(rows)
     points = fs.point_summary(table, np.stack(profiles), "ref", np.full(4, 10.0)).set_index("point")
@@ -233,8 +322,12 @@ def test_a_noisy_point_is_judged_by_its_own_scatter_and_a_quiet_biased_one_is_no
 
 
 def test_a_one_seed_point_borrows_the_scatter_of_multi_seed_points_of_its_packing_size():
-    scatter, source = fs.stand_in_scatter([5.0, 3.0, np.nan, np.nan, 0.5], [3, 3, 1, 1, 3],
-                                          [1294, 1300, 1290, 457, 2925], ["a", "b", "one", "coarse", "ref"])
+    scatter, source = fs.stand_in_scatter(
+        [5.0, 3.0, np.nan, np.nan, 0.5],
+        [3, 3, 1, 1, 3],
+        [1294, 1300, 1290, 457, 2925],
+        ["a", "b", "one", "coarse", "ref"],
+    )
     assert scatter[:2].tolist() == [5.0, 3.0] and scatter[4] == 0.5
     assert scatter[2] == pytest.approx(np.sqrt((25 + 9) / 2))  # pooled variance of a and b
     assert source[2] == "pooled: a, b" and source[0] == "own"
@@ -247,10 +340,23 @@ def test_point_summary_judges_a_one_seed_point_by_the_scatter_of_its_packing_siz
     runs = [("ref", 0.5, 0.0, 3000, (1, 2, 3)), ("coarse", 5.0, 0.0, 1000, (1, 2, 3)), ("one", 0.0, 6.0, 1010, (1,))]
     for point, scatter, bias, discs, seeds in runs:
         for seed, offset in zip(seeds, offsets):
-            rows.append({"point": point, "seed": seed, "E_h_kN_per_m": 100.0 + bias + scatter * offset, "h0_over_H": 0.4,
-                         "theta_deg": 60.0, "particle_steps": 1e8, "wall_s": 1.0, "cpu_s": 1.0, "engine_wall_s": 1.0,
-                         "contacts_per_zone_mean": 3.0, "inertial_number": 1e-5, "n_particles": discs,
-                         "plateau_reached": True})
+            rows.append(
+                {
+                    "point": point,
+                    "seed": seed,
+                    "E_h_kN_per_m": 100.0 + bias + scatter * offset,
+                    "h0_over_H": 0.4,
+                    "theta_deg": 60.0,
+                    "particle_steps": 1e8,
+                    "wall_s": 1.0,
+                    "cpu_s": 1.0,
+                    "engine_wall_s": 1.0,
+                    "contacts_per_zone_mean": 3.0,
+                    "inertial_number": 1e-5,
+                    "n_particles": discs,
+                    "plateau_reached": True,
+                }
+            )
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
     points = fs.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0)).set_index("point")
     # One seed scattering like 'coarse' (5 kN/m) against the reference's mean: sqrt(25 + 0.25 / 3).
@@ -267,10 +373,23 @@ def test_the_figures_need_small_errors_not_only_a_wide_noise_floor():
     rows, profiles = [], []
     for point, scatter, bias, cost in (("ref", 0.5, 0.0, 9e8), ("noisy", 6.0, 6.0, 1e8)):
         for seed, offset in zip((1, 2, 3), offsets):
-            rows.append({"point": point, "seed": seed, "E_h_kN_per_m": 100.0 + bias + scatter * offset, "h0_over_H": 0.4,
-                         "theta_deg": 60.0, "particle_steps": cost, "wall_s": 1.0, "cpu_s": 1.0, "engine_wall_s": 1.0,
-                         "contacts_per_zone_mean": 3.0, "inertial_number": 1e-5, "n_particles": 1000,
-                         "plateau_reached": True})
+            rows.append(
+                {
+                    "point": point,
+                    "seed": seed,
+                    "E_h_kN_per_m": 100.0 + bias + scatter * offset,
+                    "h0_over_H": 0.4,
+                    "theta_deg": 60.0,
+                    "particle_steps": cost,
+                    "wall_s": 1.0,
+                    "cpu_s": 1.0,
+                    "engine_wall_s": 1.0,
+                    "contacts_per_zone_mean": 3.0,
+                    "inertial_number": 1e-5,
+                    "n_particles": 1000,
+                    "plateau_reached": True,
+                }
+            )
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
     points = fs.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0))
     noisy = points.set_index("point").loc["noisy"]
@@ -279,15 +398,33 @@ def test_the_figures_need_small_errors_not_only_a_wide_noise_floor():
 
 
 def _run_files(resultant_height_m, spec):
-    meta = {"n_particles": 10, "steps": {"total": 100}, "dt_s": 1e-4, "spec": {"wall_speed_m_s": 1e-3},
-            "inertial_number": 1e-5, "plateau": {"reached": False}, "K0": 0.7,
-            "wall_force_relaxed_kN_per_m": 0.0, "wall_force_end_of_motion_kN_per_m": 0.0,
-            "relaxed": {"retaining": {"resultant_height_m": resultant_height_m}}, "timing": {"wall_clock_s": 1.0}}
-    sample = {"radius_min_m": 0.03, "radius_max_m": 0.05, "steps": 50, "n_particles": 10, "n_cushion": 1,
-              "layer_counts": [9], "phase_steps": [{"phase": "layer 1/1", "steps": 50}],
-              "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": 1.0}, "spec": spec}
-    profile = pd.DataFrame({"wall": "retaining", "zone": [0], "z_centre_m": [1.0], "sigma_x_kPa": [1.0],
-                            "contacts": [0]})
+    meta = {
+        "n_particles": 10,
+        "steps": {"total": 100},
+        "dt_s": 1e-4,
+        "spec": {"wall_speed_m_s": 1e-3},
+        "inertial_number": 1e-5,
+        "plateau": {"reached": False},
+        "K0": 0.7,
+        "wall_force_relaxed_kN_per_m": 0.0,
+        "wall_force_end_of_motion_kN_per_m": 0.0,
+        "relaxed": {"retaining": {"resultant_height_m": resultant_height_m}},
+        "timing": {"wall_clock_s": 1.0},
+    }
+    sample = {
+        "radius_min_m": 0.03,
+        "radius_max_m": 0.05,
+        "steps": 50,
+        "n_particles": 10,
+        "n_cushion": 1,
+        "layer_counts": [9],
+        "phase_steps": [{"phase": "layer 1/1", "steps": 50}],
+        "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": 1.0},
+        "spec": spec,
+    }
+    profile = pd.DataFrame(
+        {"wall": "retaining", "zone": [0], "z_centre_m": [1.0], "sigma_x_kPa": [1.0], "contacts": [0]}
+    )
     return meta, sample, profile
 
 

@@ -11,9 +11,18 @@ from narrowbackfill import report
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 PUBLISHED = yaml.safe_load((ROOT / "config/paper.yaml").read_text())["dem_model"]
-ANGLES = pd.DataFrame({"scene": ["fig4_b1", "b3_phi20"], "b_m": [1.0, 3.0], "declared": ["phi = 36 deg", "phi = 20 deg"],
-                       "phi_declared_deg": [36.0, 20.0], "mu_s": [1.2, 0.1], "phi_deg": [36.0, 20.0],
-                       "phi_se_deg": [0.2, 0.1], "phi_source": ["calibration (peak)"] * 2})
+ANGLES = pd.DataFrame(
+    {
+        "scene": ["fig4_b1", "b3_phi20"],
+        "b_m": [1.0, 3.0],
+        "declared": ["phi = 36 deg", "phi = 20 deg"],
+        "phi_declared_deg": [36.0, 20.0],
+        "mu_s": [1.2, 0.1],
+        "phi_deg": [36.0, 20.0],
+        "phi_se_deg": [0.2, 0.1],
+        "phi_source": ["calibration (peak)"] * 2,
+    }
+)
 TABLE = pd.DataFrame({"mu_s": [0.1, 1.2], "sigma_3_max_abs_rel_deviation": [0.0011, 0.0023]})
 RUNS = pd.DataFrame({"stop": ["paper", "plateau", "paper"], "plateau_reached": [False, True, True]})
 
@@ -46,7 +55,10 @@ def test_differences_state_the_measured_friction_angles_and_plateaus():
     assert "held sigma_3 within 0.23%" in fill["why"]
     fast = copy.deepcopy(CONFIG)
     fast["dem"]["fidelities"]["default"]["biaxial"]["inertial_number"] = 1e-3
-    assert "is above" in items(report.differences_from_paper(fast, PUBLISHED, ANGLES, RUNS))["friction angle of the fill"]["why"]
+    assert (
+        "is above"
+        in items(report.differences_from_paper(fast, PUBLISHED, ANGLES, RUNS))["friction angle of the fill"]["why"]
+    )
     assert "not stated" in rows["preparation"]["paper"] and "reading" in rows["preparation"]["why"]
 
 
@@ -59,7 +71,9 @@ def test_differences_name_the_paper_widths_left_out_of_figure_5():
     fewer = copy.deepcopy(CONFIG)
     fewer["dem"]["figures"]["width_scenes"] = ["b2_phi30", "b3_phi30", "b4_phi30", "b6_phi30", "b8_phi30"]
     rows = items(report.differences_from_paper(fewer, PUBLISHED, ANGLES, RUNS))
-    assert rows["Figure 5 widths"]["here"] == "2, 3, 4, 6, 8 m" and "b = 5, 7 m left out" in rows["Figure 5 widths"]["why"]
+    assert (
+        rows["Figure 5 widths"]["here"] == "2, 3, 4, 6, 8 m" and "b = 5, 7 m left out" in rows["Figure 5 widths"]["why"]
+    )
 
 
 def test_scene_rows_name_the_figures_that_show_each_scene():

@@ -12,9 +12,9 @@ import pytest
 import yaml
 from hypothesis import given
 from hypothesis import strategies as st
+from test_workflow import copy_project
 
 from narrowbackfill import resources, scenes
-from test_workflow import copy_project
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
@@ -40,11 +40,14 @@ def biaxial(name, mu_s=1.5, pressure=20.0):
 
 # --- the spec shape -------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("name", FIDELITIES)
 def test_every_estimate_reads_the_specs_the_workflow_builds(name):
-    for estimate in (resources.deposit_resources(deposit(name, 3.0)),
-                     resources.translate_resources(deposit(name, 3.0), translate(name, 3.0)),
-                     resources.biaxial_resources(biaxial(name))):
+    for estimate in (
+        resources.deposit_resources(deposit(name, 3.0)),
+        resources.translate_resources(deposit(name, 3.0), translate(name, 3.0)),
+        resources.biaxial_resources(biaxial(name)),
+    ):
         assert set(estimate) == {"runtime", "mem_mb", "particles", "steps"}
         assert all(isinstance(value, int) and value > 0 for value in estimate.values()), estimate
 
@@ -53,8 +56,9 @@ def test_a_translation_with_a_fixed_wall_speed_uses_it():
     settings = translate("paper", 3.0)
     assert settings["wall_speed"] == 1.0e-4 and resources.wall_speed(deposit("paper", 3.0), settings) == 1.0e-4
     faster = dict(settings, wall_speed=1.0e-3)
-    assert resources.translate_steps(deposit("paper", 3.0), faster) < resources.translate_steps(deposit("paper", 3.0),
-                                                                                                 settings)
+    assert resources.translate_steps(deposit("paper", 3.0), faster) < resources.translate_steps(
+        deposit("paper", 3.0), settings
+    )
 
 
 def test_the_speed_from_the_inertial_number_is_the_one_of_the_translate_spec():
@@ -76,13 +80,21 @@ def test_bad_input_is_refused_with_its_value():
 
 # --- particle counts ------------------------------------------------------------------------
 
+
 def test_mean_disc_area_of_equal_radii_is_the_disc_area():
-    assert resources.mean_disc_area(0.04, 0.04) == pytest.approx(math.pi * 0.04 ** 2)
+    assert resources.mean_disc_area(0.04, 0.04) == pytest.approx(math.pi * 0.04**2)
 
 
 # (fidelity, width or None for the biaxial cell, discs counted by the runs)
-MEASURED_COUNTS = [("default", 1.0, 589), ("default", 3.0, 1830), ("default", 8.0, 4891), ("smoke", 1.0, 212),
-                   ("smoke", 8.0, 1057), ("default", None, 1036), ("smoke", None, 499)]
+MEASURED_COUNTS = [
+    ("default", 1.0, 589),
+    ("default", 3.0, 1830),
+    ("default", 8.0, 4891),
+    ("smoke", 1.0, 212),
+    ("smoke", 8.0, 1057),
+    ("default", None, 1036),
+    ("smoke", None, 499),
+]
 
 
 @pytest.mark.parametrize("name, b, measured", MEASURED_COUNTS)
@@ -99,12 +111,13 @@ def test_particle_count_grows_with_the_area(area, factor):
 
 # --- monotone in particle count, and in the fidelity -----------------------------------------
 
+
 @given(st.floats(1e3, 1e12), st.floats(1.0, 100.0), st.sampled_from(sorted(resources.COST_S_PER_PARTICLE_STEP)))
 def test_runtime_grows_with_particle_steps(particle_steps, factor, stage):
     assert resources.runtime_minutes(particle_steps * factor, stage) >= resources.runtime_minutes(particle_steps, stage)
 
 
-@given(st.integers(1, 10 ** 7), st.integers(0, 10 ** 7))
+@given(st.integers(1, 10**7), st.integers(0, 10**7))
 def test_memory_grows_with_particles(particles, more):
     assert resources.memory_mb(particles + more) >= resources.memory_mb(particles)
 
@@ -121,14 +134,20 @@ def test_wider_scenes_ask_for_more(name):
 
 def test_estimates_scale_with_the_fidelity():
     for b in (1.0, 3.0, 8.0):
-        jobs = {name: (resources.deposit_resources(deposit(name, b)),
-                       resources.translate_resources(deposit(name, b), translate(name, b)))
-                for name in FIDELITIES}
+        jobs = {
+            name: (
+                resources.deposit_resources(deposit(name, b)),
+                resources.translate_resources(deposit(name, b), translate(name, b)),
+            )
+            for name in FIDELITIES
+        }
         for cheap, dear in zip(FIDELITIES, FIDELITIES[1:]):
             for kind in (0, 1):
                 assert jobs[dear][kind]["particles"] > jobs[cheap][kind]["particles"]
-                assert jobs[dear][kind]["particles"] * jobs[dear][kind]["steps"] > \
-                    jobs[cheap][kind]["particles"] * jobs[cheap][kind]["steps"]
+                assert (
+                    jobs[dear][kind]["particles"] * jobs[dear][kind]["steps"]
+                    > jobs[cheap][kind]["particles"] * jobs[cheap][kind]["steps"]
+                )
                 assert jobs[dear][kind]["runtime"] >= jobs[cheap][kind]["runtime"]
         # the paper's wall speed (1e-4 m/s) makes its translation hours, not minutes
         assert jobs["paper"][1]["runtime"] > 10 * jobs["default"][1]["runtime"]
@@ -139,11 +158,14 @@ def test_estimates_scale_with_the_fidelity():
 
 def test_one_number_does_not_fit_all():
     runtimes = {resources.deposit_resources(deposit("default", b))["runtime"] for b in (1.0, 3.0, 8.0)}
-    runtimes |= {resources.translate_resources(deposit("paper", b), translate("paper", b))["runtime"] for b in (1.0, 8.0)}
+    runtimes |= {
+        resources.translate_resources(deposit("paper", b), translate("paper", b))["runtime"] for b in (1.0, 8.0)
+    }
     assert len(runtimes) == 5
 
 
 # --- floors ---------------------------------------------------------------------------------
+
 
 def test_small_jobs_get_the_floors():
     assert resources.runtime_minutes(0, "deposit") == resources.RUNTIME_FLOOR_MIN
@@ -162,9 +184,15 @@ def test_memory_is_whole_blocks_of_64_mb():
 # Wall-clock seconds measured by the default build on this machine (results/benchmarks/): the
 # slowest jobs of each kind, at the widths that bracket the scenes.
 MEASURED_SECONDS = [
-    ("deposit", 1.0, None, 22.5), ("deposit", 3.0, None, 105.9), ("deposit", 8.0, None, 403.1),
-    ("translate", 1.0, "plateau", 64.8), ("translate", 3.0, "plateau", 111.0), ("translate", 8.0, "plateau", 111.9),
-    ("translate", 8.0, "paper", 24.2), ("biaxial", 10.0, None, 205.3), ("biaxial", 20.0, None, 106.8),
+    ("deposit", 1.0, None, 22.5),
+    ("deposit", 3.0, None, 105.9),
+    ("deposit", 8.0, None, 403.1),
+    ("translate", 1.0, "plateau", 64.8),
+    ("translate", 3.0, "plateau", 111.0),
+    ("translate", 8.0, "plateau", 111.9),
+    ("translate", 8.0, "paper", 24.2),
+    ("biaxial", 10.0, None, 205.3),
+    ("biaxial", 20.0, None, 106.8),
     ("biaxial", 40.0, None, 82.6),
 ]
 
@@ -184,21 +212,41 @@ def test_the_runtime_covers_the_measured_jobs_with_margin(kind, value, stop, sec
 
 # --- wiring into the rules -----------------------------------------------------------------
 
+
 @pytest.mark.workflow
 def test_the_dem_rules_ask_for_the_estimates(tmp_path):
     """A dry run of the default build (in a copy of the project) lists each DEM job's
     runtime and mem_mb; the local profile sets no limit on them."""
     copy_project(tmp_path)
-    completed = subprocess.run([sys.executable, "-m", "snakemake", "--workflow-profile", "workflow/profiles/default",
-                                "--cores", "2", "-n", "--forceall", "--config", "fidelity=default"], cwd=tmp_path,
-                               capture_output=True, text=True)
+    completed = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "--workflow-profile",
+            "workflow/profiles/default",
+            "--cores",
+            "2",
+            "-n",
+            "--forceall",
+            "--config",
+            "fidelity=default",
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
     assert completed.returncode == 0, completed.stderr
     blocks = re.split(r"\n(?=rule \w+:)", completed.stdout)
     seen = set()
     for block in blocks:
         rule = re.match(r"rule (\w+):", block)
-        if rule is None or rule.group(1) not in ("dem_deposit", "dem_translate", "calibration_biaxial",
-                                                 "calibration_sample"):
+        if rule is None or rule.group(1) not in (
+            "dem_deposit",
+            "dem_translate",
+            "calibration_biaxial",
+            "calibration_sample",
+        ):
             continue
         wildcards = dict(re.findall(r"(\w+)=([^,\s]+)", re.search(r"wildcards: (.*)", block).group(1)))
         runtime = int(re.search(r"\bruntime=(\d+)", block).group(1))
@@ -210,12 +258,14 @@ def test_the_dem_rules_ask_for_the_estimates(tmp_path):
         elif name == "dem_translate":
             scene = DEM["scenes"][wildcards["scene"]]
             expected = resources.translate_resources(
-                deposit("default", scene["b"]), scenes.translate_settings(DEM, fidelity("default"), scene,
-                                                                          wildcards["stop"]))
+                deposit("default", scene["b"]),
+                scenes.translate_settings(DEM, fidelity("default"), scene, wildcards["stop"]),
+            )
         elif name == "calibration_sample":
             pressure = float(wildcards["sample"][1:].split("_seed")[0])
             expected = resources.biaxial_sample_resources(
-                scenes.biaxial_sample_spec(DEM, fidelity("default"), pressure, 1))
+                scenes.biaxial_sample_spec(DEM, fidelity("default"), pressure, 1)
+            )
         else:
             mu, rest = wildcards["test"][2:].split("_p")
             expected = resources.biaxial_resources(biaxial("default", float(mu), float(rest.split("_seed")[0])))

@@ -51,8 +51,9 @@ def test_drawn_layers_are_in_equilibrium_with_the_solved_stress(case):
         step = 1e-5
         sigma = [float(analytic.vertical_stress(z + sign * step, **case)) for sign in (-1.0, 1.0)]
         numeric = layer._replace(dsigma_z_dz=(sigma[1] - sigma[0]) / (2 * step))
-        horizontal, vertical = schematics.layer_residuals(numeric, case["gamma"], case["phi"], case["delta"],
-                                                          float(solution.theta_deg))
+        horizontal, vertical = schematics.layer_residuals(
+            numeric, case["gamma"], case["phi"], case["delta"], float(solution.theta_deg)
+        )
         scale = case["gamma"] * layer.width
         assert abs(horizontal) < 1e-9 * layer.sigma_x + 1e-12
         assert abs(vertical) < 1e-5 * scale
@@ -61,7 +62,9 @@ def test_drawn_layers_are_in_equilibrium_with_the_solved_stress(case):
 def test_slip_plane_carries_the_limit_friction():
     normal, shear = schematics.slip_plane_stresses(30.0, 30.0, 60.0)
     assert shear / normal == pytest.approx(np.tan(np.radians(30.0)))
-    assert normal == pytest.approx(30.0 * np.tan(np.radians(60.0)) / (np.tan(np.radians(60.0)) - np.tan(np.radians(30.0))))
+    assert normal == pytest.approx(
+        30.0 * np.tan(np.radians(60.0)) / (np.tan(np.radians(60.0)) - np.tan(np.radians(30.0)))
+    )
 
 
 def test_schematic_is_plain_json_with_the_case_solution():

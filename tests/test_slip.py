@@ -20,12 +20,22 @@ CUSHION = 0.5
 WALL = 0.0085
 
 
-def make_field(b, theta_deg=60.0, start=0.0, seed=0, noise=0.1, surface_rattlers=0.05,
-               bulk_rattlers=0.0, kind="block", ramp_m=None, solid_fraction=0.85):
+def make_field(
+    b,
+    theta_deg=60.0,
+    start=0.0,
+    seed=0,
+    noise=0.1,
+    surface_rattlers=0.05,
+    bulk_rattlers=0.0,
+    kind="block",
+    ramp_m=None,
+    solid_fraction=0.85,
+):
     """Synthetic field.npz content (see the module docstring)."""
     rng = np.random.default_rng(seed)
     r_min, r_max = 0.03, 0.05
-    mean_sq = (r_min ** 2 + r_min * r_max + r_max ** 2) / 3.0
+    mean_sq = (r_min**2 + r_min * r_max + r_max**2) / 3.0
     n = int(solid_fraction * b * (H + CUSHION) / (math.pi * mean_sq))
     radius = rng.uniform(r_min, r_max, n)
     x = rng.uniform(radius, b - radius)
@@ -67,9 +77,15 @@ def make_field(b, theta_deg=60.0, start=0.0, seed=0, noise=0.1, surface_rattlers
     if bulk_rattlers:
         bulk = np.flatnonzero(~fixed)
         scramble(rng.choice(bulk, int(bulk_rattlers * len(bulk)), replace=False))
-    return {"id": np.arange(n), "position0": np.c_[x, y], "displacement": u,
-            "radius": radius, "fixed": fixed, "layer": np.zeros(n, dtype=np.int64),
-            "wall_displacement": WALL}
+    return {
+        "id": np.arange(n),
+        "position0": np.c_[x, y],
+        "displacement": u,
+        "radius": radius,
+        "fixed": fixed,
+        "layer": np.zeros(n, dtype=np.int64),
+        "wall_displacement": WALL,
+    }
 
 
 def extract(field, b, **kwargs):
@@ -83,14 +99,13 @@ def true_end(b, theta_deg, start):
 
 # --- small functions ------------------------------------------------------------------
 
+
 def test_classify_moving_threshold_and_component():
     u = np.array([[-0.0085, 0.0], [-0.004, 0.0], [0.0, -0.005], [0.0, 0.0], [0.002, 0.0]])
     assert slip.classify_moving(u, 0.0085).tolist() == [True, False, True, False, False]
-    assert slip.classify_moving(u, 0.0085, threshold=0.4).tolist() == [True, True, True, False,
-                                                                        False]
+    assert slip.classify_moving(u, 0.0085, threshold=0.4).tolist() == [True, True, True, False, False]
     # towards the wall only: settling (-y) and motion away from the wall do not count
-    assert slip.classify_moving(u, 0.0085, component="x").tolist() == [True, False, False,
-                                                                        False, False]
+    assert slip.classify_moving(u, 0.0085, component="x").tolist() == [True, False, False, False, False]
     s = slip.normalised_displacement(u, 0.0085)
     assert s[0] == pytest.approx(1.0)
 
@@ -198,8 +213,7 @@ def test_one_metre_fill_within_its_uncertainty(theta):
 
 
 def test_more_noise_and_bulk_rattlers():
-    field = make_field(3.0, 60.0, 0.5, seed=5, noise=0.2, surface_rattlers=0.1,
-                       bulk_rattlers=0.02)
+    field = make_field(3.0, 60.0, 0.5, seed=5, noise=0.2, surface_rattlers=0.1, bulk_rattlers=0.02)
     result = extract(field, 3.0)
     assert result["found"], result["reason"]
     assert abs(result["theta_deg"] - 60.0) < 0.5
@@ -265,6 +279,7 @@ def test_diffuse_but_localised_band_is_found():
 
 # --- no surface -------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("b", [1.0, 4.0, 8.0])
 def test_gradient_in_x_is_not_a_surface(b):
     result = extract(make_field(b, kind="xgradient", seed=11), b)
@@ -281,8 +296,7 @@ def test_smooth_gradient_across_the_line_is_not_a_surface(b):
     result = extract(make_field(b, 60.0, kind="ramp", ramp_m=3.0, seed=12), b)
     assert not result["found"]
     assert "contrast" in result["reason"]
-    assert result["checks"] == {"converged": True, "theta_range": True, "accuracy": True,
-                                "contrast": False}
+    assert result["checks"] == {"converged": True, "theta_range": True, "accuracy": True, "contrast": False}
     assert result["fit"]["theta_deg"] == pytest.approx(60.0, abs=2.0)  # kept for diagnosis
 
 
@@ -301,8 +315,9 @@ def test_random_classes_are_not_a_surface():
     field = make_field(4.0, seed=15)
     rng = np.random.default_rng(15)
     n = len(field["radius"])
-    field["displacement"] = (np.where(rng.random((n, 1)) < 0.5, [[-WALL, 0.0]], [[0.0, 0.0]])
-                             + rng.normal(0.0, 0.1 * WALL, (n, 2)))
+    field["displacement"] = np.where(rng.random((n, 1)) < 0.5, [[-WALL, 0.0]], [[0.0, 0.0]]) + rng.normal(
+        0.0, 0.1 * WALL, (n, 2)
+    )
     result = extract(field, 4.0)
     assert not result["found"]
     assert result["checks"]["accuracy"] is False
@@ -318,6 +333,7 @@ def test_too_few_particles():
 
 
 # --- uncertainty, determinism, output ----------------------------------------------------
+
 
 def test_threshold_sensitivity_enters_the_uncertainty():
     """A transition widening upwards: each threshold reads a line of another angle.
@@ -359,21 +375,34 @@ def test_result_is_plain_json():
     result = extract(make_field(3.0, 60.0, seed=19), 3.0)
     text = json.dumps(result, allow_nan=False)
     assert _plain(json.loads(text)) and _plain(result)
-    for key in ("found", "reason", "theta_deg", "theta_uncertainty_deg", "start_height_m",
-                "end_height_m", "ends_on", "quality", "counts", "threshold", "method",
-                "criterion", "uncertainty", "parameters"):
+    for key in (
+        "found",
+        "reason",
+        "theta_deg",
+        "theta_uncertainty_deg",
+        "start_height_m",
+        "end_height_m",
+        "ends_on",
+        "quality",
+        "counts",
+        "threshold",
+        "method",
+        "criterion",
+        "uncertainty",
+        "parameters",
+    ):
         assert key in result
     counts = result["counts"]
     assert counts["used"] == counts["moving"] + counts["stationary"]
     assert counts["total"] == counts["used"] + counts["excluded"]
-    assert counts["excluded"] == sum(counts[k] or 0 for k in (
-        "fixed", "nonfinite", "outside_fill", "surface_band", "low_contacts", "rattler"))
+    assert counts["excluded"] == sum(
+        counts[k] or 0 for k in ("fixed", "nonfinite", "outside_fill", "surface_band", "low_contacts", "rattler")
+    )
     assert result["threshold"] == slip.DEFAULT_THRESHOLD == 0.5
 
 
 def test_no_bootstrap_and_no_sensitivity():
-    result = extract(make_field(3.0, 60.0, seed=20), 3.0, n_bootstrap=0,
-                     threshold_sensitivity=())
+    result = extract(make_field(3.0, 60.0, seed=20), 3.0, n_bootstrap=0, threshold_sensitivity=())
     assert result["found"]
     assert result["theta_uncertainty_deg"] == 0.0
     assert result["uncertainty"]["n_bootstrap"] == 0
@@ -382,8 +411,7 @@ def test_no_bootstrap_and_no_sensitivity():
 def test_load_field_round_trip(tmp_path):
     field = make_field(3.0, 60.0, seed=21)
     path = tmp_path / "field.npz"
-    np.savez(path, **{k: (np.float64(v) if k == "wall_displacement" else v)
-                      for k, v in field.items()})
+    np.savez(path, **{k: (np.float64(v) if k == "wall_displacement" else v) for k, v in field.items()})
     loaded = slip.load_field(path)
     assert isinstance(loaded["wall_displacement"], float)
     assert loaded["wall_displacement"] == WALL
@@ -401,6 +429,7 @@ def test_nonfinite_particles_are_excluded():
 
 
 # --- diffuse bands ---------------------------------------------------------------------------
+
 
 def test_band_width_of_a_linear_ramp_is_half_the_ramp():
     rng = np.random.default_rng(3)

@@ -12,8 +12,25 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-FIGURES = ("fig02", "fig03", "fig04", "fig05", "fig05b", "fig06", "fig06b", "fig07", "fig08", "fig09", "fig10",
-           "fig11", "fig12", "fig13", "fig14", "figS1", "figS2")
+FIGURES = (
+    "fig02",
+    "fig03",
+    "fig04",
+    "fig05",
+    "fig05b",
+    "fig06",
+    "fig06b",
+    "fig07",
+    "fig08",
+    "fig09",
+    "fig10",
+    "fig11",
+    "fig12",
+    "fig13",
+    "fig14",
+    "figS1",
+    "figS2",
+)
 PROJECT_FILES = ("Snakefile", "config", "workflow", "profiles", "notebooks", "report", "src", "environment.lock")
 
 pytestmark = pytest.mark.workflow
@@ -23,16 +40,21 @@ def copy_project(destination: Path) -> Path:
     for name in PROJECT_FILES:
         source = ROOT / name
         if source.is_dir():
-            shutil.copytree(source, destination / name,
-                            ignore=shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints"))
+            shutil.copytree(
+                source, destination / name, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints")
+            )
         else:
             shutil.copy2(source, destination / name)
     return destination
 
 
 def snakemake(directory: Path, *arguments, check=True):
-    completed = subprocess.run([*SNAKEMAKE, "--workflow-profile", "workflow/profiles/default", "--cores", "2", *arguments], cwd=directory,
-                               capture_output=True, text=True)
+    completed = subprocess.run(
+        [*SNAKEMAKE, "--workflow-profile", "workflow/profiles/default", "--cores", "2", *arguments],
+        cwd=directory,
+        capture_output=True,
+        text=True,
+    )
     if check and completed.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(arguments)} failed:\n{completed.stdout}\n{completed.stderr}")
     return completed
@@ -68,8 +90,9 @@ def test_lint_reports_nothing(tmp_path):
 
 def test_plain_snakemake_from_the_root_uses_the_default_profile(tmp_path):
     directory = copy_project(tmp_path)
-    completed = subprocess.run([*SNAKEMAKE, "-n", "--cores", "2", "--quiet", "rules"], cwd=directory,
-                               capture_output=True, text=True)
+    completed = subprocess.run(
+        [*SNAKEMAKE, "-n", "--cores", "2", "--quiet", "rules"], cwd=directory, capture_output=True, text=True
+    )
     assert completed.returncode == 0, completed.stderr
     assert "Using workflow specific profile profiles/default" in completed.stdout + completed.stderr
 
@@ -88,17 +111,21 @@ def test_dry_run_builds_the_whole_dag(tmp_path):
     assert jobs["dem_translate"] == jobs["slip"] == 2 * len(scenes) * len(seeds) and jobs["dem_summary"] == 1
     assert jobs["dem_ensemble"] == 1
     assert jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(
-        calibration["seeds"])
+        calibration["seeds"]
+    )
     # one compressed sample per pressure and seed serves the tests of every mu_s
     assert jobs["calibration_sample"] == len(calibration["pressures"]) * len(calibration["seeds"])
     assert jobs["calibration_table"] == 1 and jobs["scene_angles"] == 1
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"analytic": {"study": {"phi": 95}}}, "analytic.study.phi = 95: allowed range (0, 90) deg"),
-    ({"analytic": {"study": {"b": -2}}}, "analytic.study.b = -2: allowed range (0, 1000] m"),
-    ({"analytic": {"stduy": {}}}, "analytic.stduy: unknown key"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"analytic": {"study": {"phi": 95}}}, "analytic.study.phi = 95: allowed range (0, 90) deg"),
+        ({"analytic": {"study": {"b": -2}}}, "analytic.study.b = -2: allowed range (0, 1000] m"),
+        ({"analytic": {"stduy": {}}}, "analytic.stduy: unknown key"),
+    ],
+)
 def test_bad_config_fails_before_any_job(tmp_path, change, message):
     directory = copy_project(tmp_path)
     config = yaml.safe_load((directory / "config/config.yaml").read_text())
@@ -170,8 +197,16 @@ def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
     # not its deposit, not the calibration, not the other scenes and not the analytical stage.
     seeds = config["dem"]["fidelities"]["smoke"]["seeds"]
     assert jobs["dem_translate"] == 2 * len(seeds) and jobs["slip"] == 2 * len(seeds) and jobs["dem_ensemble"] == 1
-    assert not {"dem_deposit", "calibration_sample", "calibration_biaxial", "calibration_table", "analytic_case", "analytic_sweep",
-                "analytic_location", "analytic_table2"} & set(jobs)
+    assert not {
+        "dem_deposit",
+        "calibration_sample",
+        "calibration_biaxial",
+        "calibration_table",
+        "analytic_case",
+        "analytic_sweep",
+        "analytic_location",
+        "analytic_table2",
+    } & set(jobs)
 
 
 def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path):
@@ -193,12 +228,26 @@ def test_dem_rules_write_every_documented_output(built):
     run = built / "results/dem/smoke/scenes/fig4_b1/seed1"
     for stop in ("paper", "plateau"):
         profile = pd.read_csv(run / stop / "profile.csv")
-        assert list(profile.columns) == ["wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa",
-                                         "tau_kPa", "contacts"]
+        assert list(profile.columns) == [
+            "wall",
+            "zone",
+            "z_top_m",
+            "z_bottom_m",
+            "z_centre_m",
+            "sigma_x_kPa",
+            "tau_kPa",
+            "contacts",
+        ]
         assert set(profile["wall"]) == {"retaining", "stable"} and len(profile) == 2 * 20
         history = pd.read_csv(run / stop / "history.csv")
-        assert {"wall_displacement_m", "wall_force_kN_per_m", "resultant_height_m", "phase",
-                "sigma_x_kPa_zone00", "sigma_x_kPa_zone19"} <= set(history.columns)
+        assert {
+            "wall_displacement_m",
+            "wall_force_kN_per_m",
+            "resultant_height_m",
+            "phase",
+            "sigma_x_kPa_zone00",
+            "sigma_x_kPa_zone19",
+        } <= set(history.columns)
         assert set(history["phase"]) == {"at_rest", "moving", "relaxing"}
         meta = yaml.safe_load((run / stop / "meta.json").read_text())
         assert meta["complete"] and meta["n_particles"] > 100
@@ -253,12 +302,17 @@ def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
     (directory / "phi_scene.yaml").write_text(yaml.safe_dump(config))
     target = "results/dem/smoke/scenes/b3_phi28/seed1/paper/meta.json"
     output = snakemake(directory, target, "--configfile", "phi_scene.yaml", *SMOKE, "-n").stdout
-    jobs = {line.split()[0]: int(line.split()[1]) for line in output.splitlines()
-            if re.match(r"^[a-z_]+\s+\d+$", line.strip())}
+    jobs = {
+        line.split()[0]: int(line.split()[1])
+        for line in output.splitlines()
+        if re.match(r"^[a-z_]+\s+\d+$", line.strip())
+    }
     calibration = config["calibration"]
     seeds = config["dem"]["fidelities"]["smoke"]["biaxial"].get("seeds", calibration["seeds"])
-    assert jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(
-        seeds) and jobs["calibration_table"] == 1
+    assert (
+        jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(seeds)
+        and jobs["calibration_table"] == 1
+    )
     assert jobs["dem_translate"] == 1 and jobs["dem_deposit"] == 1
     assert "results/calibration/smoke/phi_of_mu.csv" in output
 
@@ -266,8 +320,18 @@ def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
 def test_slip_surfaces_of_the_smoke_runs_are_reported(built):
     for stop in ("paper", "plateau"):
         slip = yaml.safe_load((built / f"results/dem/smoke/scenes/b3_phi30/seed1/{stop}/slip.json").read_text())
-        assert {"found", "reason", "theta_deg", "theta_uncertainty_deg", "start_height_m", "end_height_m",
-                "ends_on", "quality", "counts", "threshold"} <= set(slip)
+        assert {
+            "found",
+            "reason",
+            "theta_deg",
+            "theta_uncertainty_deg",
+            "start_height_m",
+            "end_height_m",
+            "ends_on",
+            "quality",
+            "counts",
+            "threshold",
+        } <= set(slip)
         if slip["found"]:
             assert 5.0 < slip["theta_deg"] < 85.0 and slip["theta_uncertainty_deg"] >= 0.0
         else:

@@ -85,8 +85,11 @@ def arching_integrals(h, gamma, q, decay) -> tuple[np.ndarray, np.ndarray, np.nd
     of sigma_z (kN/m per unit K) and of sigma_z (h - z), the moment about z = h (kN m/m per
     unit K). One evaluation of the phi functions serves all three."""
     phi1, phi2, phi3 = phi_functions(decay * h)
-    return (gamma * h * phi1 + q * np.exp(-decay * h), gamma * h**2 * phi2 + q * h * phi1,
-            gamma * h**3 * phi3 + q * h**2 * phi2)
+    return (
+        gamma * h * phi1 + q * np.exp(-decay * h),
+        gamma * h**2 * phi2 + q * h * phi1,
+        gamma * h**3 * phi3 + q * h**2 * phi2,
+    )
 
 
 class _State(NamedTuple):
@@ -151,8 +154,9 @@ def vertical_stress(z, H, b, gamma, phi, delta, q=0.0) -> np.ndarray:
     p = -s.b0
     with np.errstate(divide="ignore", invalid="ignore"):
         r = np.clip((H - z) / s.wedge_height, 0.0, 1.0)
-    wedge = s.sigma_z_h * r**p + gamma * s.wedge_height * r ** np.minimum(p, 1.0) * \
-        np.where(r > 0, one_minus_power_over_exponent(r, np.abs(1.0 - p)), 0.0)
+    wedge = s.sigma_z_h * r**p + gamma * s.wedge_height * r ** np.minimum(p, 1.0) * np.where(
+        r > 0, one_minus_power_over_exponent(r, np.abs(1.0 - p)), 0.0
+    )
     # At the heel r^min(p,1) * (1/|1-p|) is 0 for p > 0 and 1 for p = 0 (Rankine: gamma u_h).
     wedge = np.where((r == 0) & (p == 0), s.sigma_z_h + gamma * s.wedge_height, wedge)
     return np.where(z <= s.h, upper, wedge)

@@ -15,17 +15,19 @@ failure line through the origin has q / p = sin(phi).
 from __future__ import annotations
 
 import math
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
-from narrowbackfill.dem import analysis as _analysis, spec as _spec
+from narrowbackfill.dem import analysis as _analysis
+from narrowbackfill.dem import spec as _spec
 
 SpecError = _spec.SpecError
 
 RESIDUAL_DEFINITION = (
     "mean of q/p (and of q and p) over the curve rows with axial strain in "
-    "[residual_from_fraction x axial_strain_max, axial_strain_max]; phi_deg = asin(mean q/p)")
+    "[residual_from_fraction x axial_strain_max, axial_strain_max]; phi_deg = asin(mean q/p)"
+)
 #: Width (axial strain) of the moving window the peak is read from: a single curve row
 #: fluctuates by about 0.01 in q/p (stick-slip, some 0.6 deg), so the largest row alone is
 #: biased high by the noise; the dense samples' peak is a plateau of about 0.5 % strain.
@@ -33,7 +35,8 @@ PEAK_WINDOW_STRAIN = 0.005
 PEAK_DEFINITION = (
     "the largest centred moving mean of q and p over the loaded curve rows within a window of "
     "PEAK_WINDOW_STRAIN axial strain (an odd number of rows, at least one); q_over_p = mean q / "
-    "mean p of that window, phi_deg = asin(q_over_p); raw_*: the single row with the largest q/p")
+    "mean p of that window, phi_deg = asin(q_over_p); raw_*: the single row with the largest q/p"
+)
 #: The fastest inertial number whose seed-mean peak phi lies within 0.5 deg of the peak at an
 #: eight times slower rate, at mu_s 0.3 and 1.0 (three seeds, 20 kPa, the default sample;
 #: tests/benchmarks/bench_biaxial_rate.py, the table in workflow/yade/BIAXIAL.md). At 1.0 the peak
@@ -41,82 +44,154 @@ PEAK_DEFINITION = (
 CONVERGED_INERTIAL_NUMBER = 6.25e-5
 INERTIAL_NUMBER_DEFINITION = (
     "I = strain_rate x d x sqrt(density / p), d = radius_min_m + radius_max_m (mean "
-    "diameter), p = confining pressure (Pa), density = particle density (kg/m3)")
+    "diameter), p = confining pressure (Pa), density = particle density (kg/m3)"
+)
 
 
 #: Keys of the biaxial spec (workflow/yade/biaxial.py). Ranges: see describe_range.
 BIAXIAL = {
-    "width_m": _spec.param(float, 0.0, 1000.0, lower_open=True,
-                  doc="target sample width after compression, m (paper 4.2); with "
-                      "height_m and porosity_guess it sets the number of discs"),
-    "height_m": _spec.param(float, 0.0, 1000.0, lower_open=True,
-                   doc="target sample height after compression, m (paper 8.4)"),
+    "width_m": _spec.param(
+        float,
+        0.0,
+        1000.0,
+        lower_open=True,
+        doc="target sample width after compression, m (paper 4.2); with "
+        "height_m and porosity_guess it sets the number of discs",
+    ),
+    "height_m": _spec.param(
+        float, 0.0, 1000.0, lower_open=True, doc="target sample height after compression, m (paper 8.4)"
+    ),
     "radius_min_m": _spec.param(float, 0.0, 1.0, lower_open=True, doc="smallest disc radius, m"),
     "radius_max_m": _spec.param(float, 0.0, 1.0, lower_open=True, doc="largest disc radius, m"),
     "seed": _spec.param(int, 0, 20_000_000, doc="random seed of the particle cloud"),
-    "mu_deposit": _spec.param(float, 0.0, 10.0,
-                     doc="grain-grain friction during the isotropic compression (as "
-                         "mu_deposit of the wall deposits)"),
+    "mu_deposit": _spec.param(
+        float,
+        0.0,
+        10.0,
+        doc="grain-grain friction during the isotropic compression (as mu_deposit of the wall deposits)",
+    ),
     "mu_s": _spec.param(float, 0.0, 10.0, doc="grain-grain friction during the axial loading"),
-    "kn_particle_N_m": _spec.param(float, 0.0, 1e12, lower_open=True,
-                          doc="particle normal stiffness (material value), N/m"),
-    "ks_particle_N_m": _spec.param(float, 0.0, 1e12, lower_open=True,
-                          doc="particle shear stiffness (material value), N/m"),
-    "confining_kPa": _spec.param(float, 0.0, 1e5, lower_open=True,
-                        doc="isotropic compression stress and constant lateral stress, kPa"),
-    "axial_strain_max": _spec.param(float, 0.0, 0.5, lower_open=True,
-                           doc="axial (engineering) strain at the end of loading"),
-    "strain_rate_1_s": _spec.param(float, 0.0, 10.0, lower_open=True, default=None,
-                          doc="axial true strain rate, 1/s (give this or inertial_number)"),
-    "inertial_number": _spec.param(float, 0.0, 0.1, lower_open=True, default=None,
-                          doc="inertial number that sets the strain rate (give this or "
-                              "strain_rate_1_s); see INERTIAL_NUMBER_DEFINITION"),
+    "kn_particle_N_m": _spec.param(
+        float, 0.0, 1e12, lower_open=True, doc="particle normal stiffness (material value), N/m"
+    ),
+    "ks_particle_N_m": _spec.param(
+        float, 0.0, 1e12, lower_open=True, doc="particle shear stiffness (material value), N/m"
+    ),
+    "confining_kPa": _spec.param(
+        float, 0.0, 1e5, lower_open=True, doc="isotropic compression stress and constant lateral stress, kPa"
+    ),
+    "axial_strain_max": _spec.param(
+        float, 0.0, 0.5, lower_open=True, doc="axial (engineering) strain at the end of loading"
+    ),
+    "strain_rate_1_s": _spec.param(
+        float,
+        0.0,
+        10.0,
+        lower_open=True,
+        default=None,
+        doc="axial true strain rate, 1/s (give this or inertial_number)",
+    ),
+    "inertial_number": _spec.param(
+        float,
+        0.0,
+        0.1,
+        lower_open=True,
+        default=None,
+        doc="inertial number that sets the strain rate (give this or strain_rate_1_s); see INERTIAL_NUMBER_DEFINITION",
+    ),
     **_spec.RUN_CONTROL,
-    "output_points": _spec.param(int, 2, 100_000,
-                        doc="curve rows after the start row, at regular axial strain "
-                            "intervals axial_strain_max / output_points"),
-    "rolling_resistance": _spec.param(float, 0.0, 0.0, default=0.0,
-                             doc="rolling resistance coefficient; only 0 (none) is "
-                                 "implemented (the Cundall-Strack contacts have no rolling law)"),
-    "density_kg_m3": _spec.param(float, 100.0, 20000.0, default=1900.0,
-                        doc="particle density, kg/m3 (no gravity: it sets the inertia "
-                            "only)"),
-    "porosity_guess": _spec.param(float, 0.05, 0.6, default=0.18,
-                         doc="porosity assumed to size the sample: N = width x height x "
-                             "(1 - porosity_guess) / (pi E[r^2])"),
-    "cloud_solid_fraction": _spec.param(float, 0.05, 0.6, default=0.35,
-                               doc="solid area fraction of the initial (loose) cloud"),
-    "compression_strain_rate_1_s": _spec.param(float, 0.0, 10.0, lower_open=True, default=0.1,
-                                      doc="cap of the cell's strain rate during the "
-                                          "isotropic compression, 1/s (limits the "
-                                          "overshoot of the dynamic cell)"),
-    "stress_tolerance": _spec.param(float, 0.0, 0.5, lower_open=True, default=0.01,
-                           doc="compression / relaxation end: |sigma_ii / p - 1| <= this "
-                               "on both axes (and the unbalanced force criterion)"),
-    "residual_from_fraction": _spec.param(float, 0.0, 1.0, upper_open=True, default=0.8,
-                                 doc="residual window starts at this fraction of "
-                                     "axial_strain_max"),
-    "lateral_servo_damping": _spec.param(float, 0.0, 1.0, upper_open=True, default=0.5,
-                                doc="growDamping of the lateral stress servo (static cell) "
-                                    "during loading: the share of the previous step's "
-                                    "correction that is not applied again (YADE's default "
-                                    "0.25 chatters at the strain-rate cap; BIAXIAL.md)"),
-    "lateral_servo_update_steps": _spec.param(int, 1, 1000, default=1,
-                                     doc="steps between the servo's stress (and stiffness) "
-                                         "updates from the contacts (globUpdate) during "
-                                         "loading; in between it predicts the stress"),
-    "sigma_3_sample_steps": _spec.param(int, 1, 100_000, default=7,
-                               doc="steps between samples of the true lateral stress "
-                                   "(Love formula) during loading, for its recorded "
-                                   "deviation from confining_kPa; odd and prime, so that a "
-                                   "servo oscillating with a period of a few steps is not "
-                                   "sampled in one phase only (every 10 steps hid a 5 % "
-                                   "swing of the update-every-5 servo as 1.5 %)"),
-    "sigma_3_tolerance": _spec.param(float, 0.0, 1.0, lower_open=True, default=0.01,
-                            doc="largest allowed relative deviation of a sample of sigma_3 "
-                                "from confining_kPa during loading; beyond it the test "
-                                "fails (exit 3): it would measure the servo, not the "
-                                "material"),
+    "output_points": _spec.param(
+        int,
+        2,
+        100_000,
+        doc="curve rows after the start row, at regular axial strain intervals axial_strain_max / output_points",
+    ),
+    "rolling_resistance": _spec.param(
+        float,
+        0.0,
+        0.0,
+        default=0.0,
+        doc="rolling resistance coefficient; only 0 (none) is "
+        "implemented (the Cundall-Strack contacts have no rolling law)",
+    ),
+    "density_kg_m3": _spec.param(
+        float, 100.0, 20000.0, default=1900.0, doc="particle density, kg/m3 (no gravity: it sets the inertia only)"
+    ),
+    "porosity_guess": _spec.param(
+        float,
+        0.05,
+        0.6,
+        default=0.18,
+        doc="porosity assumed to size the sample: N = width x height x (1 - porosity_guess) / (pi E[r^2])",
+    ),
+    "cloud_solid_fraction": _spec.param(
+        float, 0.05, 0.6, default=0.35, doc="solid area fraction of the initial (loose) cloud"
+    ),
+    "compression_strain_rate_1_s": _spec.param(
+        float,
+        0.0,
+        10.0,
+        lower_open=True,
+        default=0.1,
+        doc="cap of the cell's strain rate during the "
+        "isotropic compression, 1/s (limits the "
+        "overshoot of the dynamic cell)",
+    ),
+    "stress_tolerance": _spec.param(
+        float,
+        0.0,
+        0.5,
+        lower_open=True,
+        default=0.01,
+        doc="compression / relaxation end: |sigma_ii / p - 1| <= this "
+        "on both axes (and the unbalanced force criterion)",
+    ),
+    "residual_from_fraction": _spec.param(
+        float, 0.0, 1.0, upper_open=True, default=0.8, doc="residual window starts at this fraction of axial_strain_max"
+    ),
+    "lateral_servo_damping": _spec.param(
+        float,
+        0.0,
+        1.0,
+        upper_open=True,
+        default=0.5,
+        doc="growDamping of the lateral stress servo (static cell) "
+        "during loading: the share of the previous step's "
+        "correction that is not applied again (YADE's default "
+        "0.25 chatters at the strain-rate cap; BIAXIAL.md)",
+    ),
+    "lateral_servo_update_steps": _spec.param(
+        int,
+        1,
+        1000,
+        default=1,
+        doc="steps between the servo's stress (and stiffness) "
+        "updates from the contacts (globUpdate) during "
+        "loading; in between it predicts the stress",
+    ),
+    "sigma_3_sample_steps": _spec.param(
+        int,
+        1,
+        100_000,
+        default=7,
+        doc="steps between samples of the true lateral stress "
+        "(Love formula) during loading, for its recorded "
+        "deviation from confining_kPa; odd and prime, so that a "
+        "servo oscillating with a period of a few steps is not "
+        "sampled in one phase only (every 10 steps hid a 5 % "
+        "swing of the update-every-5 servo as 1.5 %)",
+    ),
+    "sigma_3_tolerance": _spec.param(
+        float,
+        0.0,
+        1.0,
+        lower_open=True,
+        default=0.01,
+        doc="largest allowed relative deviation of a sample of sigma_3 "
+        "from confining_kPa during loading; beyond it the test "
+        "fails (exit 3): it would measure the servo, not the "
+        "material",
+    ),
 }
 
 
@@ -124,9 +199,18 @@ BIAXIAL = {
 #: loading and the summary of its curve. The compression runs at mu_deposit whatever mu_s,
 #: so every other key shapes a compressed sample that the tests of every mu_s share: one
 #: sample per (confining pressure, seed) (workflow/yade/BIAXIAL.md, "Shared samples").
-LOADING_KEYS = ("mu_s", "axial_strain_max", "strain_rate_1_s", "inertial_number",
-                "output_points", "residual_from_fraction", "lateral_servo_damping",
-                "lateral_servo_update_steps", "sigma_3_sample_steps", "sigma_3_tolerance")
+LOADING_KEYS = (
+    "mu_s",
+    "axial_strain_max",
+    "strain_rate_1_s",
+    "inertial_number",
+    "output_points",
+    "residual_from_fraction",
+    "lateral_servo_damping",
+    "lateral_servo_update_steps",
+    "sigma_3_sample_steps",
+    "sigma_3_tolerance",
+)
 #: Keys of the spec of a compressed sample.
 BIAXIAL_SAMPLE = {key: param for key, param in BIAXIAL.items() if key not in LOADING_KEYS}
 #: Sample keys that change no result (a test may differ from its sample in them).
@@ -136,16 +220,21 @@ SAMPLE_KEYS_WITHOUT_EFFECT = ("checkpoint_every_s",)
 def _check_geometry(out: dict, name: str) -> None:
     r_min, r_max = out["radius_min_m"], out["radius_max_m"]
     if r_min > r_max:
-        raise SpecError(f"{name} spec: key 'radius_min_m' = {r_min!r} exceeds radius_max_m "
-                        f"= {r_max!r}; allowed (0, radius_max_m]")
+        raise SpecError(
+            f"{name} spec: key 'radius_min_m' = {r_min!r} exceeds radius_max_m = {r_max!r}; allowed (0, radius_max_m]"
+        )
     for key in ("width_m", "height_m"):
         if out[key] < 10.0 * r_max:
-            raise SpecError(f"{name} spec: key '{key}' = {out[key]!r} is below 10 "
-                            f"radius_max_m = {10 * r_max:g}; allowed [10 radius_max_m, 1000]")
+            raise SpecError(
+                f"{name} spec: key '{key}' = {out[key]!r} is below 10 "
+                f"radius_max_m = {10 * r_max:g}; allowed [10 radius_max_m, 1000]"
+            )
     n = particle_count(out)
     if n < 20:
-        raise SpecError(f"{name} spec: keys 'width_m' = {out['width_m']!r}, 'height_m' = "
-                        f"{out['height_m']!r} give {n} discs; allowed at least 20")
+        raise SpecError(
+            f"{name} spec: keys 'width_m' = {out['width_m']!r}, 'height_m' = "
+            f"{out['height_m']!r} give {n} discs; allowed at least 20"
+        )
 
 
 def validate_biaxial_sample(spec) -> dict:
@@ -167,8 +256,7 @@ def sample_mismatch(test_spec: Mapping, sample_spec_used: Mapping) -> str | None
         if key in SAMPLE_KEYS_WITHOUT_EFFECT:
             continue
         if sample_spec_used.get(key) != test_spec[key]:
-            return (f"key '{key}' is {sample_spec_used.get(key)!r} in the sample, "
-                    f"{test_spec[key]!r} in the test")
+            return f"key '{key}' is {sample_spec_used.get(key)!r} in the sample, {test_spec[key]!r} in the test"
     return None
 
 
@@ -178,26 +266,34 @@ def validate_biaxial(spec) -> dict:
     _check_geometry(out, "biaxial")
     given = [k for k in ("strain_rate_1_s", "inertial_number") if out[k] is not None]
     if len(given) != 1:
-        detail = ("neither is given" if not given else
-                  f"both are given (strain_rate_1_s = {out['strain_rate_1_s']!r}, "
-                  f"inertial_number = {out['inertial_number']!r})")
-        raise SpecError(f"biaxial spec: key 'strain_rate_1_s' or 'inertial_number': exactly "
-                        f"one must be given, {detail}; allowed strain_rate_1_s "
-                        f"{_spec.describe_range(BIAXIAL['strain_rate_1_s'])} or "
-                        f"inertial_number {_spec.describe_range(BIAXIAL['inertial_number'])}")
+        detail = (
+            "neither is given"
+            if not given
+            else f"both are given (strain_rate_1_s = {out['strain_rate_1_s']!r}, "
+            f"inertial_number = {out['inertial_number']!r})"
+        )
+        raise SpecError(
+            f"biaxial spec: key 'strain_rate_1_s' or 'inertial_number': exactly "
+            f"one must be given, {detail}; allowed strain_rate_1_s "
+            f"{_spec.describe_range(BIAXIAL['strain_rate_1_s'])} or "
+            f"inertial_number {_spec.describe_range(BIAXIAL['inertial_number'])}"
+        )
     rows_in_window = out["output_points"] * (1.0 - out["residual_from_fraction"])
     if rows_in_window < 1.0 - 1e-9:
-        raise SpecError(f"biaxial spec: key 'output_points' = {out['output_points']!r} "
-                        f"leaves no curve row in the residual window (residual_from_fraction "
-                        f"= {out['residual_from_fraction']!r}); allowed [ceil(1 / (1 - "
-                        f"residual_from_fraction)), 100000]")
+        raise SpecError(
+            f"biaxial spec: key 'output_points' = {out['output_points']!r} "
+            f"leaves no curve row in the residual window (residual_from_fraction "
+            f"= {out['residual_from_fraction']!r}); allowed [ceil(1 / (1 - "
+            f"residual_from_fraction)), 100000]"
+        )
     return out
 
 
 def particle_count(spec: Mapping) -> int:
     """Discs filling width x height at porosity_guess (radii uniform)."""
-    return _analysis.layer_particle_count(spec["width_m"], spec["height_m"], spec["porosity_guess"],
-                                          spec["radius_min_m"], spec["radius_max_m"])
+    return _analysis.layer_particle_count(
+        spec["width_m"], spec["height_m"], spec["porosity_guess"], spec["radius_min_m"], spec["radius_max_m"]
+    )
 
 
 def strain_rate_of(spec: Mapping) -> float:
@@ -205,8 +301,7 @@ def strain_rate_of(spec: Mapping) -> float:
     if spec.get("strain_rate_1_s") is not None:
         return float(spec["strain_rate_1_s"])
     d = spec["radius_min_m"] + spec["radius_max_m"]
-    return float(spec["inertial_number"]) / (
-        d * math.sqrt(spec["density_kg_m3"] / (spec["confining_kPa"] * 1000.0)))
+    return float(spec["inertial_number"]) / (d * math.sqrt(spec["density_kg_m3"] / (spec["confining_kPa"] * 1000.0)))
 
 
 def inertial_number(strain_rate_1_s, d_m, density_kg_m3, p_kPa) -> float:
@@ -215,6 +310,7 @@ def inertial_number(strain_rate_1_s, d_m, density_kg_m3, p_kPa) -> float:
 
 
 # --- one test: peak and residual ------------------------------------------------------
+
 
 def _curve_arrays(curve):
     if hasattr(curve, "to_dict") and hasattr(curve, "columns"):  # pandas DataFrame
@@ -245,8 +341,7 @@ def peak_state(curve, window_strain: float = PEAK_WINDOW_STRAIN) -> dict:
     window of peak_window_rows rows with the largest mean q / mean p (window_strain = 0: the
     single largest row). A curve shorter than the window is one window."""
     c = _curve_arrays(curve)
-    ratio = np.divide(c["q_kPa"], c["p_kPa"], out=np.full_like(c["q_kPa"], np.nan),
-                      where=c["p_kPa"] > 0)
+    ratio = np.divide(c["q_kPa"], c["p_kPa"], out=np.full_like(c["q_kPa"], np.nan), where=c["p_kPa"] > 0)
     loaded = np.flatnonzero((c["axial_strain"] > 0) & np.isfinite(ratio))
     if loaded.size == 0:
         raise ValueError("curve has no loaded row (axial_strain > 0 with p > 0)")
@@ -258,14 +353,20 @@ def peak_state(curve, window_strain: float = PEAK_WINDOW_STRAIN) -> dict:
     strain_mean = np.convolve(c["axial_strain"][loaded], kernel, mode="valid")
     best = int(np.argmax(q_mean / p_mean))
     qp = float(q_mean[best] / p_mean[best])
-    return {"row": int(loaded[best + rows // 2]), "window_rows": rows,
-            "axial_strain": float(strain_mean[best]), "q_kPa": float(q_mean[best]),
-            "p_kPa": float(p_mean[best]), "q_over_p": qp,
-            "phi_deg": math.degrees(math.asin(min(max(qp, -1.0), 1.0))),
-            "raw_row": raw, "raw_axial_strain": float(c["axial_strain"][raw]),
-            "raw_q_over_p": float(ratio[raw]),
-            "raw_phi_deg": math.degrees(math.asin(min(max(float(ratio[raw]), -1.0), 1.0))),
-            "definition": PEAK_DEFINITION}
+    return {
+        "row": int(loaded[best + rows // 2]),
+        "window_rows": rows,
+        "axial_strain": float(strain_mean[best]),
+        "q_kPa": float(q_mean[best]),
+        "p_kPa": float(p_mean[best]),
+        "q_over_p": qp,
+        "phi_deg": math.degrees(math.asin(min(max(qp, -1.0), 1.0))),
+        "raw_row": raw,
+        "raw_axial_strain": float(c["axial_strain"][raw]),
+        "raw_q_over_p": float(ratio[raw]),
+        "raw_phi_deg": math.degrees(math.asin(min(max(float(ratio[raw]), -1.0), 1.0))),
+        "definition": PEAK_DEFINITION,
+    }
 
 
 def residual_state(curve, axial_strain_max: float, from_fraction: float = 0.8) -> dict:
@@ -280,14 +381,17 @@ def residual_state(curve, axial_strain_max: float, from_fraction: float = 0.8) -
         raise ValueError(f"no curve row with axial strain in [{lo:g}, {hi:g}]")
     ratio = c["q_kPa"][keep] / c["p_kPa"][keep]
     qp = float(np.mean(ratio))
-    return {"window_axial_strain": [lo, hi], "n_rows": int(np.count_nonzero(keep)),
-            "q_over_p": qp, "q_over_p_std": float(np.std(ratio, ddof=1)) if ratio.size > 1
-            else float("nan"), "q_kPa": float(np.mean(c["q_kPa"][keep])),
-            "p_kPa": float(np.mean(c["p_kPa"][keep])),
-            "phi_deg": math.degrees(math.asin(min(max(qp, -1.0), 1.0))),
-            "definition": RESIDUAL_DEFINITION}
+    return {
+        "window_axial_strain": [lo, hi],
+        "n_rows": int(np.count_nonzero(keep)),
+        "q_over_p": qp,
+        "q_over_p_std": float(np.std(ratio, ddof=1)) if ratio.size > 1 else float("nan"),
+        "q_kPa": float(np.mean(c["q_kPa"][keep])),
+        "p_kPa": float(np.mean(c["p_kPa"][keep])),
+        "phi_deg": math.degrees(math.asin(min(max(qp, -1.0), 1.0))),
+        "definition": RESIDUAL_DEFINITION,
+    }
 
 
 def curve_summary(curve, axial_strain_max: float, from_fraction: float = 0.8) -> dict:
-    return {"peak": peak_state(curve),
-            "residual": residual_state(curve, axial_strain_max, from_fraction)}
+    return {"peak": peak_state(curve), "residual": residual_state(curve, axial_strain_max, from_fraction)}

@@ -12,7 +12,7 @@ of q against p (the paper's "inclination of the q-p' line", Eq. 2), phi = asin(s
 from __future__ import annotations
 
 import math
-from typing import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -27,6 +27,7 @@ DISC_PHI_LIMIT_DEG = 40.0
 
 
 # --- friction angle from several states ------------------------------------------------
+
 
 def fit_friction_angle(p_kPa: Sequence[float], q_kPa: Sequence[float]) -> dict:
     """Least-squares line through the origin of q against p: slope = sum(p q) / sum(p^2)
@@ -48,9 +49,13 @@ def fit_friction_angle(p_kPa: Sequence[float], q_kPa: Sequence[float]) -> dict:
     resid = q - slope * p
     se = math.sqrt(float(np.sum(resid * resid)) / (n - 1) / spp) if n > 1 else float("nan")
     phi = math.asin(slope)
-    return {"sin_phi": slope, "sin_phi_se": se, "phi_deg": math.degrees(phi),
-            "phi_se_deg": math.degrees(se / math.cos(phi)) if n > 1 else float("nan"),
-            "n": n}
+    return {
+        "sin_phi": slope,
+        "sin_phi_se": se,
+        "phi_deg": math.degrees(phi),
+        "phi_se_deg": math.degrees(se / math.cos(phi)) if n > 1 else float("nan"),
+        "n": n,
+    }
 
 
 def record_of_test(meta: Mapping, curve=None) -> dict:
@@ -60,26 +65,43 @@ def record_of_test(meta: Mapping, curve=None) -> dict:
     (meta.json's sigma_3_held; nan for a test that did not record it)."""
     spec = meta["spec"]
     if curve is not None:
-        summary = curve_summary(curve, spec["axial_strain_max"],
-                                spec.get("residual_from_fraction", 0.8))
+        summary = curve_summary(curve, spec["axial_strain_max"], spec.get("residual_from_fraction", 0.8))
     else:
         summary = {"peak": meta["peak"], "residual": meta["residual"]}
     held = meta.get("sigma_3_held") or {}
-    return {"mu_s": float(spec["mu_s"]), "seed": int(spec["seed"]),
-            "confining_kPa": float(spec["confining_kPa"]),
-            "peak_p_kPa": summary["peak"]["p_kPa"], "peak_q_kPa": summary["peak"]["q_kPa"],
-            "peak_axial_strain": summary["peak"]["axial_strain"],
-            "residual_p_kPa": summary["residual"]["p_kPa"],
-            "residual_q_kPa": summary["residual"]["q_kPa"],
-            "sigma_3_mean_abs_rel_deviation": float(held.get("mean_abs_rel_deviation", float("nan"))),
-            "sigma_3_max_abs_rel_deviation": float(held.get("max_abs_rel_deviation", float("nan")))}
+    return {
+        "mu_s": float(spec["mu_s"]),
+        "seed": int(spec["seed"]),
+        "confining_kPa": float(spec["confining_kPa"]),
+        "peak_p_kPa": summary["peak"]["p_kPa"],
+        "peak_q_kPa": summary["peak"]["q_kPa"],
+        "peak_axial_strain": summary["peak"]["axial_strain"],
+        "residual_p_kPa": summary["residual"]["p_kPa"],
+        "residual_q_kPa": summary["residual"]["q_kPa"],
+        "sigma_3_mean_abs_rel_deviation": float(held.get("mean_abs_rel_deviation", float("nan"))),
+        "sigma_3_max_abs_rel_deviation": float(held.get("max_abs_rel_deviation", float("nan"))),
+    }
 
 
-TABLE_COLUMNS = ["mu_s", "phi_peak_deg", "phi_peak_std_deg", "phi_peak_se_deg",
-                 "phi_residual_deg", "phi_residual_std_deg", "phi_residual_se_deg",
-                 "sin_phi_peak", "sin_phi_peak_se", "sin_phi_residual", "sin_phi_residual_se",
-                 "n_seeds", "n_tests", "peak_axial_strain_mean", "pressures_kPa",
-                 "sigma_3_mean_abs_rel_deviation", "sigma_3_max_abs_rel_deviation"]
+TABLE_COLUMNS = [
+    "mu_s",
+    "phi_peak_deg",
+    "phi_peak_std_deg",
+    "phi_peak_se_deg",
+    "phi_residual_deg",
+    "phi_residual_std_deg",
+    "phi_residual_se_deg",
+    "sin_phi_peak",
+    "sin_phi_peak_se",
+    "sin_phi_residual",
+    "sin_phi_residual_se",
+    "n_seeds",
+    "n_tests",
+    "peak_axial_strain_mean",
+    "pressures_kPa",
+    "sigma_3_mean_abs_rel_deviation",
+    "sigma_3_max_abs_rel_deviation",
+]
 
 TABLE_DEFINITION = (
     "per mu_s and seed, phi is the fit through the origin of q against p over that seed's "
@@ -87,7 +109,8 @@ TABLE_DEFINITION = (
     "the sample standard deviation over seeds, *_se the standard error of the mean (std / "
     "sqrt(n_seeds); nan with one seed); sigma_3_*: the mean over the tests of the mean absolute "
     "relative deviation of sigma_3 from the confining stress during loading, and the largest "
-    "deviation of any test")
+    "deviation of any test"
+)
 
 
 def _seed_statistics(values) -> tuple[float, float, float]:
@@ -103,6 +126,7 @@ def phi_of_mu_table(records: Iterable[Mapping]):
     """Table (pandas DataFrame, TABLE_COLUMNS, sorted by mu_s) of the friction angles per mu_s
     by TABLE_DEFINITION."""
     import pandas as pd
+
     frame = pd.DataFrame(list(records))
     if frame.empty:
         raise ValueError("no biaxial test records")
@@ -111,31 +135,44 @@ def phi_of_mu_table(records: Iterable[Mapping]):
             frame[column] = float("nan")
     rows = []
     for mu, group in frame.groupby("mu_s", sort=True):
-        row = {"mu_s": float(mu), "n_seeds": int(group["seed"].nunique()),
-               "n_tests": int(len(group)),
-               "peak_axial_strain_mean": float(group["peak_axial_strain"].mean()),
-               "pressures_kPa": ";".join(f"{v:g}" for v in sorted(group["confining_kPa"].unique())),
-               "sigma_3_mean_abs_rel_deviation": float(group["sigma_3_mean_abs_rel_deviation"].mean()),
-               "sigma_3_max_abs_rel_deviation": float(group["sigma_3_max_abs_rel_deviation"].max())}
+        row = {
+            "mu_s": float(mu),
+            "n_seeds": int(group["seed"].nunique()),
+            "n_tests": int(len(group)),
+            "peak_axial_strain_mean": float(group["peak_axial_strain"].mean()),
+            "pressures_kPa": ";".join(f"{v:g}" for v in sorted(group["confining_kPa"].unique())),
+            "sigma_3_mean_abs_rel_deviation": float(group["sigma_3_mean_abs_rel_deviation"].mean()),
+            "sigma_3_max_abs_rel_deviation": float(group["sigma_3_max_abs_rel_deviation"].max()),
+        }
         for basis in ("peak", "residual"):
-            fits = [fit_friction_angle(g[f"{basis}_p_kPa"], g[f"{basis}_q_kPa"])
-                    for _, g in group.groupby("seed", sort=True)]
-            row[f"phi_{basis}_deg"], row[f"phi_{basis}_std_deg"], row[f"phi_{basis}_se_deg"] = \
-                _seed_statistics([fit["phi_deg"] for fit in fits])
-            row[f"sin_phi_{basis}"], _, row[f"sin_phi_{basis}_se"] = \
-                _seed_statistics([fit["sin_phi"] for fit in fits])
+            fits = [
+                fit_friction_angle(g[f"{basis}_p_kPa"], g[f"{basis}_q_kPa"])
+                for _, g in group.groupby("seed", sort=True)
+            ]
+            row[f"phi_{basis}_deg"], row[f"phi_{basis}_std_deg"], row[f"phi_{basis}_se_deg"] = _seed_statistics(
+                [fit["phi_deg"] for fit in fits]
+            )
+            row[f"sin_phi_{basis}"], _, row[f"sin_phi_{basis}_se"] = _seed_statistics([fit["sin_phi"] for fit in fits])
         rows.append(row)
     return pd.DataFrame(rows, columns=TABLE_COLUMNS)
 
 
-PRESSURE_COLUMNS = ["mu_s", "confining_kPa", "phi_peak_deg", "phi_peak_se_deg", "phi_residual_deg",
-                    "phi_residual_se_deg", "n_seeds"]
+PRESSURE_COLUMNS = [
+    "mu_s",
+    "confining_kPa",
+    "phi_peak_deg",
+    "phi_peak_se_deg",
+    "phi_residual_deg",
+    "phi_residual_se_deg",
+    "n_seeds",
+]
 
 
 def phi_by_pressure(records: Iterable[Mapping]):
     """Peak and residual phi per mu_s and confining pressure (asin(q/p) of each test; mean over
     seeds and its standard error): whether the friction angle depends on the stress level."""
     import pandas as pd
+
     frame = pd.DataFrame(list(records))
     rows = []
     for (mu, pressure), group in frame.groupby(["mu_s", "confining_kPa"], sort=True):
@@ -154,7 +191,8 @@ MONOTONE_RULE = (
     "is replaced by its weighted isotonic (pool-adjacent-violators) least-squares fit, "
     "weights n_seeds; each block of equal fitted phi is then merged into one point at the "
     "weighted mean mu_s of the block, so that phi is strictly increasing and the inverse "
-    "mu_s(phi) is single-valued")
+    "mu_s(phi) is single-valued"
+)
 
 
 def isotonic_increasing(y: Sequence[float], w: Sequence[float] | None = None) -> np.ndarray:
@@ -199,10 +237,8 @@ def monotone_curve(mu_s, phi_deg, weights=None) -> dict:
         out_phi.append(float(fitted[i]))
         i = j + 1
     if len(out_mu) < 2:
-        raise ValueError("the friction angle does not increase with mu_s anywhere in the "
-                         "table: no inverse")
-    return {"mu_s": np.array(out_mu), "phi_deg": np.array(out_phi), "adjusted": adjusted,
-            "rule": MONOTONE_RULE}
+        raise ValueError("the friction angle does not increase with mu_s anywhere in the table: no inverse")
+    return {"mu_s": np.array(out_mu), "phi_deg": np.array(out_phi), "adjusted": adjusted, "rule": MONOTONE_RULE}
 
 
 def _basis_column(basis: str) -> str:
@@ -235,20 +271,27 @@ def mu_for_phi(table, target_phi_deg: float, basis: str = "peak") -> float:
     resistance, for the same phi. A target outside the table's range raises ValueError.
     """
     from scipy.interpolate import PchipInterpolator
+
     curve = _curve_from_table(table, basis)
     lo, hi = float(curve["phi_deg"][0]), float(curve["phi_deg"][-1])
     target = float(target_phi_deg)
     if not math.isfinite(target) or target < lo - 1e-9 or target > hi + 1e-9:
-        message = (f"target phi = {target_phi_deg!r} deg ({basis}) is outside the reachable "
-                   f"range [{lo:.3f}, {hi:.3f}] deg of the calibration table (mu_s "
-                   f"{curve['mu_s'][0]:g} .. {curve['mu_s'][-1]:g})")
+        message = (
+            f"target phi = {target_phi_deg!r} deg ({basis}) is outside the reachable "
+            f"range [{lo:.3f}, {hi:.3f}] deg of the calibration table (mu_s "
+            f"{curve['mu_s'][0]:g} .. {curve['mu_s'][-1]:g})"
+        )
         if math.isfinite(target) and target > hi and target >= DISC_PHI_LIMIT_DEG - 2.0:
-            message += (f"; the discs of this model reach about {DISC_PHI_LIMIT_DEG:g} deg at most (mu_s "
-                        "= 10): beyond, only rolling resistance would help (spec key "
-                        "rolling_resistance, not implemented)")
+            message += (
+                f"; the discs of this model reach about {DISC_PHI_LIMIT_DEG:g} deg at most (mu_s "
+                "= 10): beyond, only rolling resistance would help (spec key "
+                "rolling_resistance, not implemented)"
+            )
         elif math.isfinite(target) and target > hi:
-            message += ("; extend the table to larger mu_s (if phi has levelled off with "
-                        "mu_s, only rolling resistance or a denser preparation raises it)")
+            message += (
+                "; extend the table to larger mu_s (if phi has levelled off with "
+                "mu_s, only rolling resistance or a denser preparation raises it)"
+            )
         else:
             message += "; extend the table to smaller mu_s"
         raise ValueError(message)
@@ -257,11 +300,13 @@ def mu_for_phi(table, target_phi_deg: float, basis: str = "peak") -> float:
     # monotone points monotone), so that phi_for_mu of the result gives the target back; a
     # PCHIP of mu_s against phi is another curve (0.9 deg apart on a three-point table).
     from scipy.optimize import brentq
+
     forward = PchipInterpolator(curve["mu_s"], curve["phi_deg"])
     if target <= lo or target >= hi:
         return float(curve["mu_s"][0] if target <= lo else curve["mu_s"][-1])
-    return float(brentq(lambda mu: float(forward(mu)) - target, curve["mu_s"][0], curve["mu_s"][-1],
-                        xtol=1e-12, rtol=1e-12))
+    return float(
+        brentq(lambda mu: float(forward(mu)) - target, curve["mu_s"][0], curve["mu_s"][-1], xtol=1e-12, rtol=1e-12)
+    )
 
 
 def phi_for_mu(table, mu_s: float, basis: str = "peak") -> float:
@@ -269,6 +314,7 @@ def phi_for_mu(table, mu_s: float, basis: str = "peak") -> float:
     table. The forward relation needs no monotone adjustment (that is for the inverse, where
     merging tied points would otherwise shrink the mu_s range a measured value can have)."""
     from scipy.interpolate import PchipInterpolator
+
     column = _basis_column(basis)
     mu = np.asarray(table["mu_s"], dtype=float)
     phi = np.asarray(table[column], dtype=float)
@@ -292,8 +338,7 @@ def phi_se_for_mu(table, mu_s: float, basis: str = "peak") -> float:
     return float(np.interp(mu_s, mu[order], se[order]))
 
 
-SCENE_ANGLE_COLUMNS = ["scene", "b_m", "declared", "phi_declared_deg", "mu_s", "phi_deg", "phi_se_deg",
-                       "phi_source"]
+SCENE_ANGLE_COLUMNS = ["scene", "b_m", "declared", "phi_declared_deg", "mu_s", "phi_deg", "phi_se_deg", "phi_source"]
 
 
 def scene_angle_rows(scenes: Mapping, table, basis: str) -> list[dict]:
@@ -319,9 +364,18 @@ def scene_angle_rows(scenes: Mapping, table, basis: str) -> list[dict]:
             se = phi_se_for_mu(table, mu_s, basis)
         except ValueError as error:
             phi, se, source = float("nan"), float("nan"), f"not calibrated: {error}"
-        rows.append({"scene": name, "b_m": scene["b"], "declared": declared,
-                     "phi_declared_deg": float("nan") if declared_phi is None else float(declared_phi),
-                     "mu_s": mu_s, "phi_deg": phi, "phi_se_deg": se, "phi_source": source})
+        rows.append(
+            {
+                "scene": name,
+                "b_m": scene["b"],
+                "declared": declared,
+                "phi_declared_deg": float("nan") if declared_phi is None else float(declared_phi),
+                "mu_s": mu_s,
+                "phi_deg": phi,
+                "phi_se_deg": se,
+                "phi_source": source,
+            }
+        )
     return rows
 
 
@@ -331,28 +385,40 @@ def table_matches_calibration(table, calibration: Mapping) -> bool:
     mu = sorted(float(v) for v in table["mu_s"])
     wanted = sorted(float(v) for v in calibration["pressures"])
     pressures = [sorted(float(v) for v in str(entry).split(";")) for entry in table["pressures_kPa"]]
-    return (mu == sorted(float(v) for v in calibration["mu_s"]) and all(p == wanted for p in pressures)
-            and all(int(n) == len(calibration["seeds"]) for n in table["n_seeds"]))
+    return (
+        mu == sorted(float(v) for v in calibration["mu_s"])
+        and all(p == wanted for p in pressures)
+        and all(int(n) == len(calibration["seeds"]) for n in table["n_seeds"])
+    )
 
 
 def read_table(path) -> dict:
     """A phi_of_mu.csv as columns (numbers as float arrays, pressures_kPa as text), without
     pandas: what Snakemake reads while it builds the DAG."""
     import csv
+
     with open(path, newline="") as stream:
         rows = list(csv.DictReader(stream))
     if not rows:
         raise ValueError(f"{path}: an empty calibration table")
-    return {key: ([row[key] for row in rows] if key == "pressures_kPa"
-                  else np.array([float(row[key]) if row[key] != "" else np.nan for row in rows]))
-            for key in rows[0]}
+    return {
+        key: (
+            [row[key] for row in rows]
+            if key == "pressures_kPa"
+            else np.array([float(row[key]) if row[key] != "" else np.nan for row in rows])
+        )
+        for key in rows[0]
+    }
 
 
 def unreachable_scenes(scenes: Mapping, table, basis: str) -> list[str]:
     """One line per scene whose declared phi lies outside the table's reachable range."""
     curve = _curve_from_table(table, basis)
     lo, hi = float(curve["phi_deg"][0]), float(curve["phi_deg"][-1])
-    return [f"dem.scenes.{name}.phi = {scene['phi']!r} deg is outside the reachable range [{lo:.2f}, "
-            f"{hi:.2f}] deg of the built calibration table (mu_s {curve['mu_s'][0]:g} .. {curve['mu_s'][-1]:g}, "
-            f"{basis})" for name, scene in scenes.items()
-            if scene.get("phi") is not None and not lo - 1e-9 <= scene["phi"] <= hi + 1e-9]
+    return [
+        f"dem.scenes.{name}.phi = {scene['phi']!r} deg is outside the reachable range [{lo:.2f}, "
+        f"{hi:.2f}] deg of the built calibration table (mu_s {curve['mu_s'][0]:g} .. {curve['mu_s'][-1]:g}, "
+        f"{basis})"
+        for name, scene in scenes.items()
+        if scene.get("phi") is not None and not lo - 1e-9 <= scene["phi"] <= hi + 1e-9
+    ]

@@ -69,8 +69,7 @@ def full_wedge_width(H, theta_deg) -> np.ndarray:
 def coulomb(H, b, gamma, phi, delta, q=0.0) -> EarthPressure:
     """Coulomb active thrust (horizontal component) on a rough vertical wall, level fill."""
     H, b, gamma, phi, delta, q = check_parameters(H, b, gamma, phi, delta, q)
-    return _linear_pressure(coulomb_coefficient(phi, delta), coulomb_slip_angle_deg(phi, delta),
-                            H, gamma, q)
+    return _linear_pressure(coulomb_coefficient(phi, delta), coulomb_slip_angle_deg(phi, delta), H, gamma, q)
 
 
 def coulomb_lateral_stress(z, H, b, gamma, phi, delta, q=0.0) -> np.ndarray:
@@ -94,8 +93,9 @@ def arching_lateral_stress(z, H, b, gamma, phi, delta, q=0.0) -> np.ndarray:
     """sigma_x = K [gamma z phi_1(-decay z) + q exp(-decay z)], equation 6 with a surcharge."""
     H, b, gamma, phi, delta, q = check_parameters(H, b, gamma, phi, delta, q)
     K = analytic.lateral_coefficient(phi, delta)
-    return K * analytic.arching_vertical_stress(np.asarray(z, dtype=float), gamma, q,
-                                                analytic.arching_decay(K, delta, b))
+    return K * analytic.arching_vertical_stress(
+        np.asarray(z, dtype=float), gamma, q, analytic.arching_decay(K, delta, b)
+    )
 
 
 def full_width(H, b, gamma, phi, delta, q=0.0) -> EarthPressure:

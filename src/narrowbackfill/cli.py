@@ -12,13 +12,13 @@ import numpy as np
 from .methods import METHODS, get_method
 
 _KEYS = ("K", "theta_deg", "b0", "h", "E_h", "M", "h0", "h0_over_H")
-_UNITS = {"K": "-", "theta_deg": "deg", "b0": "-", "h": "m", "E_h": "kN/m", "M": "kN m/m",
-          "h0": "m", "h0_over_H": "-"}
+_UNITS = {"K": "-", "theta_deg": "deg", "b0": "-", "h": "m", "E_h": "kN/m", "M": "kN m/m", "h0": "m", "h0_over_H": "-"}
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m narrowbackfill",
-                                     description="Active earth pressure with a narrow backfill.")
+    parser = argparse.ArgumentParser(
+        prog="python -m narrowbackfill", description="Active earth pressure with a narrow backfill."
+    )
     commands = parser.add_subparsers(dest="command", required=True)
     solve = commands.add_parser("solve", help="resultant, its height and the profile on the wall")
     solve.add_argument("--H", type=float, required=True, help="wall (fill) height, m")
@@ -27,10 +27,12 @@ def _parser() -> argparse.ArgumentParser:
     solve.add_argument("--phi", type=float, required=True, help="soil friction angle, deg")
     solve.add_argument("--delta", type=float, required=True, help="wall friction angle, deg")
     solve.add_argument("--q", type=float, default=0.0, help="surcharge on the fill, kPa (default 0)")
-    solve.add_argument("--method", choices=sorted(METHODS), default="paper",
-                       help="earth-pressure method (default: paper)")
-    solve.add_argument("--profile", type=int, metavar="N", default=0,
-                       help="also give sigma_x at N equally spaced depths from 0 to H")
+    solve.add_argument(
+        "--method", choices=sorted(METHODS), default="paper", help="earth-pressure method (default: paper)"
+    )
+    solve.add_argument(
+        "--profile", type=int, metavar="N", default=0, help="also give sigma_x at N equally spaced depths from 0 to H"
+    )
     solve.add_argument("--json", action="store_true", help="print one JSON object")
     return parser
 

@@ -44,8 +44,9 @@ def _describe(error: jsonschema.ValidationError) -> str:
     if error.validator == "additionalProperties":
         allowed = ", ".join(sorted(error.schema.get("properties", {})))
         unknown = sorted(set(error.instance) - set(error.schema.get("properties", {})))
-        return f"{_key_path([*error.absolute_path, unknown[0]]) if unknown else key}: unknown key" + \
-            (f" (allowed here: {allowed})" if allowed else "")
+        return f"{_key_path([*error.absolute_path, unknown[0]]) if unknown else key}: unknown key" + (
+            f" (allowed here: {allowed})" if allowed else ""
+        )
     if error.validator == "required":
         return f"{key}: {error.message}"
     if error.validator == "oneOf":
@@ -53,17 +54,21 @@ def _describe(error: jsonschema.ValidationError) -> str:
         return f"{key}: give exactly one of {choices}"
     if error.validator == "type":
         return f"{key} = {error.instance!r}: must be of type {error.validator_value}"
-    bounds = {name: error.schema[name] for name in
-              ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "type", "enum")
-              if name in error.schema}
+    bounds = {
+        name: error.schema[name]
+        for name in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "type", "enum")
+        if name in error.schema
+    }
     lower = bounds.get("minimum", bounds.get("exclusiveMinimum"))
     upper = bounds.get("maximum", bounds.get("exclusiveMaximum"))
     if lower is not None or upper is not None:
         left = "(" if "exclusiveMinimum" in bounds else "["
         right = ")" if "exclusiveMaximum" in bounds else "]"
         unit = f" {error.schema['description']}" if "description" in error.schema else ""
-        allowed = f"allowed range {left}{lower if lower is not None else '-inf'}, " \
-                  f"{upper if upper is not None else 'inf'}{right}{unit}"
+        allowed = (
+            f"allowed range {left}{lower if lower is not None else '-inf'}, "
+            f"{upper if upper is not None else 'inf'}{right}{unit}"
+        )
     elif "enum" in bounds:
         allowed = f"allowed values {bounds['enum']}"
     else:
@@ -84,8 +89,7 @@ def _parameter_sets(config: dict):
             yield f"analytic.sweeps.{name}[{index}]", {**study, key: value}
     for name, span in analytic["location"].items():
         if span["to"] <= span["from"]:
-            raise ConfigError(f"analytic.location.{name}.to = {span['to']!r}: must exceed "
-                              f"from = {span['from']!r}")
+            raise ConfigError(f"analytic.location.{name}.to = {span['to']!r}: must exceed from = {span['from']!r}")
         for end in ("from", "to"):
             yield f"analytic.location.{name}.{end}", {**study, name: span[end]}
     for index, width in enumerate(analytic["table2_widths"]):
@@ -100,44 +104,62 @@ def _check_dem(config: dict, schema: dict) -> None:
     dem, fidelity_name = config["dem"], config["fidelity"]
     levels = {**dem["fidelities"], **_study_levels(config, schema)}
     if fidelity_name not in levels:
-        raise ConfigError(f"fidelity = {fidelity_name!r}: not a level of dem.fidelities "
-                          f"(allowed: {', '.join(sorted(levels))})")
+        raise ConfigError(
+            f"fidelity = {fidelity_name!r}: not a level of dem.fidelities (allowed: {', '.join(sorted(levels))})"
+        )
     material = dem["material"]
     if material["radius_min"] > material["radius_max"]:
-        raise ConfigError(f"dem.material.radius_min = {material['radius_min']!r}: must not exceed "
-                          f"radius_max = {material['radius_max']!r}")
+        raise ConfigError(
+            f"dem.material.radius_min = {material['radius_min']!r}: must not exceed "
+            f"radius_max = {material['radius_max']!r}"
+        )
     stops = dem["loading"]["stops"]
     if stops["plateau"] <= stops["paper"]:
-        raise ConfigError(f"dem.loading.stops.plateau = {stops['plateau']!r}: must exceed "
-                          f"stops.paper = {stops['paper']!r}")
+        raise ConfigError(
+            f"dem.loading.stops.plateau = {stops['plateau']!r}: must exceed stops.paper = {stops['paper']!r}"
+        )
     figures = dem["figures"]
     for key in ("model_scene", "profile_scene"):
         if figures[key] not in dem["scenes"]:
-            raise ConfigError(f"dem.figures.{key} = {figures[key]!r}: not a scene of dem.scenes "
-                              f"(allowed: {', '.join(sorted(dem['scenes']))})")
+            raise ConfigError(
+                f"dem.figures.{key} = {figures[key]!r}: not a scene of dem.scenes "
+                f"(allowed: {', '.join(sorted(dem['scenes']))})"
+            )
     for key in ("width_scenes", "phi_scenes"):
         for index, name in enumerate(figures[key]):
             if name not in dem["scenes"]:
-                raise ConfigError(f"dem.figures.{key}[{index}] = {name!r}: not a scene of dem.scenes "
-                                  f"(allowed: {', '.join(sorted(dem['scenes']))})")
+                raise ConfigError(
+                    f"dem.figures.{key}[{index}] = {name!r}: not a scene of dem.scenes "
+                    f"(allowed: {', '.join(sorted(dem['scenes']))})"
+                )
     if figures["profile_delta"] > figures["profile_phi"]:
-        raise ConfigError(f"dem.figures.profile_delta = {figures['profile_delta']!r}: must not exceed "
-                          f"profile_phi = {figures['profile_phi']!r} deg")
+        raise ConfigError(
+            f"dem.figures.profile_delta = {figures['profile_delta']!r}: must not exceed "
+            f"profile_phi = {figures['profile_phi']!r} deg"
+        )
     calibration = config["calibration"]
     if calibration["check_mu_s"] not in calibration["mu_s"]:
-        raise ConfigError(f"calibration.check_mu_s = {calibration['check_mu_s']!r}: must be one of "
-                          f"calibration.mu_s {calibration['mu_s']}")
+        raise ConfigError(
+            f"calibration.check_mu_s = {calibration['check_mu_s']!r}: must be one of "
+            f"calibration.mu_s {calibration['mu_s']}"
+        )
     from .calibration import DISC_PHI_LIMIT_DEG
+
     for name, scene in dem["scenes"].items():
         if scene.get("phi") is not None and scene["phi"] > DISC_PHI_LIMIT_DEG:
-            raise ConfigError(f"dem.scenes.{name}.phi = {scene['phi']!r}: above {DISC_PHI_LIMIT_DEG:g} deg, the "
-                              f"peak friction angle that dense discs without rolling resistance reach at any mu_s "
-                              f"(workflow/yade/BIAXIAL.md); allowed (0, {DISC_PHI_LIMIT_DEG:g}] deg")
+            raise ConfigError(
+                f"dem.scenes.{name}.phi = {scene['phi']!r}: above {DISC_PHI_LIMIT_DEG:g} deg, the "
+                f"peak friction angle that dense discs without rolling resistance reach at any mu_s "
+                f"(workflow/yade/BIAXIAL.md); allowed (0, {DISC_PHI_LIMIT_DEG:g}] deg"
+            )
     runs = [(f"dem.scenes.{name}", scene, fidelity_name) for name, scene in dem["scenes"].items()]
     study = config.get("fidelity_study")
     if study:
-        runs += [(f"fidelity_study.reference_scene (seed {seed})", {**study["reference_scene"], "seed": seed},
-                  level) for level, seeds in _study_level_seeds(study) for seed in seeds]
+        runs += [
+            (f"fidelity_study.reference_scene (seed {seed})", {**study["reference_scene"], "seed": seed}, level)
+            for level, seeds in _study_level_seeds(study)
+            for seed in seeds
+        ]
     for key, scene, level in runs:
         try:
             seed = scene["seed"] if "seed" in scene else scenes.wall_seeds(dem, levels[level])[0]
@@ -180,9 +202,15 @@ def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float) ->
     from .dem import analysis
 
     density = gamma_kN_m3 * 1000.0 / (GRAVITY_M_S2 * (1.0 - deposit.get("porosity_guess", 0.18)))
-    return float(analysis.inertial_number(level["wall_speed"], deposit["b_m"],
-                                          deposit["radius_min_m"] + deposit["radius_max_m"], density,
-                                          0.5 * gamma_kN_m3 * deposit["H_m"]))
+    return float(
+        analysis.inertial_number(
+            level["wall_speed"],
+            deposit["b_m"],
+            deposit["radius_min_m"] + deposit["radius_max_m"],
+            density,
+            0.5 * gamma_kN_m3 * deposit["H_m"],
+        )
+    )
 
 
 def _check_scale(deposit: dict, level: dict, dem: dict) -> None:
@@ -190,20 +218,26 @@ def _check_scale(deposit: dict, level: dict, dem: dict) -> None:
 
     across = deposit["b_m"] / (deposit["radius_min_m"] + deposit["radius_max_m"])
     if across < MIN_DIAMETERS_ACROSS:
-        raise SpecError(f"only {across:.2f} mean disc diameters fit across b = {deposit['b_m']:g} m "
-                        f"(radii {deposit['radius_min_m']:.3g}-{deposit['radius_max_m']:.3g} m); at least "
-                        f"{MIN_DIAMETERS_ACROSS:g} are needed: a wider b, a smaller radius_scale or "
-                        f"min_particles_across >= {MIN_DIAMETERS_ACROSS:g}")
+        raise SpecError(
+            f"only {across:.2f} mean disc diameters fit across b = {deposit['b_m']:g} m "
+            f"(radii {deposit['radius_min_m']:.3g}-{deposit['radius_max_m']:.3g} m); at least "
+            f"{MIN_DIAMETERS_ACROSS:g} are needed: a wider b, a smaller radius_scale or "
+            f"min_particles_across >= {MIN_DIAMETERS_ACROSS:g}"
+        )
     count = estimated_particles(deposit)
     if count > MAX_PARTICLES:
-        raise SpecError(f"about {count:,.0f} discs (radii {deposit['radius_min_m']:.3g}-"
-                        f"{deposit['radius_max_m']:.3g} m), above the cap of {MAX_PARTICLES:,} discs per "
-                        f"deposit; allowed: a wider b or a larger radius_scale / smaller min_particles_across")
+        raise SpecError(
+            f"about {count:,.0f} discs (radii {deposit['radius_min_m']:.3g}-"
+            f"{deposit['radius_max_m']:.3g} m), above the cap of {MAX_PARTICLES:,} discs per "
+            f"deposit; allowed: a wider b or a larger radius_scale / smaller min_particles_across"
+        )
     inertial = estimated_inertial_number(deposit, level, dem["material"]["gamma"])
     if inertial > QUASI_STATIC_I:
-        raise SpecError(f"inertial number {inertial:.3g} of the wall motion is above the quasi-static "
-                        f"limit {QUASI_STATIC_I:g} (GDR MiDi 2004); allowed: a lower wall_speed or "
-                        f"inertial_number")
+        raise SpecError(
+            f"inertial number {inertial:.3g} of the wall motion is above the quasi-static "
+            f"limit {QUASI_STATIC_I:g} (GDR MiDi 2004); allowed: a lower wall_speed or "
+            f"inertial_number"
+        )
 
 
 def _study_levels(config: dict, schema: dict) -> dict:
@@ -217,17 +251,21 @@ def _study_levels(config: dict, schema: dict) -> dict:
     dem = config["dem"]
     for point, entry in study["points"].items():
         if entry["base"] not in dem["fidelities"]:
-            raise ConfigError(f"fidelity_study.points.{point}.base = {entry['base']!r}: not a level of "
-                              f"dem.fidelities (allowed: {', '.join(sorted(dem['fidelities']))})")
+            raise ConfigError(
+                f"fidelity_study.points.{point}.base = {entry['base']!r}: not a level of "
+                f"dem.fidelities (allowed: {', '.join(sorted(dem['fidelities']))})"
+            )
     if study["reference_point"] not in study["points"]:
-        raise ConfigError(f"fidelity_study.reference_point = {study['reference_point']!r}: not a point "
-                          f"of fidelity_study.points (allowed: {', '.join(sorted(study['points']))})")
+        raise ConfigError(
+            f"fidelity_study.reference_point = {study['reference_point']!r}: not a point "
+            f"of fidelity_study.points (allowed: {', '.join(sorted(study['points']))})"
+        )
     levels = fidelity_study.study_fidelities(dem, study)
     validator = jsonschema.Draft202012Validator({"$defs": schema["$defs"], "$ref": "#/$defs/fidelity_level"})
     for name, level in levels.items():
         errors = sorted(validator.iter_errors(level), key=lambda e: list(map(str, e.absolute_path)))
         if errors:
-            point = name[len(fidelity_study.PREFIX):]
+            point = name[len(fidelity_study.PREFIX) :]
             raise ConfigError(f"fidelity_study.points.{point} (fidelity {name!r}): {_describe(errors[0])}")
     return levels
 
@@ -248,8 +286,7 @@ def validate_config(config: dict, schema_path) -> dict:
         raise ConfigError(_describe(errors[0]) + (f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""))
     for key, parameters in _parameter_sets(config):
         try:
-            check_parameters(*(parameters[k] for k in ("H", "b", "gamma", "phi", "delta")),
-                             parameters.get("q", 0.0))
+            check_parameters(*(parameters[k] for k in ("H", "b", "gamma", "phi", "delta")), parameters.get("q", 0.0))
         except ValueError as error:
             raise ConfigError(f"{key}: {error}") from None
     _check_dem(config, schema)

@@ -21,8 +21,9 @@ def deposit_particle_steps(sample: dict) -> float:
     total, phase_steps = 0.0, 0
     for phase in sample["phase_steps"]:
         match = _LAYER.fullmatch(phase["phase"])
-        present = (sample["n_cushion"] + sum(sample["layer_counts"][:int(match.group(1))])
-                   if match else sample["n_particles"])
+        present = (
+            sample["n_cushion"] + sum(sample["layer_counts"][: int(match.group(1))]) if match else sample["n_particles"]
+        )
         total += phase["steps"] * present
         phase_steps += phase["steps"]
     return float(total * sample["steps"] / phase_steps) if phase_steps else 0.0
@@ -41,18 +42,32 @@ def sample_particle_steps(sample: dict) -> float:
     return float(sample["n_particles"] * sample["steps"])
 
 
-def cost_rows(samples: list[dict], wall_runs: list[dict], biaxial_tests: list[dict],
-              biaxial_samples: list[dict] = ()) -> pd.DataFrame:
+def cost_rows(
+    samples: list[dict], wall_runs: list[dict], biaxial_tests: list[dict], biaxial_samples: list[dict] = ()
+) -> pd.DataFrame:
     """One row per stage (calibration: the compressed samples and the tests; deposition; wall
     translation) and a total: runs, particle-steps and YADE wall-clock seconds."""
-    stages = [("calibration (compressed samples)", list(biaxial_samples), sample_particle_steps),
-              ("calibration (biaxial tests)", biaxial_tests, run_particle_steps),
-              ("deposition", samples, deposit_particle_steps),
-              ("wall translation", wall_runs, run_particle_steps)]
-    rows = [{"stage": name, "runs": len(records), "particle_steps": sum(map(cost, records)),
-             "wall_clock_s": sum(record["timing"]["wall_clock_s"] for record in records)}
-            for name, records, cost in stages]
-    rows.append({"stage": "total", "runs": sum(row["runs"] for row in rows),
-                 "particle_steps": sum(row["particle_steps"] for row in rows),
-                 "wall_clock_s": sum(row["wall_clock_s"] for row in rows)})
+    stages = [
+        ("calibration (compressed samples)", list(biaxial_samples), sample_particle_steps),
+        ("calibration (biaxial tests)", biaxial_tests, run_particle_steps),
+        ("deposition", samples, deposit_particle_steps),
+        ("wall translation", wall_runs, run_particle_steps),
+    ]
+    rows = [
+        {
+            "stage": name,
+            "runs": len(records),
+            "particle_steps": sum(map(cost, records)),
+            "wall_clock_s": sum(record["timing"]["wall_clock_s"] for record in records),
+        }
+        for name, records, cost in stages
+    ]
+    rows.append(
+        {
+            "stage": "total",
+            "runs": sum(row["runs"] for row in rows),
+            "particle_steps": sum(row["particle_steps"] for row in rows),
+            "wall_clock_s": sum(row["wall_clock_s"] for row in rows),
+        }
+    )
     return pd.DataFrame(rows, columns=["stage", "runs", "particle_steps", "wall_clock_s"])

@@ -8,7 +8,7 @@ Pure functions on tables (pandas), no YADE. Angles in degrees, forces in kN/m, l
 from __future__ import annotations
 
 import math
-from typing import Iterable, Mapping
+from collections.abc import Iterable, Mapping
 
 import numpy as np
 
@@ -18,7 +18,8 @@ CONFIDENCE = 0.95
 STATISTICS_DEFINITION = (
     "over the seeds of a scene and stop: mean, std (sample standard deviation: what one run can "
     "be off by), se = std / sqrt(n) (the uncertainty of the mean), n, and the 95 % interval of the "
-    "mean, mean +- t(0.975, n - 1) se (nan with one seed)")
+    "mean, mean +- t(0.975, n - 1) se (nan with one seed)"
+)
 
 
 def t_quantile(n: int, confidence: float = CONFIDENCE) -> float:
@@ -26,6 +27,7 @@ def t_quantile(n: int, confidence: float = CONFIDENCE) -> float:
     if n < 2:
         return float("nan")
     from scipy.stats import t
+
     return float(t.ppf(0.5 + confidence / 2.0, n - 1))
 
 
@@ -67,7 +69,7 @@ RUN_QUANTITIES = {
 }
 
 
-def run_quantities(summary) -> "pandas.DataFrame":  # noqa: F821
+def run_quantities(summary) -> pandas.DataFrame:  # noqa: F821
     """The per-run table with the derived columns of RUN_QUANTITIES (mobilised delta in deg,
     plateau onset over H)."""
     runs = summary.copy()
@@ -76,17 +78,24 @@ def run_quantities(summary) -> "pandas.DataFrame":  # noqa: F821
     return runs
 
 
-def scene_ensemble(summary, slips: Mapping) -> "pandas.DataFrame":  # noqa: F821
+def scene_ensemble(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
     """One row per scene and stop: n and the seed statistics of RUN_QUANTITIES, and of theta over
     the seeds with a surface or band (n_surface, n_band, n_none counted). summary: dem_summary's
     table with a seed column; slips: (scene, seed, stop) -> slip.json."""
     import pandas as pd
+
     runs = run_quantities(summary)
     rows = []
     for (scene, stop), group in runs.groupby(["scene", "stop"], sort=False):
-        row = {"scene": scene, "stop": stop, "b_m": float(group["b_m"].iloc[0]), "H_m": float(group["H_m"].iloc[0]),
-               "mu_s": float(group["mu_s"].iloc[0]), "n_seeds": int(group["seed"].nunique()),
-               "seeds": ";".join(str(int(seed)) for seed in sorted(group["seed"]))}
+        row = {
+            "scene": scene,
+            "stop": stop,
+            "b_m": float(group["b_m"].iloc[0]),
+            "H_m": float(group["H_m"].iloc[0]),
+            "mu_s": float(group["mu_s"].iloc[0]),
+            "n_seeds": int(group["seed"].nunique()),
+            "seeds": ";".join(str(int(seed)) for seed in sorted(group["seed"])),
+        }
         for column in RUN_QUANTITIES:
             for key, value in seed_statistics(group[column]).items():
                 row[f"{column}_{key}"] = value
@@ -100,16 +109,22 @@ def scene_ensemble(summary, slips: Mapping) -> "pandas.DataFrame":  # noqa: F821
     return pd.DataFrame(rows)
 
 
-def profile_ensemble(profiles) -> "pandas.DataFrame":  # noqa: F821
+def profile_ensemble(profiles) -> pandas.DataFrame:  # noqa: F821
     """Per scene, stop, wall and zone: the seed statistics of sigma_x and tau (kPa). profiles:
     the runs' profile.csv rows with scene, stop and seed columns."""
     import pandas as pd
+
     rows = []
     keys = ["scene", "stop", "wall", "zone"]
     for key, group in profiles.groupby(keys, sort=False):
         row = dict(zip(keys, key))
-        row.update({"z_top_m": float(group["z_top_m"].iloc[0]), "z_bottom_m": float(group["z_bottom_m"].iloc[0]),
-                    "z_centre_m": float(group["z_centre_m"].iloc[0])})
+        row.update(
+            {
+                "z_top_m": float(group["z_top_m"].iloc[0]),
+                "z_bottom_m": float(group["z_bottom_m"].iloc[0]),
+                "z_centre_m": float(group["z_centre_m"].iloc[0]),
+            }
+        )
         for column in ("sigma_x_kPa", "tau_kPa"):
             for name, value in seed_statistics(group[column]).items():
                 row[f"{column}_{name}"] = value

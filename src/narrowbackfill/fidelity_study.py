@@ -66,9 +66,12 @@ def study_scenes(study: dict) -> dict:
 
 def study_runs(study: dict) -> list[tuple[str, str, str, str, int]]:
     """(point, fidelity, scene, stop, seed) of every run of the study, point by point."""
-    return [(point, fidelity_name(point), scene_name(seed), stop, seed)
-            for point in sorted(study["points"]) for seed in point_seeds(study, point)
-            for stop in study["stops"]]
+    return [
+        (point, fidelity_name(point), scene_name(seed), stop, seed)
+        for point in sorted(study["points"])
+        for seed in point_seeds(study, point)
+        for stop in study["stops"]
+    ]
 
 
 # ---------------------------------------------------------------------------------------
@@ -100,9 +103,20 @@ FIGURES_THETA_DEG = 3.0
 # not depend on what else the machine runs; the seconds are recorded alongside. (Snakemake's
 # benchmark CPU time polls the process tree and misses most of a short child's CPU time.)
 COST = "particle_steps"
-COST_COLUMNS = ["deposit_wall_s", "deposit_cpu_s", "translate_wall_s", "translate_cpu_s", "wall_s", "cpu_s",
-                "deposit_engine_wall_s", "translate_engine_wall_s", "engine_wall_s",
-                "deposit_particle_steps", "translate_particle_steps", "particle_steps"]
+COST_COLUMNS = [
+    "deposit_wall_s",
+    "deposit_cpu_s",
+    "translate_wall_s",
+    "translate_cpu_s",
+    "wall_s",
+    "cpu_s",
+    "deposit_engine_wall_s",
+    "translate_engine_wall_s",
+    "engine_wall_s",
+    "deposit_particle_steps",
+    "translate_particle_steps",
+    "particle_steps",
+]
 
 
 def read_benchmark(path) -> dict:
@@ -202,7 +216,7 @@ def noise_floor(sigma_ref, n_point, n_ref, sigma_point=None):
     sigma_point = sigma_ref if sigma_point is None else np.asarray(sigma_point, dtype=float)
     sigma_point = np.where(np.isfinite(sigma_point), sigma_point, sigma_ref)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.sqrt(sigma_point ** 2 / n_point + sigma_ref ** 2 / n_ref)
+        return np.sqrt(sigma_point**2 / n_point + sigma_ref**2 / n_ref)
 
 
 # Points whose mean disc counts differ by at most this fraction share a seed scatter: the
@@ -233,8 +247,9 @@ def pareto_front(cost, error) -> np.ndarray:
     cost, error = np.asarray(cost, dtype=float), np.asarray(error, dtype=float)
     valid = np.isfinite(cost) & np.isfinite(error)
     c, e = cost[:, None], error[:, None]
-    dominated = ((cost[None, :] <= c) & (error[None, :] <= e)
-                 & ((cost[None, :] < c) | (error[None, :] < e)) & valid[None, :]).any(axis=1)
+    dominated = (
+        (cost[None, :] <= c) & (error[None, :] <= e) & ((cost[None, :] < c) | (error[None, :] < e)) & valid[None, :]
+    ).any(axis=1)
     return valid & ~dominated
 
 
@@ -249,8 +264,11 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
     points = list(dict.fromkeys(table["point"]))
     groups = table.groupby("point", sort=False)
     cost_columns = [c for c in COST_COLUMNS if c in table.columns]
-    means = groups[cost_columns + list(METRICS) + ["contacts_per_zone_mean", "inertial_number",
-                                                    "n_particles"]].mean().loc[points]
+    means = (
+        groups[cost_columns + list(METRICS) + ["contacts_per_zone_mean", "inertial_number", "n_particles"]]
+        .mean()
+        .loc[points]
+    )
     out = means.reset_index()
     out["n_seeds"] = groups.size().loc[points].to_numpy()
     out["plateau_reached_fraction"] = groups["plateau_reached"].mean().loc[points].to_numpy()
@@ -268,8 +286,12 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
     # A point's own scatter enters its noise floor: a coarse point's seeds scatter more than the
     # fine reference's, and judging its mean by the reference's scatter alone is judging noise
     # as bias. The profile's scatter is the RMS over zones of the per-zone standard deviation.
-    point_profile_std = np.array([_rms(profiles[labels == point].std(axis=0, ddof=1))
-                                  if (labels == point).sum() > 1 else np.nan for point in points])
+    point_profile_std = np.array(
+        [
+            _rms(profiles[labels == point].std(axis=0, ddof=1)) if (labels == point).sum() > 1 else np.nan
+            for point in points
+        ]
+    )
     # A one-seed point has no scatter of its own; a multi-seed point of the same packing size
     # lends its scatter (the fine reference's would make every coarse one-seed point look biased).
     n_particles = out["n_particles"].to_numpy()
@@ -291,8 +313,9 @@ def point_summary(table: pd.DataFrame, profiles: np.ndarray, reference: str, ran
     out["scatter_E_h_frac"] = out["scatter_E_h_kN_per_m"] / ref_mean["E_h_kN_per_m"]
     ratio = np.column_stack([np.asarray(r, dtype=float) for r in ratios])
     with np.errstate(invalid="ignore"):
-        out["score"] = np.where(np.isfinite(ratio).any(axis=1), np.nanmax(np.where(np.isfinite(ratio), ratio, -np.inf),
-                                                                          axis=1), np.nan)
+        out["score"] = np.where(
+            np.isfinite(ratio).any(axis=1), np.nanmax(np.where(np.isfinite(ratio), ratio, -np.inf), axis=1), np.nan
+        )
     out.loc[out["point"] == reference, "score"] = 0.0
     out["within_noise"] = out["score"] <= NOISE_K
     # The front of the points measured at the reference's seeds: a one-seed score is too uncertain
@@ -315,39 +338,73 @@ def recommend(points: pd.DataFrame, reference: str) -> dict:
     by_cost = points[points["n_seeds"] >= n_ref].sort_values(COST)
     # A point without a slip surface cannot show that its theta is right.
     theta_error = by_cost["error_theta_deg"].abs().where(by_cost["point"] != reference, 0.0).fillna(np.inf)
-    agree = by_cost[by_cost["within_noise"] & (by_cost["error_E_h_frac"].abs() <= FIGURES_FRAC)
-                    & (by_cost["error_h0_over_H"].abs() <= FIGURES_H0) & (theta_error <= FIGURES_THETA_DEG)]
-    quick = by_cost[(by_cost["error_E_h_frac"].abs() <= QUICK_LOOK_FRAC)
-                    & (by_cost["error_h0_over_H"].abs() <= QUICK_LOOK_H0)]
+    agree = by_cost[
+        by_cost["within_noise"]
+        & (by_cost["error_E_h_frac"].abs() <= FIGURES_FRAC)
+        & (by_cost["error_h0_over_H"].abs() <= FIGURES_H0)
+        & (theta_error <= FIGURES_THETA_DEG)
+    ]
+    quick = by_cost[
+        (by_cost["error_E_h_frac"].abs() <= QUICK_LOOK_FRAC) & (by_cost["error_h0_over_H"].abs() <= QUICK_LOOK_H0)
+    ]
 
     def entry(row, why):
-        return {"point": row["point"], "particle_steps": float(row["particle_steps"]),
-                "engine_wall_s": float(row["engine_wall_s"]), "wall_s": float(row["wall_s"]),
-                "score": float(row["score"]), "error_E_h_frac": float(row["error_E_h_frac"]),
-                "sigma_x_rms_frac_rankine": float(row["sigma_x_rms_frac_rankine"]), "why": why}
+        return {
+            "point": row["point"],
+            "particle_steps": float(row["particle_steps"]),
+            "engine_wall_s": float(row["engine_wall_s"]),
+            "wall_s": float(row["wall_s"]),
+            "score": float(row["score"]),
+            "error_E_h_frac": float(row["error_E_h_frac"]),
+            "sigma_x_rms_frac_rankine": float(row["sigma_x_rms_frac_rankine"]),
+            "why": why,
+        }
 
     ref_row = points.set_index("point").loc[reference].to_dict()
     ref_row["point"] = reference
     return {
-        "quick_look": entry(quick.iloc[0], f"cheapest with |E_h error| <= {QUICK_LOOK_FRAC:.0%} and |h0/H error| "
-                                           f"<= {QUICK_LOOK_H0:g}") if len(quick) else None,
-        "figures": entry(agree.iloc[0], f"cheapest within {NOISE_K:g} noise floors of the reference "
-                                        f"in every metric and with |E_h error| <= {FIGURES_FRAC:.0%}, |h0/H error| "
-                                        f"<= {FIGURES_H0:g}, |theta error| <= {FIGURES_THETA_DEG:g} deg")
-        if len(agree) else None,
+        "quick_look": entry(
+            quick.iloc[0], f"cheapest with |E_h error| <= {QUICK_LOOK_FRAC:.0%} and |h0/H error| <= {QUICK_LOOK_H0:g}"
+        )
+        if len(quick)
+        else None,
+        "figures": entry(
+            agree.iloc[0],
+            f"cheapest within {NOISE_K:g} noise floors of the reference "
+            f"in every metric and with |E_h error| <= {FIGURES_FRAC:.0%}, |h0/H error| "
+            f"<= {FIGURES_H0:g}, |theta error| <= {FIGURES_THETA_DEG:g} deg",
+        )
+        if len(agree)
+        else None,
         "publication": entry(ref_row, "the reference: the finest fidelity measured"),
-        "noise_k": NOISE_K, "quick_look_frac": QUICK_LOOK_FRAC, "quick_look_h0": QUICK_LOOK_H0, "min_seeds": n_ref,
-        "figures_frac": FIGURES_FRAC, "figures_h0": FIGURES_H0, "figures_theta_deg": FIGURES_THETA_DEG,
+        "noise_k": NOISE_K,
+        "quick_look_frac": QUICK_LOOK_FRAC,
+        "quick_look_h0": QUICK_LOOK_H0,
+        "min_seeds": n_ref,
+        "figures_frac": FIGURES_FRAC,
+        "figures_h0": FIGURES_H0,
+        "figures_theta_deg": FIGURES_THETA_DEG,
     }
 
 
 def describe_point(level: dict, base: str, overrides: dict) -> str:
     """A short label of a point: its base level and what it overrides."""
-    short = {"radius_scale": "radii x", "inertial_number": "I", "wall_speed": "v", "tolerance": "tol",
-             "layer_tolerance": "layer tol",
-             "n_layers": "layers", "damping": "damping", "dt_safety": "dt safety", "min_particles_across": "min across"}
-    parts = [f"{short.get(key, key)} {value:g}" for key, value in sorted(overrides.items())
-             if key in short and isinstance(value, (int, float))]
+    short = {
+        "radius_scale": "radii x",
+        "inertial_number": "I",
+        "wall_speed": "v",
+        "tolerance": "tol",
+        "layer_tolerance": "layer tol",
+        "n_layers": "layers",
+        "damping": "damping",
+        "dt_safety": "dt safety",
+        "min_particles_across": "min across",
+    }
+    parts = [
+        f"{short.get(key, key)} {value:g}"
+        for key, value in sorted(overrides.items())
+        if key in short and isinstance(value, (int, float))
+    ]
     return base + (f" ({', '.join(parts)})" if parts else "")
 
 
@@ -357,12 +414,13 @@ def named_levels(study_levels: dict, levels: dict) -> dict:
     for name, level in study_levels.items():
         for level_name, other in levels.items():
             if not level_name.startswith(PREFIX) and other == level:
-                out[name[len(PREFIX):]] = level_name
+                out[name[len(PREFIX) :]] = level_name
     return out
 
 
-def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gamma_kN_m3: float,
-                 rankine_phi_deg: float | None = None):
+def study_tables(
+    records: list[dict], study: dict, levels: dict, H_m: float, gamma_kN_m3: float, rankine_phi_deg: float | None = None
+):
     """(runs table, point summary, recommendation) from the run records of the workflow:
     each record has point, seed, stop and the paths meta, sample, slip, profile,
     deposit_benchmark, translate_benchmark. Only the first stop of study.stops is compared.
@@ -378,11 +436,18 @@ def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gam
         slip = json.loads(Path(record["slip"]).read_text()) if Path(record["slip"]).exists() else None
         profile = pd.read_csv(record["profile"])
         deposit, translate = read_benchmark(record["deposit_benchmark"]), read_benchmark(record["translate_benchmark"])
-        row = {"point": record["point"], "seed": int(record["seed"]), "stop": stop,
-               "deposit_wall_s": deposit["wall_s"], "deposit_cpu_s": deposit["cpu_s"],
-               "translate_wall_s": translate["wall_s"], "translate_cpu_s": translate["cpu_s"],
-               "wall_s": deposit["wall_s"] + translate["wall_s"], "cpu_s": deposit["cpu_s"] + translate["cpu_s"],
-               **run_row(meta, sample, slip, profile, H_m)}
+        row = {
+            "point": record["point"],
+            "seed": int(record["seed"]),
+            "stop": stop,
+            "deposit_wall_s": deposit["wall_s"],
+            "deposit_cpu_s": deposit["cpu_s"],
+            "translate_wall_s": translate["wall_s"],
+            "translate_cpu_s": translate["cpu_s"],
+            "wall_s": deposit["wall_s"] + translate["wall_s"],
+            "cpu_s": deposit["cpu_s"] + translate["cpu_s"],
+            **run_row(meta, sample, slip, profile, H_m),
+        }
         row["particle_steps"] = row["deposit_particle_steps"] + row["translate_particle_steps"]
         row["engine_wall_s"] = row["deposit_engine_wall_s"] + row["translate_engine_wall_s"]
         rows.append(row)
@@ -401,8 +466,16 @@ def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gam
     points = point_summary(table, profiles, reference, rankine)
     study_levels = {fidelity_name(point): levels[fidelity_name(point)] for point in study["points"]}
     names = named_levels(study_levels, levels)
-    points.insert(1, "label", [describe_point(levels[fidelity_name(p)], study["points"][p]["base"],
-                                              study["points"][p].get("overrides", {})) for p in points["point"]])
+    points.insert(
+        1,
+        "label",
+        [
+            describe_point(
+                levels[fidelity_name(p)], study["points"][p]["base"], study["points"][p].get("overrides", {})
+            )
+            for p in points["point"]
+        ],
+    )
     points.insert(2, "named_level", [names.get(p, "") for p in points["point"]])
     recommendation = recommend(points, reference)
     recommendation["rankine_phi_deg"] = float(phi)
@@ -413,16 +486,26 @@ def study_tables(records: list[dict], study: dict, levels: dict, H_m: float, gam
 # The report's section, written from the numbers.
 
 TABLE_COLUMNS = {  # column of the point summary -> (heading, format)
-    "point": ("Point", "{}"), "label": ("Fidelity", "{}"), "named_level": ("Named level", "{}"),
-    "n_seeds": ("Seeds", "{:.0f}"), "n_particles": ("Discs", "{:.0f}"),
-    "contacts_per_zone_mean": ("Contacts per zone", "{:.1f}"), "inertial_number": ("I", "{:.2g}"),
-    "particle_steps": ("Particle-steps", "{:.3g}"), "wall_s": ("Wall-clock (s)", "{:.0f}"),
-    "E_h_kN_per_m": ("E_h (kN/m)", "{:.1f}"), "error_E_h_frac": ("E_h error", "{:+.1%}"),
-    "noise_E_h_frac": ("noise", "{:.1%}"), "scatter_E_h_frac": ("E_h seed scatter", "{:.1%}"),
+    "point": ("Point", "{}"),
+    "label": ("Fidelity", "{}"),
+    "named_level": ("Named level", "{}"),
+    "n_seeds": ("Seeds", "{:.0f}"),
+    "n_particles": ("Discs", "{:.0f}"),
+    "contacts_per_zone_mean": ("Contacts per zone", "{:.1f}"),
+    "inertial_number": ("I", "{:.2g}"),
+    "particle_steps": ("Particle-steps", "{:.3g}"),
+    "wall_s": ("Wall-clock (s)", "{:.0f}"),
+    "E_h_kN_per_m": ("E_h (kN/m)", "{:.1f}"),
+    "error_E_h_frac": ("E_h error", "{:+.1%}"),
+    "noise_E_h_frac": ("noise", "{:.1%}"),
+    "scatter_E_h_frac": ("E_h seed scatter", "{:.1%}"),
     "sigma_x_rms_frac_rankine": ("sigma_x RMS / Rankine", "{:.2f}"),
-    "error_h0_over_H": ("h0/H error", "{:+.3f}"), "noise_h0_over_H": ("noise", "{:.3f}"),
-    "error_theta_deg": ("theta error (deg)", "{:+.1f}"), "score": ("Score", "{:.2f}"),
-    "within_noise": ("Within noise", "{}"), "pareto": ("Pareto", "{}"),
+    "error_h0_over_H": ("h0/H error", "{:+.3f}"),
+    "noise_h0_over_H": ("noise", "{:.3f}"),
+    "error_theta_deg": ("theta error (deg)", "{:+.1f}"),
+    "score": ("Score", "{:.2f}"),
+    "within_noise": ("Within noise", "{}"),
+    "pareto": ("Pareto", "{}"),
 }
 
 
@@ -437,8 +520,7 @@ def report_rows(points: pd.DataFrame) -> tuple[list[str], list[list[str]]]:
             return "yes" if value else "no"
         return fmt.format(value)
 
-    rows = [[cell(row[c], TABLE_COLUMNS[c][1]) for c in columns]
-            for _, row in points.sort_values(COST).iterrows()]
+    rows = [[cell(row[c], TABLE_COLUMNS[c][1]) for c in columns] for _, row in points.sort_values(COST).iterrows()]
     return [TABLE_COLUMNS[c][0] for c in columns], rows
 
 
@@ -450,19 +532,25 @@ def recommendation_text(points: pd.DataFrame, recommendation: dict) -> list[str]
     named = by_point[by_point["named_level"] == "default"] if "named_level" in by_point else by_point.iloc[:0]
     default_cost = float(named[COST].iloc[0]) if len(named) else None
     lines = []
-    for use, title in (("quick_look", "A quick look"), ("figures", "The figures (the workflow default)"),
-                       ("publication", "A publication")):
+    for use, title in (
+        ("quick_look", "A quick look"),
+        ("figures", "The figures (the workflow default)"),
+        ("publication", "A publication"),
+    ):
         entry = recommendation.get(use)
         if entry is None:
-            lines.append(f"{title}: no study point qualifies ({'within %g noise floors' % recommendation['noise_k'] if use == 'figures' else 'criterion not met'}).")
+            why = f"within {recommendation['noise_k']:g} noise floors" if use == "figures" else "criterion not met"
+            lines.append(f"{title}: no study point qualifies ({why}).")
             continue
         row = by_point.loc[entry["point"]]
         level = f", equal to the level '{row['named_level']}'" if row.get("named_level") else ""
         lines.append(
             f"{title}: point '{entry['point']}' ({row['label']}{level}); {entry['why']}. "
             f"Cost {row[COST]:.3g} particle-steps ({row[COST] / ref_cost:.2g} x the reference"
-            + (f", {row[COST] / default_cost:.2g} x the default level" if default_cost else "") + ", "
+            + (f", {row[COST] / default_cost:.2g} x the default level" if default_cost else "")
+            + ", "
             f"{row['wall_s']:.0f} s wall-clock per seed), E_h error {row['error_E_h_frac']:+.1%} "
             f"(noise floor {row['noise_E_h_frac']:.1%}), sigma_x RMS error {row['sigma_x_rms_frac_rankine']:.2f} "
-            f"of the Rankine profile, h0/H error {row['error_h0_over_H']:+.3f}, score {row['score']:.2f}.")
+            f"of the Rankine profile, h0/H error {row['error_h0_over_H']:+.3f}, score {row['score']:.2f}."
+        )
     return lines

@@ -42,14 +42,14 @@ def check_range(name: str, values, phi=None) -> np.ndarray:
         context = ""
         if phi is not None:
             context = f" with phi = {np.broadcast_to(phi, bad.shape)[bad].flat[0]:g}"
-        raise ValueError(
-            f"{name} = {first:g} is outside the allowed range {describe_range(name)}{context}{where}")
+        raise ValueError(f"{name} = {first:g} is outside the allowed range {describe_range(name)}{context}{where}")
     return array
 
 
 def check_parameters(H, b, gamma, phi, delta, q=0.0):
     """Validate and broadcast the six parameters; returns float arrays (H, b, gamma, phi, delta, q)."""
-    H, b, gamma, phi, q = (check_range(name, value) for name, value in
-                           (("H", H), ("b", b), ("gamma", gamma), ("phi", phi), ("q", q)))
+    H, b, gamma, phi, q = (
+        check_range(name, value) for name, value in (("H", H), ("b", b), ("gamma", gamma), ("phi", phi), ("q", q))
+    )
     delta = check_range("delta", delta, phi=phi)
     return np.broadcast_arrays(H, b, gamma, phi, delta, q)

@@ -82,8 +82,11 @@ def layout_problems(fig) -> list[str]:
         legend = ax.get_legend()
         if legend is not None and legend.get_visible():
             box = extent(legend)
-            ticks = [label for label in ax.get_xticklabels() + ax.get_yticklabels()
-                     if label.get_visible() and label.get_text()]
+            ticks = [
+                label
+                for label in ax.get_xticklabels() + ax.get_yticklabels()
+                if label.get_visible() and label.get_text()
+            ]
             for label in ticks:
                 tick_box = extent(label)
                 if box is not None and tick_box is not None and box.overlaps(tick_box):
@@ -108,15 +111,20 @@ def save_figure(fig, png_path, pdf_path) -> None:
     with atomic_path(png_path) as temporary:
         fig.savefig(temporary, format="png", metadata={"Software": None})
     with atomic_path(pdf_path) as temporary:
-        fig.savefig(temporary, format="pdf", metadata={"CreationDate": None, "ModDate": None,
-                                                       "Producer": None, "Creator": None})
+        fig.savefig(
+            temporary, format="pdf", metadata={"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None}
+        )
 
 
 def force_arrow(ax, tail, head, label="", label_offset=(0.0, 0.0), color="k", **text) -> None:
     """An arrow from tail to head (data coordinates) with its label near the head, for the
     free-body diagrams of Figures 7 and 8."""
-    ax.annotate("", xy=head, xytext=tail, arrowprops={"arrowstyle": "-|>", "color": color, "lw": 0.9,
-                                                      "shrinkA": 0, "shrinkB": 0})
+    ax.annotate(
+        "",
+        xy=head,
+        xytext=tail,
+        arrowprops={"arrowstyle": "-|>", "color": color, "lw": 0.9, "shrinkA": 0, "shrinkB": 0},
+    )
     if label:
         text.setdefault("bbox", {"facecolor": "white", "edgecolor": "none", "pad": 0.4, "alpha": 0.85})
         ax.text(head[0] + label_offset[0], head[1] + label_offset[1], label, color=color, fontsize=7, **text)

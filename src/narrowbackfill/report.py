@@ -40,18 +40,19 @@ def debian_pins(lock_path) -> list[dict]:
         match = re.match(r"^# debian: ([^=\s]+)=(\S+)", line)
         if match:
             name, pinned = match.groups()
-            result = subprocess.run(["dpkg-query", "-W", "-f=${Version}", name],
-                                    capture_output=True, text=True, check=False)
-            rows.append({"package": name, "pinned": pinned,
-                         "installed": result.stdout.strip() or "not installed"})
+            result = subprocess.run(
+                ["dpkg-query", "-W", "-f=${Version}", name], capture_output=True, text=True, check=False
+            )
+            rows.append({"package": name, "pinned": pinned, "installed": result.stdout.strip() or "not installed"})
     return rows
 
 
 def git_commit(directory=".") -> str:
     """The commit the report was built from, marked when the work tree had changes."""
+
     def git(*args):
-        return subprocess.run(["git", *args], cwd=directory, capture_output=True, text=True,
-                              check=False).stdout.strip()
+        return subprocess.run(["git", *args], cwd=directory, capture_output=True, text=True, check=False).stdout.strip()
+
     commit = git("rev-parse", "HEAD")
     if not commit:
         return "not a git checkout"
@@ -67,31 +68,56 @@ def runtime_rows(benchmark_paths) -> pd.DataFrame:
         table = pd.read_csv(path, sep="\t")
         rule = path.parent.name if path.parent.name != "benchmarks" else path.stem
         job = path.stem if path.parent.name != "benchmarks" else ""
-        rows.append({"rule": rule, "job": job, "seconds": float(table["s"].iloc[0]),
-                     "max_rss_MB": float(table["max_rss"].iloc[0]) if "max_rss" in table else float("nan")})
+        rows.append(
+            {
+                "rule": rule,
+                "job": job,
+                "seconds": float(table["s"].iloc[0]),
+                "max_rss_MB": float(table["max_rss"].iloc[0]) if "max_rss" in table else float("nan"),
+            }
+        )
     return pd.DataFrame(rows, columns=["rule", "job", "seconds", "max_rss_MB"])
 
 
 def environment_summary() -> dict:
-    return {"python": platform.python_version(), "platform": platform.platform(),
-            "built": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
+    return {
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "built": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+    }
 
 
-def table2_frame(reproduced: pd.DataFrame, published: dict, ensemble: pd.DataFrame | None = None,
-                 dem_widths: dict | None = None, fidelity: str = "") -> pd.DataFrame:
+def table2_frame(
+    reproduced: pd.DataFrame,
+    published: dict,
+    ensemble: pd.DataFrame | None = None,
+    dem_widths: dict | None = None,
+    fidelity: str = "",
+) -> pd.DataFrame:
     """Table 2 with the published rows and the reproduced ones, widths as columns, plus averages.
     ensemble (the DEM seed ensemble) adds per stop a row of the seed-mean h0/H of the scenes of
     dem_widths (scene -> configured width b, m, before any geometry scaling of the fidelity) and a
     row of its standard error (n seeds)."""
     widths = [float(width) for width in published["widths"]]
-    labels = {"coulomb": "Coulomb theory (published)", "experiment": "Experimental study [1] (published)",
-              "presented_approach": "Presented approach (published)"}
+    labels = {
+        "coulomb": "Coulomb theory (published)",
+        "experiment": "Experimental study [1] (published)",
+        "presented_approach": "Presented approach (published)",
+    }
     rows = []
     for key, label in labels.items():
-        rows.append({"method": label, **{f"{w:g} m": v for w, v in zip(widths, published["rows"][key])},
-                     "average": published["averages"][key]})
-    reproduced_labels = {"coulomb": "Coulomb theory (reproduced)", "rankine": "Rankine theory (reproduced)",
-                         "paper": "Presented approach (reproduced)"}
+        rows.append(
+            {
+                "method": label,
+                **{f"{w:g} m": v for w, v in zip(widths, published["rows"][key])},
+                "average": published["averages"][key],
+            }
+        )
+    reproduced_labels = {
+        "coulomb": "Coulomb theory (reproduced)",
+        "rankine": "Rankine theory (reproduced)",
+        "paper": "Presented approach (reproduced)",
+    }
     for method, label in reproduced_labels.items():
         subset = reproduced[reproduced["method"] == method]
         values = {f"{w:g} m": v for w, v in zip(subset["b_m"], subset["h0_over_H"])}
@@ -101,148 +127,266 @@ def table2_frame(reproduced: pd.DataFrame, published: dict, ensemble: pd.DataFra
         for stop in sorted(shown["stop"].unique()):
             subset = shown[shown["stop"] == stop]
             n = int(subset["n_seeds"].min())
-            means = {f"{dem_widths[scene]:g} m": v for scene, v in zip(subset["scene"], subset["h0_over_H_relaxed_mean"])}
-            errors = {f"{dem_widths[scene]:g} m": v for scene, v in zip(subset["scene"], subset["h0_over_H_relaxed_se"])}
-            rows.append({"method": f"DEM, {stop} stop (fidelity {fidelity}, mean of {n} seeds)", **means,
-                         "average": subset["h0_over_H_relaxed_mean"].mean()})
-            rows.append({"method": f"DEM, {stop} stop: standard error of the mean", **errors,
-                         "average": float((subset["h0_over_H_relaxed_se"] ** 2).sum() ** 0.5 / len(subset))})
+            means = {
+                f"{dem_widths[scene]:g} m": v for scene, v in zip(subset["scene"], subset["h0_over_H_relaxed_mean"])
+            }
+            errors = {
+                f"{dem_widths[scene]:g} m": v for scene, v in zip(subset["scene"], subset["h0_over_H_relaxed_se"])
+            }
+            rows.append(
+                {
+                    "method": f"DEM, {stop} stop (fidelity {fidelity}, mean of {n} seeds)",
+                    **means,
+                    "average": subset["h0_over_H_relaxed_mean"].mean(),
+                }
+            )
+            rows.append(
+                {
+                    "method": f"DEM, {stop} stop: standard error of the mean",
+                    **errors,
+                    "average": float((subset["h0_over_H_relaxed_se"] ** 2).sum() ** 0.5 / len(subset)),
+                }
+            )
     frame = pd.DataFrame(rows)
-    widths_shown = sorted((column for column in frame.columns if column.endswith(" m")),
-                          key=lambda column: float(column[:-2]))
+    widths_shown = sorted(
+        (column for column in frame.columns if column.endswith(" m")), key=lambda column: float(column[:-2])
+    )
     return frame[["method", *widths_shown, "average"]]
 
 
 def sample_rows(samples: dict[str, dict]) -> pd.DataFrame:
     """Measured properties of each deposit (name -> sample.json) as built, before any wall motion."""
-    rows = [{"deposit": name, "b_m": sample["b_m"], "H_m": sample["H_m"], "discs_fill": sample["n_fill"],
-             "discs_cushion": sample["n_cushion"], "radius_min_m": sample["radius_min_m"],
-             "radius_max_m": sample["radius_max_m"], "gamma_kN_m3": sample["gamma_kN_m3"],
-             "gamma_target_kN_m3": sample["gamma_target_kN_m3"], "porosity": sample["porosity"],
-             "porosity_interior": sample["porosity_interior"],
-             "coordination": 2.0 * sample["n_contacts"] / sample["n_particles"]}
-            for name, sample in sorted(samples.items())]
+    rows = [
+        {
+            "deposit": name,
+            "b_m": sample["b_m"],
+            "H_m": sample["H_m"],
+            "discs_fill": sample["n_fill"],
+            "discs_cushion": sample["n_cushion"],
+            "radius_min_m": sample["radius_min_m"],
+            "radius_max_m": sample["radius_max_m"],
+            "gamma_kN_m3": sample["gamma_kN_m3"],
+            "gamma_target_kN_m3": sample["gamma_target_kN_m3"],
+            "porosity": sample["porosity"],
+            "porosity_interior": sample["porosity_interior"],
+            "coordination": 2.0 * sample["n_contacts"] / sample["n_particles"],
+        }
+        for name, sample in sorted(samples.items())
+    ]
     return pd.DataFrame(rows)
 
 
-def differences_from_paper(config: dict, published: dict, angles: pd.DataFrame, dem_runs: pd.DataFrame,
-                           calibration_table: pd.DataFrame | None = None) -> list[dict]:
+def differences_from_paper(
+    config: dict,
+    published: dict,
+    angles: pd.DataFrame,
+    dem_runs: pd.DataFrame,
+    calibration_table: pd.DataFrame | None = None,
+) -> list[dict]:
     """What this reproduction does differently from the paper's DEM (paper.yaml dem_model), each
     with the paper's choice, the configured one and the reason; generated from the config, the
     scene angles and the DEM summary, so that a changed config changes the list."""
     dem, fidelity_name = config["dem"], config["fidelity"]
     fidelity = dem["fidelities"][fidelity_name]
     material = dem["material"]
-    rows = [{"item": "software", "paper": published["software"],
-             "here": "YADE 2023.02a (Debian), 2-D discs, linear contacts in series, Coulomb friction",
-             "why": "open source and scriptable; the contact law is the PFC linear model (workflow/yade/README.md)"}]
+    rows = [
+        {
+            "item": "software",
+            "paper": published["software"],
+            "here": "YADE 2023.02a (Debian), 2-D discs, linear contacts in series, Coulomb friction",
+            "why": "open source and scriptable; the contact law is the PFC linear model (workflow/yade/README.md)",
+        }
+    ]
     scale = fidelity["radius_scale"]
     radii = f"{material['radius_min'] * scale:.3g}-{material['radius_max'] * scale:.3g} m"
     if scale != 1 or fidelity["min_particles_across"] > 0:
-        rows.append({"item": "disc radii", "paper": f"{published['radius_min']}-{published['radius_max']} m",
-                     "here": f"{radii} (radius scale {scale:g}, capped so that {fidelity['min_particles_across']:g} "
-                             f"mean diameters fit across b)",
-                     "why": f"cost: fidelity \"{fidelity_name}\"; the paper fidelity uses the paper's radii"})
+        rows.append(
+            {
+                "item": "disc radii",
+                "paper": f"{published['radius_min']}-{published['radius_max']} m",
+                "here": f"{radii} (radius scale {scale:g}, capped so that {fidelity['min_particles_across']:g} "
+                f"mean diameters fit across b)",
+                "why": f'cost: fidelity "{fidelity_name}"; the paper fidelity uses the paper\'s radii',
+            }
+        )
     if fidelity["n_layers"] != published["n_layers"] or fidelity["tolerance"] != published["tolerance"]:
-        rows.append({"item": "deposition", "paper": f"{published['n_layers']} layers, tolerance {published['tolerance']:g}",
-                     "here": f"{fidelity['n_layers']} layers, tolerance {fidelity['tolerance']:g}",
-                     "why": f"cost: fidelity \"{fidelity_name}\""})
+        rows.append(
+            {
+                "item": "deposition",
+                "paper": f"{published['n_layers']} layers, tolerance {published['tolerance']:g}",
+                "here": f"{fidelity['n_layers']} layers, tolerance {fidelity['tolerance']:g}",
+                "why": f'cost: fidelity "{fidelity_name}"',
+            }
+        )
     if fidelity["geometry_scale"] != 1:
-        rows.append({"item": "geometry", "paper": f"H = {published['H']} m, cushion {published['cushion']} m",
-                     "here": f"scaled by {fidelity['geometry_scale']:g}",
-                     "why": "a smoke test of the machinery, not the physics"})
-    speed = (f"{fidelity['wall_speed']:g} m/s" if "wall_speed" in fidelity and fidelity["wall_speed"] is not None
-             else f"inertial number I = {fidelity['inertial_number']:g} (speed per scene in the DEM table)")
-    rows.append({"item": "wall speed", "paper": published["wall_speed"], "here": speed,
-                 "why": "quasi-static by the inertial number, so that wider fills are not driven harder"})
+        rows.append(
+            {
+                "item": "geometry",
+                "paper": f"H = {published['H']} m, cushion {published['cushion']} m",
+                "here": f"scaled by {fidelity['geometry_scale']:g}",
+                "why": "a smoke test of the machinery, not the physics",
+            }
+        )
+    speed = (
+        f"{fidelity['wall_speed']:g} m/s"
+        if "wall_speed" in fidelity and fidelity["wall_speed"] is not None
+        else f"inertial number I = {fidelity['inertial_number']:g} (speed per scene in the DEM table)"
+    )
+    rows.append(
+        {
+            "item": "wall speed",
+            "paper": published["wall_speed"],
+            "here": speed,
+            "why": "quasi-static by the inertial number, so that wider fills are not driven harder",
+        }
+    )
     stops = dem["loading"]["stops"]
     at_paper_stop = dem_runs[dem_runs["stop"] == "paper"]
-    rows.append({"item": "wall stop", "paper": f"{published['wall_stop'] * 100:g} % of H",
-                 "here": f"{stops['paper'] * 100:g} % and {stops['plateau'] * 100:g} % of H",
-                 "why": f"the wall force had levelled off by {stops['paper'] * 100:g} % of H in "
-                        f"{int(at_paper_stop['plateau_reached'].sum())} of {len(at_paper_stop)} runs "
-                        "(the DEM table's plateau column); the second stop shows the active state"})
+    rows.append(
+        {
+            "item": "wall stop",
+            "paper": f"{published['wall_stop'] * 100:g} % of H",
+            "here": f"{stops['paper'] * 100:g} % and {stops['plateau'] * 100:g} % of H",
+            "why": f"the wall force had levelled off by {stops['paper'] * 100:g} % of H in "
+            f"{int(at_paper_stop['plateau_reached'].sum())} of {len(at_paper_stop)} runs "
+            "(the DEM table's plateau column); the second stop shows the active state",
+        }
+    )
     biaxial = fidelity["biaxial"]
-    rows.append({"item": "calibration sample", "paper": published["biaxial_sample"],
-                 "here": f"periodic cell {biaxial['width']:g} m x {biaxial['height']:g} m, no walls",
-                 "why": "no wall effects; servo on the cell (workflow/yade/BIAXIAL.md)"})
-    rows.append({"item": "preparation", "paper": "walls frictionless while the layers settle, grain friction raised to "
-                                                 "its final value after the last layer; the grain friction while the "
-                                                 "layers settle is not stated",
-                 "here": f"grain friction {material['mu_deposit']:g} while the layers settle and in the biaxial "
-                         "compression, then mu_s",
-                 "why": "this project's reading of the paper; a frictionless preparation is dense (as the calibration's "
-                        "samples) and reaches the paper's friction angles; its at-rest K (the DEM table's K0) is near 1, "
-                        "the preparation's, not a soil's at-rest coefficient"})
+    rows.append(
+        {
+            "item": "calibration sample",
+            "paper": published["biaxial_sample"],
+            "here": f"periodic cell {biaxial['width']:g} m x {biaxial['height']:g} m, no walls",
+            "why": "no wall effects; servo on the cell (workflow/yade/BIAXIAL.md)",
+        }
+    )
+    rows.append(
+        {
+            "item": "preparation",
+            "paper": "walls frictionless while the layers settle, grain friction raised to "
+            "its final value after the last layer; the grain friction while the "
+            "layers settle is not stated",
+            "here": f"grain friction {material['mu_deposit']:g} while the layers settle and in the biaxial "
+            "compression, then mu_s",
+            "why": "this project's reading of the paper; a frictionless preparation is dense (as the calibration's "
+            "samples) and reaches the paper's friction angles; its at-rest K (the DEM table's K0) is near 1, "
+            "the preparation's, not a soil's at-rest coefficient",
+        }
+    )
     figures, scenes = dem["figures"], dem["scenes"]
     widths = sorted({float(scenes[name]["b"]) for name in figures["width_scenes"]})
     missing = [b for b in published["figure5_widths"] if b not in widths]
     if missing:
-        rows.append({"item": "Figure 5 widths", "paper": ", ".join(f"{b:g}" for b in published["figure5_widths"]) + " m",
-                     "here": ", ".join(f"{b:g}" for b in widths) + " m",
-                     "why": f"b = {', '.join(f'{b:g}' for b in missing)} m left out of dem.figures.width_scenes; "
-                            "add scenes to dem.scenes and dem.figures.width_scenes to run them"})
+        rows.append(
+            {
+                "item": "Figure 5 widths",
+                "paper": ", ".join(f"{b:g}" for b in published["figure5_widths"]) + " m",
+                "here": ", ".join(f"{b:g}" for b in widths) + " m",
+                "why": f"b = {', '.join(f'{b:g}' for b in missing)} m left out of dem.figures.width_scenes; "
+                "add scenes to dem.scenes and dem.figures.width_scenes to run them",
+            }
+        )
     phis = sorted({float(scenes[name]["phi"]) for name in figures["phi_scenes"] if "phi" in scenes[name]})
     if phis != sorted(published["figure6_phis"]):
-        rows.append({"item": "Figure 6 friction angles", "paper": ", ".join(f"{p:g}" for p in published["figure6_phis"])
-                     + " deg", "here": (", ".join(f"{p:g}" for p in phis) + " deg declared") if phis else
-                     "scenes state mu_s", "why": "as configured in dem.figures.phi_scenes"})
+        rows.append(
+            {
+                "item": "Figure 6 friction angles",
+                "paper": ", ".join(f"{p:g}" for p in published["figure6_phis"]) + " deg",
+                "here": (", ".join(f"{p:g}" for p in phis) + " deg declared") if phis else "scenes state mu_s",
+                "why": "as configured in dem.figures.phi_scenes",
+            }
+        )
     rows.append(fill_friction_row(fidelity, published, angles, calibration_table))
     return rows
 
 
-def fill_friction_row(fidelity: dict, published: dict, angles: pd.DataFrame,
-                      calibration_table: pd.DataFrame | None) -> dict:
+def fill_friction_row(
+    fidelity: dict, published: dict, angles: pd.DataFrame, calibration_table: pd.DataFrame | None
+) -> dict:
     """The friction angle of the fill: what the scenes declare, the mu_s the calibration gives them
     and the angle that mu_s has, and how far the calibration can be trusted (its rate against the
     rate measured to be converged, what the lateral servo held)."""
     from .biaxial import CONVERGED_INERTIAL_NUMBER
+
     here = []
     declared = angles[angles["phi_declared_deg"].notna()] if "phi_declared_deg" in angles else angles.iloc[0:0]
     stated = angles.drop(declared.index)
     if len(declared):
-        here.append(f"scenes declare phi = {declared['phi_declared_deg'].min():.1f}-{declared['phi_declared_deg'].max():.1f}"
-                    f" deg; the calibration gives their mu_s = {declared['mu_s'].min():.3g}-{declared['mu_s'].max():.3g},"
-                    f" whose calibrated phi is {declared['phi_deg'].min():.1f}-{declared['phi_deg'].max():.1f} deg"
-                    + (f" (standard error up to {declared['phi_se_deg'].max():.2f} deg)"
-                       if declared["phi_se_deg"].notna().any() else " (one seed: no standard error)"))
+        here.append(
+            f"scenes declare phi = {declared['phi_declared_deg'].min():.1f}-{declared['phi_declared_deg'].max():.1f}"
+            f" deg; the calibration gives their mu_s = {declared['mu_s'].min():.3g}-{declared['mu_s'].max():.3g},"
+            f" whose calibrated phi is {declared['phi_deg'].min():.1f}-{declared['phi_deg'].max():.1f} deg"
+            + (
+                f" (standard error up to {declared['phi_se_deg'].max():.2f} deg)"
+                if declared["phi_se_deg"].notna().any()
+                else " (one seed: no standard error)"
+            )
+        )
     if len(stated):
-        here.append(f"scenes stating mu_s get phi = {stated['phi_deg'].min():.1f}-{stated['phi_deg'].max():.1f} deg "
-                    "from the calibration")
-    why = ("mu_s is calibrated by periodic biaxial tests with the Cundall-Strack law (YADE's ViscEl law errs across a "
-           "periodic boundary; workflow/yade/BIAXIAL.md)")
+        here.append(
+            f"scenes stating mu_s get phi = {stated['phi_deg'].min():.1f}-{stated['phi_deg'].max():.1f} deg "
+            "from the calibration"
+        )
+    why = (
+        "mu_s is calibrated by periodic biaxial tests with the Cundall-Strack law (YADE's ViscEl law errs across a "
+        "periodic boundary; workflow/yade/BIAXIAL.md)"
+    )
     rate = fidelity["biaxial"].get("inertial_number")
     if rate is not None and rate <= CONVERGED_INERTIAL_NUMBER * (1 + 1e-9):
-        why += (f"; its inertial number {rate:g} is at or below {CONVERGED_INERTIAL_NUMBER:g}, the rate whose seed-mean "
-                "peak lies within 0.5 deg of an eight times slower test's (tests/benchmarks/bench_biaxial_rate.py)")
+        why += (
+            f"; its inertial number {rate:g} is at or below {CONVERGED_INERTIAL_NUMBER:g}, the rate whose seed-mean "
+            "peak lies within 0.5 deg of an eight times slower test's (tests/benchmarks/bench_biaxial_rate.py)"
+        )
     elif rate is not None:
-        why += (f"; its inertial number {rate:g} is above {CONVERGED_INERTIAL_NUMBER:g}, the rate measured to be "
-                "converged: the peak phi comes out high by up to a degree (fidelity level's choice, for speed)")
+        why += (
+            f"; its inertial number {rate:g} is above {CONVERGED_INERTIAL_NUMBER:g}, the rate measured to be "
+            "converged: the peak phi comes out high by up to a degree (fidelity level's choice, for speed)"
+        )
     if calibration_table is not None and "sigma_3_max_abs_rel_deviation" in calibration_table:
         worst = float(calibration_table["sigma_3_max_abs_rel_deviation"].max())
         why += f"; the lateral servo held sigma_3 within {worst:.2%} of the confining stress in every test"
-    return {"item": "friction angle of the fill",
-            "paper": f"{published['friction_angle_at_mu_s_1_5']:g} deg at mu_s = 1.5; "
-                     f"{published['figure5_scenes']}; {published['figure6_scenes']}",
-            "here": "; ".join(here), "why": why}
+    return {
+        "item": "friction angle of the fill",
+        "paper": f"{published['friction_angle_at_mu_s_1_5']:g} deg at mu_s = 1.5; "
+        f"{published['figure5_scenes']}; {published['figure6_scenes']}",
+        "here": "; ".join(here),
+        "why": why,
+    }
 
 
 def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
     """The wall scenes: width, what they declare, the mu_s they run at, the friction angle
     that mu_s has by the calibration (with its standard error) and the figures that show them."""
     from . import scenes
+
     figures = config["dem"]["figures"]
     fidelity = config["dem"]["fidelities"][config["fidelity"]]
-    shown_in = {"Figure 2": [figures["model_scene"]], "Figure 4": [figures["profile_scene"]],
-                "Figures 5, S2, Table 2": figures["width_scenes"], "Figure 6": figures["phi_scenes"]}
+    shown_in = {
+        "Figure 2": [figures["model_scene"]],
+        "Figure 4": [figures["profile_scene"]],
+        "Figures 5, S2, Table 2": figures["width_scenes"],
+        "Figure 6": figures["phi_scenes"],
+    }
     rows = []
     for row in angles.itertuples():
         scene = config["dem"]["scenes"][row.scene]
-        rows.append({"scene": row.scene, "b_m": scene["b"], "declared": row.declared, "mu_s": row.mu_s,
-                     "phi_deg": row.phi_deg, "phi_se_deg": row.phi_se_deg, "phi_source": row.phi_source,
-                     "seeds": ", ".join(str(seed) for seed in ([scene["seed"]] if "seed" in scene else
-                                                               scenes.wall_seeds(config["dem"], fidelity))),
-                     "shown_in": ", ".join(name for name, members in shown_in.items() if row.scene in members)})
+        rows.append(
+            {
+                "scene": row.scene,
+                "b_m": scene["b"],
+                "declared": row.declared,
+                "mu_s": row.mu_s,
+                "phi_deg": row.phi_deg,
+                "phi_se_deg": row.phi_se_deg,
+                "phi_source": row.phi_source,
+                "seeds": ", ".join(
+                    str(seed)
+                    for seed in ([scene["seed"]] if "seed" in scene else scenes.wall_seeds(config["dem"], fidelity))
+                ),
+                "shown_in": ", ".join(name for name, members in shown_in.items() if row.scene in members),
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -260,42 +404,67 @@ def claim_sentences(checks: pd.DataFrame, width_scenes, phi_scenes) -> list[dict
     """Per claim of the paper the DEM ensemble tests, one sentence with numbers, from the checks'
     intervals (checks.CLAIMS; the checks table's claim, scene and stop columns)."""
     from .checks import CLAIMS
+
     out = []
     checks = checks.fillna({"claim": "", "scene": "", "stop": ""})
     for stop in sorted(stop for stop in checks["stop"].unique() if stop):
         at_stop = checks[checks["stop"] == stop]
-        for group, figure in ((width_scenes, "the widths of Figure 5"), (phi_scenes, "the friction angles of Figure 6")):
+        for group, figure in (
+            (width_scenes, "the widths of Figure 5"),
+            (phi_scenes, "the friction angles of Figure 6"),
+        ):
             rows = at_stop[(at_stop["claim"] == "slip_angle") & at_stop["scene"].isin(list(group))]
             found = rows[rows["reproduced"].notna()]
             if len(rows) and len(found):
-                out.append({"claim": CLAIMS["slip_angle"], "sentence":
-                            f"At the {stop} stop, over {figure}, the seed-mean theta lies at "
-                            f"{_span(found['reproduced'], '.1f')} deg against {_span(found['published'], '.1f')} deg; "
-                            f"its 95 % interval {_verdict_counts(rows)} of {len(rows)} scenes."})
+                out.append(
+                    {
+                        "claim": CLAIMS["slip_angle"],
+                        "sentence": f"At the {stop} stop, over {figure}, the seed-mean theta lies at "
+                        f"{_span(found['reproduced'], '.1f')} deg against {_span(found['published'], '.1f')} deg; "
+                        f"its 95 % interval {_verdict_counts(rows)} of {len(rows)} scenes.",
+                    }
+                )
         slope = at_stop[at_stop["claim"] == "slip_angle_width"]
         for row in slope.itertuples():
-            out.append({"claim": CLAIMS["slip_angle_width"], "sentence":
-                        f"At the {stop} stop theta changes by {row.reproduced:+.1f} deg over the widths of Figure 5 "
-                        f"(95 % interval {row.interval_low:+.1f} to {row.interval_high:+.1f} deg): the interval "
-                        f"{'excludes' if row.verdict == 'excludes' else 'contains'} no change."})
-        for tag, what, fmt in (("method_E_h", "the DEM's E_h is {lo:.2f}-{hi:.2f} x the method's", "{:.2f}"),
-                               ("method_h0", "the DEM's h0/H exceeds the method's by {lo:+.3f} to {hi:+.3f}", "{:+.3f}")):
+            out.append(
+                {
+                    "claim": CLAIMS["slip_angle_width"],
+                    "sentence": f"At the {stop} stop theta changes by {row.reproduced:+.1f} deg over the widths of "
+                    f"Figure 5 (95 % interval {row.interval_low:+.1f} to {row.interval_high:+.1f} deg): the interval "
+                    f"{'excludes' if row.verdict == 'excludes' else 'contains'} no change.",
+                }
+            )
+        for tag, what in (
+            ("method_E_h", "the DEM's E_h is {lo:.2f}-{hi:.2f} x the method's"),
+            ("method_h0", "the DEM's h0/H exceeds the method's by {lo:+.3f} to {hi:+.3f}"),
+        ):
             rows = at_stop[at_stop["claim"] == tag]
             if not len(rows):
                 continue
             values = rows["reproduced"] - (0.0 if tag == "method_E_h" else rows["published"])
-            out.append({"claim": CLAIMS[tag], "sentence":
-                        f"At the {stop} stop, over {len(rows)} widths, {what.format(lo=values.min(), hi=values.max())};"
-                        f" the 95 % interval {_verdict_counts(rows)} (equality with the method)."})
+            out.append(
+                {
+                    "claim": CLAIMS[tag],
+                    "sentence": f"At the {stop} stop, over {len(rows)} widths, "
+                    f"{what.format(lo=values.min(), hi=values.max())}; the 95 % interval "
+                    f"{_verdict_counts(rows)} (equality with the method).",
+                }
+            )
     for row in checks[checks["claim"] == "calibration"].itertuples():
         if row.verdict == "undecided":
             judged = f"({int(row.n)} seed: no interval) against the published {row.published:.3f}."
         else:
-            judged = (f"(95 % interval {row.interval_low:.3f}-{row.interval_high:.3f}, {int(row.n)} seeds) against the "
-                      f"published {row.published:.3f}: the interval {'contains' if row.verdict == 'consistent' else 'excludes'}"
-                      " it.")
-        out.append({"claim": CLAIMS["calibration"], "sentence": f"The calibration gives q/p' = {row.reproduced:.3f} at "
-                                                                f"mu_s = 1.5 {judged}"})
+            judged = (
+                f"(95 % interval {row.interval_low:.3f}-{row.interval_high:.3f}, {int(row.n)} seeds) against the "
+                f"published {row.published:.3f}: the interval "
+                f"{'contains' if row.verdict == 'consistent' else 'excludes'} it."
+            )
+        out.append(
+            {
+                "claim": CLAIMS["calibration"],
+                "sentence": f"The calibration gives q/p' = {row.reproduced:.3f} at mu_s = 1.5 {judged}",
+            }
+        )
     return out
 
 

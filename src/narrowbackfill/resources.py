@@ -97,8 +97,9 @@ def deposit_particles(spec: dict) -> int:
 
 def biaxial_particles(spec: dict) -> int:
     """Discs of a biaxial test: the periodic cell, width x height."""
-    return particle_count(spec["width_m"] * spec["height_m"], BIAXIAL_FILL_FRACTION, spec["radius_min_m"],
-                          spec["radius_max_m"])
+    return particle_count(
+        spec["width_m"] * spec["height_m"], BIAXIAL_FILL_FRACTION, spec["radius_min_m"], spec["radius_max_m"]
+    )
 
 
 def fill_density(gamma_kN_m3: float) -> float:
@@ -112,8 +113,9 @@ def time_step(radius_min_m: float, density_kg_m3: float, kn_N_m: float, dt_safet
 
 
 def deposit_steps(spec: dict) -> int:
-    dt = time_step(spec["radius_min_m"], fill_density(spec["gamma_target_kN_m3"]), spec["kn_particle_N_m"],
-                   spec["dt_safety"])
+    dt = time_step(
+        spec["radius_min_m"], fill_density(spec["gamma_target_kN_m3"]), spec["kn_particle_N_m"], spec["dt_safety"]
+    )
     return math.ceil(spec["n_layers"] * LAYER_SETTLE_S / dt)
 
 
@@ -129,8 +131,12 @@ def wall_speed(deposit: dict, settings: dict) -> float:
 
 
 def translate_steps(deposit: dict, settings: dict) -> int:
-    dt = time_step(deposit["radius_min_m"], fill_density(deposit["gamma_target_kN_m3"]),
-                   deposit["kn_particle_N_m"], settings["dt_safety"])
+    dt = time_step(
+        deposit["radius_min_m"],
+        fill_density(deposit["gamma_target_kN_m3"]),
+        deposit["kn_particle_N_m"],
+        settings["dt_safety"],
+    )
     travel_s = settings["displacement_m"] / wall_speed(deposit, settings)
     return math.ceil((travel_s + TRANSLATE_SETTLE_S) / dt)
 
@@ -141,8 +147,9 @@ def _with_density(spec: dict) -> dict:
 
 
 def _biaxial_time_step(spec: dict) -> float:
-    return time_step(spec["radius_min_m"], _with_density(spec)["density_kg_m3"], spec["kn_particle_N_m"],
-                     spec["dt_safety"])
+    return time_step(
+        spec["radius_min_m"], _with_density(spec)["density_kg_m3"], spec["kn_particle_N_m"], spec["dt_safety"]
+    )
 
 
 def _biaxial_preparation_s(spec: dict) -> float:
@@ -179,26 +186,42 @@ def memory_mb(particles: int) -> int:
 def deposit_resources(spec: dict) -> dict:
     """{"runtime": minutes, "mem_mb": MB, "particles": n, "steps": n} of a dem_deposit job."""
     particles, steps = deposit_particles(spec), deposit_steps(spec)
-    return {"runtime": runtime_minutes(particles * steps, "deposit"), "mem_mb": memory_mb(particles),
-            "particles": particles, "steps": steps}
+    return {
+        "runtime": runtime_minutes(particles * steps, "deposit"),
+        "mem_mb": memory_mb(particles),
+        "particles": particles,
+        "steps": steps,
+    }
 
 
 def translate_resources(deposit: dict, settings: dict) -> dict:
     """The same for a dem_translate job: the deposit's particles, the wall run's steps."""
     particles, steps = deposit_particles(deposit), translate_steps(deposit, settings)
-    return {"runtime": runtime_minutes(particles * steps, "translate"), "mem_mb": memory_mb(particles),
-            "particles": particles, "steps": steps}
+    return {
+        "runtime": runtime_minutes(particles * steps, "translate"),
+        "mem_mb": memory_mb(particles),
+        "particles": particles,
+        "steps": steps,
+    }
 
 
 def biaxial_sample_resources(spec: dict) -> dict:
     """The same for a calibration_sample job (the compression of a shared sample)."""
     particles, steps = biaxial_particles(spec), biaxial_sample_steps(spec)
-    return {"runtime": runtime_minutes(particles * steps, "biaxial"), "mem_mb": memory_mb(particles),
-            "particles": particles, "steps": steps}
+    return {
+        "runtime": runtime_minutes(particles * steps, "biaxial"),
+        "mem_mb": memory_mb(particles),
+        "particles": particles,
+        "steps": steps,
+    }
 
 
 def biaxial_resources(spec: dict) -> dict:
     """The same for a calibration_biaxial job."""
     particles, steps = biaxial_particles(spec), biaxial_steps(spec)
-    return {"runtime": runtime_minutes(particles * steps, "biaxial"), "mem_mb": memory_mb(particles),
-            "particles": particles, "steps": steps}
+    return {
+        "runtime": runtime_minutes(particles * steps, "biaxial"),
+        "mem_mb": memory_mb(particles),
+        "particles": particles,
+        "steps": steps,
+    }

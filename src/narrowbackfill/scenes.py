@@ -126,14 +126,16 @@ def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | No
     if settings["wall_speed"] is not None:
         speed = settings["wall_speed"]
     else:
-        speed = analysis.speed_for_inertial_number(settings["inertial_number"], deposit["b_m"], diameter,
-                                                   density, pressure_kPa)
+        speed = analysis.speed_for_inertial_number(
+            settings["inertial_number"], deposit["b_m"], diameter, density, pressure_kPa
+        )
     spec["wall_speed_m_s"] = float(speed)
-    choice = {"wall_speed_m_s": float(speed),
-              "inertial_number": float(analysis.inertial_number(speed, deposit["b_m"], diameter, density,
-                                                                pressure_kPa)),
-              "chosen_by": "wall_speed" if settings["wall_speed"] is not None else "inertial_number",
-              "definition": "I = (v / b) d sqrt(rho / p), p = gamma H / 2"}
+    choice = {
+        "wall_speed_m_s": float(speed),
+        "inertial_number": float(analysis.inertial_number(speed, deposit["b_m"], diameter, density, pressure_kPa)),
+        "chosen_by": "wall_speed" if settings["wall_speed"] is not None else "inertial_number",
+        "definition": "I = (v / b) d sqrt(rho / p), p = gamma H / 2",
+    }
     return spec, choice
 
 

@@ -52,8 +52,13 @@ def trapezoid_vertices(H, b, phi_deg) -> dict[str, tuple[float, float]]:
     tan_theta = np.tan(np.radians(analytic.slip_angle_deg(phi_deg)))
     reach = min(float(b), float(H) / tan_theta)
     h = float(H) - reach * tan_theta
-    return {"A": (0.0, 0.0), "B": (0.0, float(H)), "C": (reach, 0.0), "D": (reach, max(h, 0.0)),
-            "E": (0.0, max(h, 0.0))}
+    return {
+        "A": (0.0, 0.0),
+        "B": (0.0, float(H)),
+        "C": (reach, 0.0),
+        "D": (reach, max(h, 0.0)),
+        "E": (0.0, max(h, 0.0)),
+    }
 
 
 def wall_mohr_circle(phi_deg, delta_deg, sigma_z_kPa) -> MohrCircle:
@@ -72,8 +77,14 @@ def wall_mohr_circle(phi_deg, delta_deg, sigma_z_kPa) -> MohrCircle:
     centre = sigma_z_kPa / (1.0 + s * np.cos(omega))
     radius = centre * s
     sigma_x = centre * (1.0 - s * np.cos(omega))
-    return MohrCircle(float(centre), float(radius), float(sigma_x), float(sigma_z_kPa),
-                      float(radius * np.sin(omega)), float(sigma_x / sigma_z_kPa))
+    return MohrCircle(
+        float(centre),
+        float(radius),
+        float(sigma_x),
+        float(sigma_z_kPa),
+        float(radius * np.sin(omega)),
+        float(sigma_x / sigma_z_kPa),
+    )
 
 
 def slip_plane_stresses(sigma_x_kPa, phi_deg, theta_deg) -> tuple[np.ndarray, np.ndarray]:
@@ -94,13 +105,15 @@ def layer_stresses(z, H, b, gamma, phi, delta, q=0.0) -> LayerStresses:
     tau_wall = sigma_x * np.tan(np.radians(delta))
     if z <= float(solution.h):
         decay = float(analytic.arching_decay(K, delta, b))
-        return LayerStresses("rectangle", float(z), b, sigma_z, gamma - decay * sigma_z, sigma_x, tau_wall,
-                             float("nan"), float("nan"))
+        return LayerStresses(
+            "rectangle", float(z), b, sigma_z, gamma - decay * sigma_z, sigma_x, tau_wall, float("nan"), float("nan")
+        )
     width = (H - z) / np.tan(np.radians(theta))
     sigma_n, tau_slip = slip_plane_stresses(sigma_x, phi, theta)
     slope = gamma + float(solution.b0) * sigma_z / (H - z)
-    return LayerStresses("triangle", float(z), float(width), sigma_z, slope, sigma_x, tau_wall, float(sigma_n),
-                         float(tau_slip))
+    return LayerStresses(
+        "triangle", float(z), float(width), sigma_z, slope, sigma_x, tau_wall, float(sigma_n), float(tau_slip)
+    )
 
 
 def layer_residuals(layer: LayerStresses, gamma, phi, delta, theta_deg) -> tuple[float, float]:
@@ -110,8 +123,14 @@ def layer_residuals(layer: LayerStresses, gamma, phi, delta, theta_deg) -> tuple
     if layer.part == "rectangle":
         return 0.0, gamma * layer.width - layer.width * layer.dsigma_z_dz - 2.0 * layer.tau_wall
     horizontal = layer.sigma_x - layer.sigma_n + layer.tau_slip / tan_theta
-    vertical = (gamma * layer.width - layer.width * layer.dsigma_z_dz + layer.sigma_z / tan_theta
-                - layer.sigma_x * tan_delta - layer.sigma_n / tan_theta - layer.tau_slip)
+    vertical = (
+        gamma * layer.width
+        - layer.width * layer.dsigma_z_dz
+        + layer.sigma_z / tan_theta
+        - layer.sigma_x * tan_delta
+        - layer.sigma_n / tan_theta
+        - layer.tau_slip
+    )
     return float(horizontal), float(vertical)
 
 
@@ -124,19 +143,32 @@ def schematic(case: dict) -> dict:
     solution = analytic.solve(H, b, gamma, phi, delta, q)
     h = float(solution.h)
     theta = float(solution.theta_deg)
-    layers = {"rectangle": layer_stresses(0.5 * h if h > 0 else 0.5 * H, H, b, gamma, phi, delta, q),
-              "triangle": layer_stresses(h + 0.5 * (H - h), H, b, gamma, phi, delta, q)}
+    layers = {
+        "rectangle": layer_stresses(0.5 * h if h > 0 else 0.5 * H, H, b, gamma, phi, delta, q),
+        "triangle": layer_stresses(h + 0.5 * (H - h), H, b, gamma, phi, delta, q),
+    }
     # With a fully developed wedge there is no rectangle: Figure 7 then shows the layer at H/2,
     # which lies in the triangle; its Mohr circle is the same construction.
     mohr = wall_mohr_circle(phi, delta, layers["rectangle"].sigma_z)
     return {
         "case": {"H": H, "b": b, "gamma": gamma, "phi": phi, "delta": delta, "q": q},
         "vertices": trapezoid_vertices(H, b, phi),
-        "solution": {"K": float(solution.K), "theta_deg": theta, "b0": float(solution.b0), "h": h,
-                     "E_h": float(solution.E_h), "h0": float(solution.h0)},
+        "solution": {
+            "K": float(solution.K),
+            "theta_deg": theta,
+            "b0": float(solution.b0),
+            "h": h,
+            "E_h": float(solution.E_h),
+            "h0": float(solution.h0),
+        },
         # JSON has no NaN: the rectangle's slip-plane stresses are null.
-        "layers": {name: {key: None if isinstance(value, float) and np.isnan(value) else value
-                          for key, value in layer._asdict().items()} for name, layer in layers.items()},
+        "layers": {
+            name: {
+                key: None if isinstance(value, float) and np.isnan(value) else value
+                for key, value in layer._asdict().items()
+            }
+            for name, layer in layers.items()
+        },
         "residuals": {name: layer_residuals(layer, gamma, phi, delta, theta) for name, layer in layers.items()},
         "mohr": mohr._asdict(),
     }

@@ -58,7 +58,7 @@ Only numpy and scipy; no state, no I/O except ``load_field``.
 from __future__ import annotations
 
 import math
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -138,7 +138,8 @@ NO_SURFACE_CRITERION = (
     "jumps by at least half the wall displacement across a strip 4 diameters wide around "
     "the line. A linear gradient passes (5) only if it is steeper than 0.5 wall "
     "displacements per 0.75 contrast_halfwidth_m (0.33 u_wall per diameter), which "
-    "at that scale is indistinguishable from a shear band.")
+    "at that scale is indistinguishable from a shear band."
+)
 
 METHOD = (
     "Fixed, out-of-box, non-finite and surface-band particles (and, if present, particles "
@@ -150,12 +151,14 @@ METHOD = (
     "(transition width fitted by maximum likelihood, continuation from 8 to 1/64 particle "
     "diameters), first on the filtered classes, then on the particles' own classes with "
     "strays beyond trim_m left out; uncertainty = bootstrap over particles "
-    "(Poisson weights) and the spread over thresholds, combined in quadrature.")
+    "(Poisson weights) and the spread over thresholds, combined in quadrature."
+)
 
 COMPONENTS = ("magnitude", "x")
 
 
 # --- input ----------------------------------------------------------------------------
+
 
 def load_field(path) -> dict:
     """Read field.npz of the translate stage into a dict of numpy arrays.
@@ -170,8 +173,7 @@ def load_field(path) -> dict:
     return field
 
 
-def normalised_displacement(displacement_m, wall_displacement_m: float,
-                            component: str = "magnitude") -> np.ndarray:
+def normalised_displacement(displacement_m, wall_displacement_m: float, component: str = "magnitude") -> np.ndarray:
     """Particle displacement in units of the wall's displacement (dimensionless).
 
     ``component="magnitude"``: |u| / u_wall; ``component="x"``: -u_x / u_wall, the
@@ -191,9 +193,9 @@ def normalised_displacement(displacement_m, wall_displacement_m: float,
     raise ValueError(f"component = {component!r}; allowed {COMPONENTS}")
 
 
-def classify_moving(displacement_m, wall_displacement_m: float,
-                    threshold: float = DEFAULT_THRESHOLD,
-                    component: str = "magnitude") -> np.ndarray:
+def classify_moving(
+    displacement_m, wall_displacement_m: float, threshold: float = DEFAULT_THRESHOLD, component: str = "magnitude"
+) -> np.ndarray:
     """Boolean array: True where a particle moves, i.e. s = |u| / u_wall >= threshold
     (or -u_x / u_wall >= threshold for ``component="x"``). See DEFAULT_THRESHOLD for the
     choice of 0.5. Displacements in m; non-finite values are classed stationary."""
@@ -238,6 +240,7 @@ def surface_depth_m(x_m, y_m, radius_m, b_m: float, bin_width_m: float) -> np.nd
 
 # --- the boundary fit -----------------------------------------------------------------
 
+
 def _dot(a, b) -> float:
     """Sum of a * b without BLAS (np.dot's thread start-up dominates for these sizes)."""
     return float(np.add.reduce(np.multiply(a, b), axis=None))
@@ -256,8 +259,7 @@ def _best_offsets(x, z, sign, thetas_rad):
     moving = (sign[order] > 0).astype(np.int64)
     n = q.shape[1]
     # split after position j (j = -1 .. n-1): particles 0..j below (stationary side)
-    moving_below = np.concatenate([np.zeros((len(thetas_rad), 1), np.int64),
-                                   np.cumsum(moving, axis=1)], axis=1)
+    moving_below = np.concatenate([np.zeros((len(thetas_rad), 1), np.int64), np.cumsum(moving, axis=1)], axis=1)
     stationary_above = (n - np.arange(n + 1))[None, :] - (moving_below[:, -1:] - moving_below)
     errors = moving_below + stationary_above
     best = np.argmin(errors, axis=1)
@@ -302,7 +304,7 @@ def _logistic_newton(x, z, sign, width, theta0, p0, weights=None, max_iter=50):
             return loss, None, None
         sig = expit(-m)
         dl_dd = -weights * sign * sig / width
-        d2l_dd2 = weights * sig * (1.0 - sig) / width ** 2
+        d2l_dd2 = weights * sig * (1.0 - sig) / width**2
         dd_dt = -z * s - x * c
         grad = np.array([_dot(dl_dd, dd_dt), -np.sum(dl_dd)])
         h_tt = _dot(d2l_dd2, dd_dt * dd_dt) - _dot(dl_dd, d + p)
@@ -327,8 +329,7 @@ def _logistic_newton(x, z, sign, width, theta0, p0, weights=None, max_iter=50):
         if decrement <= max(1e-10 * loss, 1e-12):
             return theta, p, True
         # cap the angle step at 5 deg and the offset step at 20 widths
-        factor = min(1.0, math.radians(5.0) / max(abs(step[0]), 1e-300),
-                     20.0 * width / max(abs(step[1]), 1e-300))
+        factor = min(1.0, math.radians(5.0) / max(abs(step[0]), 1e-300), 20.0 * width / max(abs(step[1]), 1e-300))
         step = step * factor
         t = 1.0
         for _ in range(30):
@@ -358,8 +359,9 @@ def _fit_local(x, z, sign, width, theta, p, reach_m, weights=None, max_iter=50):
         d = sign * _signed_distance(x, z, theta, p)
         active = d < reach if attempt < 3 else np.ones(len(x), dtype=bool)
         w = None if weights is None else weights[active]
-        new_theta, new_p, ok = _logistic_newton(x[active], z[active], sign[active], width,
-                                                theta, p, weights=w, max_iter=max_iter)
+        new_theta, new_p, ok = _logistic_newton(
+            x[active], z[active], sign[active], width, theta, p, weights=w, max_iter=max_iter
+        )
         d_new = sign[~active] * _signed_distance(x[~active], z[~active], new_theta, new_p)
         if d_new.size == 0 or d_new.min() >= ACTIVE_WIDTHS * width:
             return new_theta, new_p, ok
@@ -397,13 +399,11 @@ def _robust_fit(x, z, moving_filtered, moving_raw, widths, trim_m, rng, passes=2
     keep = np.ones(len(x), dtype=bool)
     for _ in range(passes):
         keep = sign * _signed_distance(x, z, theta, p) >= -max(trim_m, TRIM_WIDTHS * width)
-        theta, p, width, converged = _fit_path(x[keep], z[keep], sign[keep], theta, p,
-                                               widths, trim_m)
+        theta, p, width, converged = _fit_path(x[keep], z[keep], sign[keep], theta, p, widths, trim_m)
     return theta, p, width, converged, keep
 
 
-def transition_widths_m(diameter_m: float, min_width_m: float | None = None,
-                        max_width_m: float | None = None) -> list:
+def transition_widths_m(diameter_m: float, min_width_m: float | None = None, max_width_m: float | None = None) -> list:
     """Candidate logistic transition widths (m): halving from ``max_width_m`` (default 8
     mean diameters) down to ``min_width_m`` (default 1/64 diameter). The smallest width
     matters for a sharp boundary only: the fit then approaches the widest empty strip
@@ -417,9 +417,16 @@ def transition_widths_m(diameter_m: float, min_width_m: float | None = None,
     return widths
 
 
-def fit_boundary(x_m, z_m, moving, diameter_m: float, moving_filtered=None,
-                 trim_m: float | None = None, min_width_m: float | None = None,
-                 seed: int = 0) -> dict:
+def fit_boundary(
+    x_m,
+    z_m,
+    moving,
+    diameter_m: float,
+    moving_filtered=None,
+    trim_m: float | None = None,
+    min_width_m: float | None = None,
+    seed: int = 0,
+) -> dict:
     """Fit the line z = start + x tan(theta) that best separates moving (above) from
     stationary (below) particles (the fit of extract_slip_surface, step 5).
 
@@ -437,8 +444,7 @@ def fit_boundary(x_m, z_m, moving, diameter_m: float, moving_filtered=None,
     filt = raw if moving_filtered is None else np.asarray(moving_filtered, dtype=bool)
     trim = TRIM_DIAMETERS * diameter_m if trim_m is None else float(trim_m)
     widths = transition_widths_m(diameter_m, min_width_m)
-    theta, p, width, converged, keep = _robust_fit(x, z, filt, raw, widths, trim,
-                                                   np.random.default_rng(seed))
+    theta, p, width, converged, keep = _robust_fit(x, z, filt, raw, widths, trim, np.random.default_rng(seed))
     out = _line_result(theta, p, converged)
     out["transition_width_m"] = float(width)
     out["n_trimmed"] = int(np.count_nonzero(~keep))
@@ -447,9 +453,12 @@ def fit_boundary(x_m, z_m, moving, diameter_m: float, moving_filtered=None,
 
 def _line_result(theta_rad, p, converged=True):
     c = math.cos(theta_rad)
-    return {"theta_deg": math.degrees(theta_rad), "normal_offset_m": float(p),
-            "start_height_m": float(p / c) if abs(c) > 1e-12 else None,
-            "converged": bool(converged)}
+    return {
+        "theta_deg": math.degrees(theta_rad),
+        "normal_offset_m": float(p),
+        "start_height_m": float(p / c) if abs(c) > 1e-12 else None,
+        "converged": bool(converged),
+    }
 
 
 def line_geometry(theta_deg: float, start_height_m: float, b_m: float, H_m: float) -> dict:
@@ -465,19 +474,30 @@ def line_geometry(theta_deg: float, start_height_m: float, b_m: float, H_m: floa
     start_x = 0.0 if start_height_m >= 0 else -start_height_m / tan_t
     at_wall = start_height_m + b_m * tan_t
     if at_wall <= H_m:
-        return {"start_x_m": start_x, "end_height_m": at_wall, "end_x_m": float(b_m),
-                "ends_on": "stable_wall"}
-    return {"start_x_m": start_x, "end_height_m": float(H_m),
-            "end_x_m": (H_m - start_height_m) / tan_t, "ends_on": "surface"}
+        return {"start_x_m": start_x, "end_height_m": at_wall, "end_x_m": float(b_m), "ends_on": "stable_wall"}
+    return {
+        "start_x_m": start_x,
+        "end_height_m": float(H_m),
+        "end_x_m": (H_m - start_height_m) / tan_t,
+        "ends_on": "surface",
+    }
 
 
 # --- selection ------------------------------------------------------------------------
 
-def select_particles(field: Mapping, b_m: float, H_m: float, cushion_m: float,
-                     surface_band_m: float | None = None, min_contacts: int = 2,
-                     component: str = "magnitude", median_neighbours: int = MEDIAN_NEIGHBOURS,
-                     rattler_tolerance: float = RATTLER_TOLERANCE,
-                     wall_displacement_m: float | None = None) -> dict:
+
+def select_particles(
+    field: Mapping,
+    b_m: float,
+    H_m: float,
+    cushion_m: float,
+    surface_band_m: float | None = None,
+    min_contacts: int = 2,
+    component: str = "magnitude",
+    median_neighbours: int = MEDIAN_NEIGHBOURS,
+    rattler_tolerance: float = RATTLER_TOLERANCE,
+    wall_displacement_m: float | None = None,
+) -> dict:
     """Particles used for the fit, their normalised and median-filtered displacement.
 
     Returns arrays over the used particles (``x_m``, ``z_m`` above the heel, ``s`` raw and
@@ -488,8 +508,7 @@ def select_particles(field: Mapping, b_m: float, H_m: float, cushion_m: float,
     wall = float(field["wall_displacement"] if wall_displacement_m is None else wall_displacement_m)
     s_all = normalised_displacement(field["displacement"], wall, component)
     radius = np.asarray(field["radius"], dtype=float) if "radius" in field else None
-    fixed = (np.asarray(field["fixed"], dtype=bool) if "fixed" in field
-             else np.zeros(n, dtype=bool))
+    fixed = np.asarray(field["fixed"], dtype=bool) if "fixed" in field else np.zeros(n, dtype=bool)
     x, y = pos[:, 0], pos[:, 1]
     z = y - cushion_m
     counts = {"total": int(n), "fixed": int(fixed.sum())}
@@ -508,8 +527,7 @@ def select_particles(field: Mapping, b_m: float, H_m: float, cushion_m: float,
         diameter = float(math.sqrt(b_m * H_m / np.count_nonzero(keep)))
     else:
         diameter = float("nan")
-    band = (SURFACE_BAND_DIAMETERS * diameter if surface_band_m is None
-            else float(surface_band_m))
+    band = SURFACE_BAND_DIAMETERS * diameter if surface_band_m is None else float(surface_band_m)
     if np.any(keep) and band > 0:
         depth = np.full(n, np.inf)
         r = radius[keep] if radius is not None else np.full(np.count_nonzero(keep), diameter / 2)
@@ -533,15 +551,23 @@ def select_particles(field: Mapping, b_m: float, H_m: float, cushion_m: float,
     counts["rattler"] = int(outlier.sum())
     good = ~outlier
     counts["used"] = int(good.sum())
-    return {"index": index[good], "x_m": x[index][good], "z_m": z[index][good],
-            "s": s[good], "s_filtered": s_med[good], "diameter_m": diameter,
-            "surface_band_m": band, "counts": counts, "wall_displacement_m": wall}
+    return {
+        "index": index[good],
+        "x_m": x[index][good],
+        "z_m": z[index][good],
+        "s": s[good],
+        "s_filtered": s_med[good],
+        "diameter_m": diameter,
+        "surface_band_m": band,
+        "counts": counts,
+        "wall_displacement_m": wall,
+    }
 
 
 # --- scores ---------------------------------------------------------------------------
 
-def boundary_scores(x_m, z_m, s, s_filtered, threshold, theta_deg, normal_offset_m,
-                    contrast_halfwidth_m) -> dict:
+
+def boundary_scores(x_m, z_m, s, s_filtered, threshold, theta_deg, normal_offset_m, contrast_halfwidth_m) -> dict:
     """Quality of a fitted line (all dimensionless except the width, m).
 
     ``accuracy``: fraction of particles whose own class (s >= threshold) matches their
@@ -552,16 +578,18 @@ def boundary_scores(x_m, z_m, s, s_filtered, threshold, theta_deg, normal_offset
     the line (None if either side has fewer than MIN_STRIP_COUNT particles);
     ``mean_moving_side`` / ``mean_stationary_side``: mean s on either side and
     ``side_contrast`` their difference; ``strip_counts`` (below, above)."""
-    d = _signed_distance(np.asarray(x_m), np.asarray(z_m), math.radians(theta_deg),
-                         normal_offset_m)
+    d = _signed_distance(np.asarray(x_m), np.asarray(z_m), math.radians(theta_deg), normal_offset_m)
     above = d > 0
     raw = s >= threshold
     filt = s_filtered >= threshold
     inner, outer = 0.5 * contrast_halfwidth_m, contrast_halfwidth_m
     upper = (d > inner) & (d <= outer)
     lower = (d < -inner) & (d >= -outer)
-    contrast = (float(np.median(s[upper]) - np.median(s[lower]))
-                if upper.sum() >= MIN_STRIP_COUNT and lower.sum() >= MIN_STRIP_COUNT else None)
+    contrast = (
+        float(np.median(s[upper]) - np.median(s[lower]))
+        if upper.sum() >= MIN_STRIP_COUNT and lower.sum() >= MIN_STRIP_COUNT
+        else None
+    )
     mean_up = float(np.mean(s[above])) if above.any() else None
     mean_down = float(np.mean(s[~above])) if (~above).any() else None
     return {
@@ -571,8 +599,7 @@ def boundary_scores(x_m, z_m, s, s_filtered, threshold, theta_deg, normal_offset
         "contrast_halfwidth_m": float(contrast_halfwidth_m),
         "mean_moving_side": mean_up,
         "mean_stationary_side": mean_down,
-        "side_contrast": (mean_up - mean_down) if mean_up is not None and mean_down is not None
-        else None,
+        "side_contrast": (mean_up - mean_down) if mean_up is not None and mean_down is not None else None,
         "strip_counts": [int(lower.sum()), int(upper.sum())],
     }
 
@@ -586,8 +613,12 @@ def band_width_m(distance_m, s, diameter_m: float, reach_m: float | None = None)
     edges = np.arange(-reach, reach + diameter_m, diameter_m)
     centres = 0.5 * (edges[1:] + edges[:-1])
     index = np.digitize(distance_m, edges) - 1
-    medians = np.array([np.median(s[index == k]) if np.count_nonzero(index == k) >= MIN_STRIP_COUNT // 2
-                        else np.nan for k in range(len(centres))])
+    medians = np.array(
+        [
+            np.median(s[index == k]) if np.count_nonzero(index == k) >= MIN_STRIP_COUNT // 2 else np.nan
+            for k in range(len(centres))
+        ]
+    )
     occupied = np.isfinite(medians)
     if occupied.sum() < 4:
         return None, None
@@ -625,25 +656,33 @@ def _as_float(value):
 
 # --- top level ------------------------------------------------------------------------
 
-def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: float,
-                         threshold: float = DEFAULT_THRESHOLD, *,
-                         component: str = "magnitude",
-                         surface_band_m: float | None = None,
-                         median_neighbours: int = MEDIAN_NEIGHBOURS,
-                         rattler_tolerance: float = RATTLER_TOLERANCE,
-                         min_contacts: int = 2,
-                         min_transition_width_m: float | None = None,
-                         contrast_halfwidth_m: float | None = None,
-                         trim_m: float | None = None,
-                         threshold_sensitivity=THRESHOLD_SENSITIVITY,
-                         n_bootstrap: int = 100, seed: int = 0,
-                         min_particles: int = MIN_PARTICLES,
-                         min_class_fraction: float = MIN_CLASS_FRACTION,
-                         min_class_count: int = MIN_CLASS_COUNT,
-                         min_accuracy: float = MIN_ACCURACY,
-                         min_contrast: float = MIN_CONTRAST,
-                         theta_range_deg=THETA_RANGE_DEG,
-                         wall_displacement_m: float | None = None) -> dict:
+
+def extract_slip_surface(
+    field: Mapping,
+    b_m: float,
+    H_m: float,
+    cushion_m: float,
+    threshold: float = DEFAULT_THRESHOLD,
+    *,
+    component: str = "magnitude",
+    surface_band_m: float | None = None,
+    median_neighbours: int = MEDIAN_NEIGHBOURS,
+    rattler_tolerance: float = RATTLER_TOLERANCE,
+    min_contacts: int = 2,
+    min_transition_width_m: float | None = None,
+    contrast_halfwidth_m: float | None = None,
+    trim_m: float | None = None,
+    threshold_sensitivity=THRESHOLD_SENSITIVITY,
+    n_bootstrap: int = 100,
+    seed: int = 0,
+    min_particles: int = MIN_PARTICLES,
+    min_class_fraction: float = MIN_CLASS_FRACTION,
+    min_class_count: int = MIN_CLASS_COUNT,
+    min_accuracy: float = MIN_ACCURACY,
+    min_contrast: float = MIN_CONTRAST,
+    theta_range_deg=THETA_RANGE_DEG,
+    wall_displacement_m: float | None = None,
+) -> dict:
     """Slip surface of one DEM field as a JSON-serialisable dict.
 
     ``field``: mapping with ``position0`` (N, 2) m, ``displacement`` (N, 2) m, ``radius``
@@ -666,14 +705,23 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
     its band_width_m, jump, contrast and the centre line's theta, uncertainty and ends,
     computed as for a surface) or "none"."""
     threshold = float(threshold)
-    sel = select_particles(field, b_m, H_m, cushion_m, surface_band_m, min_contacts,
-                           component, median_neighbours, rattler_tolerance,
-                           wall_displacement_m)
+    sel = select_particles(
+        field,
+        b_m,
+        H_m,
+        cushion_m,
+        surface_band_m,
+        min_contacts,
+        component,
+        median_neighbours,
+        rattler_tolerance,
+        wall_displacement_m,
+    )
     diameter = sel["diameter_m"]
-    widths = (transition_widths_m(diameter, min_transition_width_m)
-              if math.isfinite(diameter) else [])
-    halfwidth = (float(contrast_halfwidth_m) if contrast_halfwidth_m is not None
-                 else CONTRAST_HALFWIDTH_DIAMETERS * diameter)
+    widths = transition_widths_m(diameter, min_transition_width_m) if math.isfinite(diameter) else []
+    halfwidth = (
+        float(contrast_halfwidth_m) if contrast_halfwidth_m is not None else CONTRAST_HALFWIDTH_DIAMETERS * diameter
+    )
     trim = float(trim_m) if trim_m is not None else TRIM_DIAMETERS * diameter
     x, z, s, s_f = sel["x_m"], sel["z_m"], sel["s"], sel["s_filtered"]
     moving = s_f >= threshold
@@ -684,26 +732,46 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
     counts["trimmed"] = None
 
     result = {
-        "found": False, "reason": None, "theta_deg": None, "theta_uncertainty_deg": None,
-        "start_height_m": None, "start_x_m": None, "end_height_m": None, "end_x_m": None,
-        "ends_on": None, "uncertainty": None, "quality": None, "checks": None,
-        "classification": "none", "diffuse_band": None, "counts": counts,
-        "threshold": threshold, "component": component, "fit": None,
-        "method": METHOD, "criterion": NO_SURFACE_CRITERION,
+        "found": False,
+        "reason": None,
+        "theta_deg": None,
+        "theta_uncertainty_deg": None,
+        "start_height_m": None,
+        "start_x_m": None,
+        "end_height_m": None,
+        "end_x_m": None,
+        "ends_on": None,
+        "uncertainty": None,
+        "quality": None,
+        "checks": None,
+        "classification": "none",
+        "diffuse_band": None,
+        "counts": counts,
+        "threshold": threshold,
+        "component": component,
+        "fit": None,
+        "method": METHOD,
+        "criterion": NO_SURFACE_CRITERION,
         "parameters": {
-            "b_m": float(b_m), "H_m": float(H_m), "cushion_m": float(cushion_m),
+            "b_m": float(b_m),
+            "H_m": float(H_m),
+            "cushion_m": float(cushion_m),
             "wall_displacement_m": _as_float(sel["wall_displacement_m"]),
             "mean_diameter_m": _as_float(diameter),
             "surface_band_m": _as_float(sel["surface_band_m"]),
             "median_neighbours": int(median_neighbours),
-            "rattler_tolerance": float(rattler_tolerance), "min_contacts": int(min_contacts),
+            "rattler_tolerance": float(rattler_tolerance),
+            "min_contacts": int(min_contacts),
             "transition_widths_m": [float(w) for w in widths],
             "contrast_halfwidth_m": _as_float(halfwidth),
             "trim_m": _as_float(trim),
             "threshold_sensitivity": [float(t) for t in threshold_sensitivity],
-            "n_bootstrap": int(n_bootstrap), "seed": int(seed),
-            "min_particles": int(min_particles), "min_class_fraction": float(min_class_fraction),
-            "min_class_count": int(min_class_count), "min_accuracy": float(min_accuracy),
+            "n_bootstrap": int(n_bootstrap),
+            "seed": int(seed),
+            "min_particles": int(min_particles),
+            "min_class_fraction": float(min_class_fraction),
+            "min_class_count": int(min_class_count),
+            "min_accuracy": float(min_accuracy),
             "min_contrast": float(min_contrast),
             "theta_range_deg": [float(theta_range_deg[0]), float(theta_range_deg[1])],
         },
@@ -715,12 +783,15 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
         return result
     need = max(int(min_class_count), math.ceil(min_class_fraction * n_used))
     if counts["moving"] < need:
-        result["reason"] = (f"nothing moving: {counts['moving']} of {n_used} particles at "
-                            f"s >= {threshold:g}, at least {need} needed")
+        result["reason"] = (
+            f"nothing moving: {counts['moving']} of {n_used} particles at s >= {threshold:g}, at least {need} needed"
+        )
         return result
     if counts["stationary"] < need:
-        result["reason"] = (f"everything moving: {counts['stationary']} of {n_used} "
-                            f"particles at s < {threshold:g}, at least {need} needed")
+        result["reason"] = (
+            f"everything moving: {counts['stationary']} of {n_used} "
+            f"particles at s < {threshold:g}, at least {need} needed"
+        )
         return result
 
     rng = np.random.default_rng(seed)
@@ -740,21 +811,38 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
     if not converged:
         failures.append(("converged", "the boundary fit did not converge"))
     if not lo <= theta_deg <= hi:
-        failures.append(("theta_range", f"fitted boundary inclination {theta_deg:.2f} deg "
-                                        f"outside the admissible range [{lo:g}, {hi:g}] deg"))
+        failures.append(
+            (
+                "theta_range",
+                f"fitted boundary inclination {theta_deg:.2f} deg outside the admissible range [{lo:g}, {hi:g}] deg",
+            )
+        )
     if scores["accuracy"] < min_accuracy:
-        failures.append(("accuracy", f"classification accuracy {scores['accuracy']:.3f} of "
-                                     f"the fitted line below {min_accuracy:g}"))
+        failures.append(
+            ("accuracy", f"classification accuracy {scores['accuracy']:.3f} of the fitted line below {min_accuracy:g}")
+        )
     if scores["contrast"] is None:
-        failures.append(("contrast", f"fewer than {MIN_STRIP_COUNT} particles in a strip "
-                                     f"{halfwidth / 2:.3g}-{halfwidth:.3g} m from the fitted "
-                                     f"line on one side"))
+        failures.append(
+            (
+                "contrast",
+                f"fewer than {MIN_STRIP_COUNT} particles in a strip "
+                f"{halfwidth / 2:.3g}-{halfwidth:.3g} m from the fitted "
+                f"line on one side",
+            )
+        )
     elif scores["contrast"] < min_contrast:
-        failures.append(("contrast", f"near-boundary contrast {scores['contrast']:.3f} below "
-                                     f"{min_contrast:g}: no localised jump in displacement "
-                                     f"(smooth gradient)"))
-    result["checks"] = {name: all(name != failed for failed, _ in failures)
-                        for name in ("converged", "theta_range", "accuracy", "contrast")}
+        failures.append(
+            (
+                "contrast",
+                f"near-boundary contrast {scores['contrast']:.3f} below "
+                f"{min_contrast:g}: no localised jump in displacement "
+                f"(smooth gradient)",
+            )
+        )
+    result["checks"] = {
+        name: all(name != failed for failed, _ in failures)
+        for name in ("converged", "theta_range", "accuracy", "contrast")
+    }
     result["classification"] = "surface" if not failures else "none"
     diffuse = None
     if failures:
@@ -764,17 +852,18 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
         distance = _signed_distance(x, z, math.radians(theta_deg), p)
         width_m, jump = band_width_m(distance, s, diameter, reach_m=b_m)
         if width_m is None or width_m > DIFFUSE_MAX_WIDTH_FRACTION * b_m:
-            result["reason"] += (f"; no band either: the displacement rises by {jump if jump is not None else 0:.2f}"
-                                 f" u_wall over {'an unmeasurable width' if width_m is None else f'{width_m:.2f} m'}"
-                                 f" (a band needs at most {DIFFUSE_MAX_WIDTH_FRACTION:g} b = "
-                                 f"{DIFFUSE_MAX_WIDTH_FRACTION * b_m:.2f} m)")
+            result["reason"] += (
+                f"; no band either: the displacement rises by {jump if jump is not None else 0:.2f}"
+                f" u_wall over {'an unmeasurable width' if width_m is None else f'{width_m:.2f} m'}"
+                f" (a band needs at most {DIFFUSE_MAX_WIDTH_FRACTION:g} b = "
+                f"{DIFFUSE_MAX_WIDTH_FRACTION * b_m:.2f} m)"
+            )
             return result
         diffuse = {"band_width_m": width_m, "jump": jump, "contrast": scores["contrast"]}
 
     # uncertainty: bootstrap over particles, spread over thresholds
     sign = np.where(raw, 1.0, -1.0)
-    boot = _bootstrap(x[keep], z[keep], sign[keep], width, theta, p, int(n_bootstrap), rng,
-                      trim)
+    boot = _bootstrap(x[keep], z[keep], sign[keep], width, theta, p, int(n_bootstrap), rng, trim)
     by_threshold = {}
     for t in threshold_sensitivity:
         t = float(t)
@@ -785,8 +874,7 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
         th_t, p_t, _, ok, _ = _robust_fit(x, z, m_t, s >= t, widths, trim, rng)
         by_threshold[f"{t:g}"] = _line_result(th_t, p_t, ok) if ok else None
     thetas_t = [v["theta_deg"] for v in by_threshold.values() if v is not None]
-    starts_t = [v["start_height_m"] for v in by_threshold.values()
-                if v is not None and v["start_height_m"] is not None]
+    starts_t = [v["start_height_m"] for v in by_threshold.values() if v is not None and v["start_height_m"] is not None]
     boot_std = float(np.std(boot[:, 0], ddof=1)) if len(boot) > 1 else 0.0
     boot_start_std = float(np.nanstd(boot[:, 1], ddof=1)) if len(boot) > 1 else 0.0
     spread = 0.5 * (max(thetas_t) - min(thetas_t)) if thetas_t else 0.0
@@ -795,8 +883,11 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
     geometry = line_geometry(theta_deg, start, b_m, H_m)
     # end uncertainty: the bootstrap and threshold lines taken through the geometry
     ends_b = [line_geometry(t_b, c_b, b_m, H_m) for t_b, c_b in boot if math.isfinite(c_b)]
-    ends_t = [line_geometry(v["theta_deg"], v["start_height_m"], b_m, H_m)
-              for v in by_threshold.values() if v is not None and v["start_height_m"] is not None]
+    ends_t = [
+        line_geometry(v["theta_deg"], v["start_height_m"], b_m, H_m)
+        for v in by_threshold.values()
+        if v is not None and v["start_height_m"] is not None
+    ]
 
     def end_uncertainty(key):
         std = float(np.std([e[key] for e in ends_b], ddof=1)) if len(ends_b) > 1 else 0.0
@@ -807,8 +898,10 @@ def extract_slip_surface(field: Mapping, b_m: float, H_m: float, cushion_m: floa
     surface = {
         "theta_deg": theta_deg,
         "theta_uncertainty_deg": math.hypot(boot_std, spread),
-        "start_height_m": start, "start_x_m": geometry["start_x_m"],
-        "end_height_m": geometry["end_height_m"], "end_x_m": geometry["end_x_m"],
+        "start_height_m": start,
+        "start_x_m": geometry["start_x_m"],
+        "end_height_m": geometry["end_height_m"],
+        "end_x_m": geometry["end_x_m"],
         "ends_on": geometry["ends_on"],
         "uncertainty": {
             "theta_bootstrap_std_deg": boot_std,

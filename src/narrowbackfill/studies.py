@@ -25,20 +25,37 @@ def resultant_rows(parameters: dict, methods=tuple(METHODS)) -> pd.DataFrame:
     rows = []
     for name in methods:
         result = get_method(name).solve(*_arguments(parameters))
-        rows.append({"method": name, "label": METHODS[name].label, "K": float(result.K),
-                     "theta_deg": float(result.theta_deg), "b0": float(result.b0),
-                     "h_m": float(result.h), "E_h_kN_per_m": float(result.E_h),
-                     "M_kNm_per_m": float(result.M), "h0_m": float(result.h0),
-                     "h0_over_H": float(result.h0_over_H)})
+        rows.append(
+            {
+                "method": name,
+                "label": METHODS[name].label,
+                "K": float(result.K),
+                "theta_deg": float(result.theta_deg),
+                "b0": float(result.b0),
+                "h_m": float(result.h),
+                "E_h_kN_per_m": float(result.E_h),
+                "M_kNm_per_m": float(result.M),
+                "h0_m": float(result.h0),
+                "h0_over_H": float(result.h0_over_H),
+            }
+        )
     return pd.DataFrame(rows)
 
 
 def profile_rows(parameters: dict, points: int, methods=tuple(METHODS)) -> pd.DataFrame:
     """sigma_x(z) on the wall for each method: columns method, label, z_m, sigma_x_kPa."""
     z = np.linspace(0.0, parameters["H"], points)
-    frames = [pd.DataFrame({"method": name, "label": METHODS[name].label, "z_m": z,
-                            "sigma_x_kPa": get_method(name).lateral_stress(z, *_arguments(parameters))})
-              for name in methods]
+    frames = [
+        pd.DataFrame(
+            {
+                "method": name,
+                "label": METHODS[name].label,
+                "z_m": z,
+                "sigma_x_kPa": get_method(name).lateral_stress(z, *_arguments(parameters)),
+            }
+        )
+        for name in methods
+    ]
     return pd.concat(frames, ignore_index=True)
 
 
@@ -51,10 +68,14 @@ def sweep_rows(study: dict, sweep: str, values, points: int) -> pd.DataFrame:
         case = {**study, parameter: float(value)}
         profile = profile_rows(case, points, methods=("paper",))
         result = get_method("paper").solve(*_arguments(case))
-        frames.append(profile.assign(parameter=parameter, value=float(value),
-                                     E_h_kN_per_m=float(result.E_h),
-                                     h0_over_H=float(result.h0_over_H))
-                      [["parameter", "value", "z_m", "sigma_x_kPa", "E_h_kN_per_m", "h0_over_H"]])
+        frames.append(
+            profile.assign(
+                parameter=parameter,
+                value=float(value),
+                E_h_kN_per_m=float(result.E_h),
+                h0_over_H=float(result.h0_over_H),
+            )[["parameter", "value", "z_m", "sigma_x_kPa", "E_h_kN_per_m", "h0_over_H"]]
+        )
     return pd.concat(frames, ignore_index=True)
 
 
@@ -64,10 +85,15 @@ def location_rows(study: dict, parameter: str, start: float, stop: float, points
     case = {**study, parameter: values}
     paper = get_method("paper").solve(*_arguments(case))
     coulomb = get_method("coulomb").solve(*_arguments(case))
-    return pd.DataFrame({"parameter": parameter, "value": values,
-                         "h0_over_H": np.broadcast_to(paper.h0_over_H, values.shape),
-                         "E_h_kN_per_m": np.broadcast_to(paper.E_h, values.shape),
-                         "coulomb_h0_over_H": np.broadcast_to(coulomb.h0_over_H, values.shape)})
+    return pd.DataFrame(
+        {
+            "parameter": parameter,
+            "value": values,
+            "h0_over_H": np.broadcast_to(paper.h0_over_H, values.shape),
+            "E_h_kN_per_m": np.broadcast_to(paper.E_h, values.shape),
+            "coulomb_h0_over_H": np.broadcast_to(coulomb.h0_over_H, values.shape),
+        }
+    )
 
 
 def table2_rows(study: dict, widths, methods=("paper", "coulomb", "rankine")) -> pd.DataFrame:
@@ -76,7 +102,14 @@ def table2_rows(study: dict, widths, methods=("paper", "coulomb", "rankine")) ->
     frames = []
     for name in methods:
         result = get_method(name).solve(*_arguments({**study, "b": widths}))
-        frames.append(pd.DataFrame({"b_m": widths, "method": name,
-                                    "h0_over_H": np.broadcast_to(result.h0_over_H, widths.shape),
-                                    "E_h_kN_per_m": np.broadcast_to(result.E_h, widths.shape)}))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "b_m": widths,
+                    "method": name,
+                    "h0_over_H": np.broadcast_to(result.h0_over_H, widths.shape),
+                    "E_h_kN_per_m": np.broadcast_to(result.E_h, widths.shape),
+                }
+            )
+        )
     return pd.concat(frames, ignore_index=True)

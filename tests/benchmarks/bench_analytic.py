@@ -43,8 +43,8 @@ def by_quadrature(H, b, gamma, phi, delta):
 def main():
     print(f"{'case':<28}{'closed form (us)':>18}{'quadrature (us)':>18}{'ratio':>10}")
     for name, case in CASES.items():
-        closed = best_of(lambda: analytic.solve(*case), repeats=200)
-        quadrature = best_of(lambda: by_quadrature(*case), repeats=5)
+        closed = best_of(lambda case=case: analytic.solve(*case), repeats=200)
+        quadrature = best_of(lambda case=case: by_quadrature(*case), repeats=5)
         print(f"{name:<28}{closed * 1e6:>18.1f}{quadrature * 1e6:>18.1f}{quadrature / closed:>10.0f}")
     rng = np.random.default_rng(0)
     n = 1_000_000

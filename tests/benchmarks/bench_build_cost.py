@@ -24,8 +24,13 @@ from narrowbackfill import scenes
 from narrowbackfill.dem_cost import cost_rows
 
 REPO = Path(__file__).resolve().parents[2]
-ONE_SEED_BUILD = {"calibration (compressed samples)": 2.387e8, "calibration (biaxial tests)": 1.375e9,
-                  "deposition": 3.054e9, "wall translation": 6.148e8, "total": 5.282e9}
+ONE_SEED_BUILD = {
+    "calibration (compressed samples)": 2.387e8,
+    "calibration (biaxial tests)": 1.375e9,
+    "deposition": 3.054e9,
+    "wall translation": 6.148e8,
+    "total": 5.282e9,
+}
 
 
 def main():
@@ -41,24 +46,54 @@ def main():
     samples = [json.loads(path.read_text()) for path in sorted((dem_dir / "deposits").glob("*/sample.json"))]
     walls = [json.loads(path.read_text()) for path in sorted((dem_dir / "scenes").glob("*/seed*/*/meta.json"))]
     seeds = scenes.calibration_seeds(calibration, level)
-    tests = [json.loads((args.results / "calibration" / "biaxial" / args.fidelity / scenes.biaxial_name(mu, p, s)
-                         / "meta.json").read_text())
-             for mu in calibration["mu_s"] for p in calibration["pressures"] for s in seeds]
-    compressed = [json.loads((args.results / "calibration" / "samples" / args.fidelity
-                              / scenes.biaxial_sample_name(p, s) / "sample.json").read_text())
-                  for p in calibration["pressures"] for s in seeds]
+    tests = [
+        json.loads(
+            (
+                args.results / "calibration" / "biaxial" / args.fidelity / scenes.biaxial_name(mu, p, s) / "meta.json"
+            ).read_text()
+        )
+        for mu in calibration["mu_s"]
+        for p in calibration["pressures"]
+        for s in seeds
+    ]
+    compressed = [
+        json.loads(
+            (
+                args.results
+                / "calibration"
+                / "samples"
+                / args.fidelity
+                / scenes.biaxial_sample_name(p, s)
+                / "sample.json"
+            ).read_text()
+        )
+        for p in calibration["pressures"]
+        for s in seeds
+    ]
     table = cost_rows(samples, walls, tests, compressed)
-    rates = [meta["timing"]["particle_steps_per_s"] for meta in walls + tests if meta["timing"].get("particle_steps_per_s")]
+    rates = [
+        meta["timing"]["particle_steps_per_s"] for meta in walls + tests if meta["timing"].get("particle_steps_per_s")
+    ]
     throughput = args.throughput or statistics.median(rates)
-    print(f"{args.results} (fidelity {args.fidelity}): {len(samples)} deposits, {len(walls)} wall runs, "
-          f"{len(tests)} biaxial tests, {len(compressed)} compressed samples")
-    print(f"{'stage':34s} {'runs':>5s} {'particle-steps':>15s} {'one-seed build':>15s} {'ratio':>6s} {'CPU h at rate':>13s}")
+    print(
+        f"{args.results} (fidelity {args.fidelity}): {len(samples)} deposits, {len(walls)} wall runs, "
+        f"{len(tests)} biaxial tests, {len(compressed)} compressed samples"
+    )
+    print(
+        f"{'stage':34s} {'runs':>5s} {'particle-steps':>15s} {'one-seed build':>15s} {'ratio':>6s} "
+        f"{'CPU h at rate':>13s}"
+    )
     for row in table.itertuples():
         before = ONE_SEED_BUILD.get(row.stage, float("nan"))
-        print(f"{row.stage:34s} {row.runs:5d} {row.particle_steps:15.3e} {before:15.3e} "
-              f"{row.particle_steps / before:6.2f} {row.particle_steps / throughput / 3600:13.2f}")
-    print(f"throughput {throughput:.3g} particle-steps/s per core ({'given' if args.throughput else 'median of the build'}); "
-          f"the target of issue 15: at most 1.2 x the one-seed build's {ONE_SEED_BUILD['total']:.3g}")
+        print(
+            f"{row.stage:34s} {row.runs:5d} {row.particle_steps:15.3e} {before:15.3e} "
+            f"{row.particle_steps / before:6.2f} {row.particle_steps / throughput / 3600:13.2f}"
+        )
+    print(
+        f"throughput {throughput:.3g} particle-steps/s per core "
+        f"({'given' if args.throughput else 'median of the build'}); "
+        f"the target of issue 15: at most 1.2 x the one-seed build's {ONE_SEED_BUILD['total']:.3g}"
+    )
 
 
 if __name__ == "__main__":

@@ -40,11 +40,18 @@ def copy_project(target: Path) -> None:
 def build(copy: Path, cores: int, targets: list[str], fidelity: str) -> float:
     for folder in ("results", "logs", ".snakemake"):
         shutil.rmtree(copy / folder, ignore_errors=True)
-    command = [str(SNAKEMAKE), "--workflow-profile", "workflow/profiles/default", "--cores", str(cores),
-               *targets, "--config", f"fidelity={fidelity}"]
+    command = [
+        str(SNAKEMAKE),
+        "--workflow-profile",
+        "workflow/profiles/default",
+        "--cores",
+        str(cores),
+        *targets,
+        "--config",
+        f"fidelity={fidelity}",
+    ]
     start = time.perf_counter()
-    proc = subprocess.run(command, cwd=copy, capture_output=True,
-                          text=True, env={**os.environ, "OMP_NUM_THREADS": "1"})
+    proc = subprocess.run(command, cwd=copy, capture_output=True, text=True, env={**os.environ, "OMP_NUM_THREADS": "1"})
     seconds = time.perf_counter() - start
     if proc.returncode != 0:
         sys.exit(f"snakemake --cores {cores} failed:\n{proc.stderr[-3000:]}")
@@ -66,17 +73,25 @@ def main():
     config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     level = config["dem"]["fidelities"][args.fidelity]
     seeds = level.get("seeds") or config["dem"]["seeds"]
-    targets = [f"results/dem/{args.fidelity}/scenes/{scene}/seed{seed}/{args.stop}/meta.json" for scene in scenes
-               for seed in seeds]
+    targets = [
+        f"results/dem/{args.fidelity}/scenes/{scene}/seed{seed}/{args.stop}/meta.json"
+        for scene in scenes
+        for seed in seeds
+    ]
     times = {}
     for cores in (1, 2):
         load = os.getloadavg()[0]
         times[cores] = build(copy, cores, targets, args.fidelity)
-        print(f"--cores {cores}: {times[cores]:7.1f} s wall-clock for {len(targets)} wall runs, their deposits "
-              f"and the calibration their friction angles need, at fidelity {args.fidelity} "
-              f"(load average before: {load:.2f})", flush=True)
-    print(f"speed-up --cores 2 / --cores 1: {times[1] / times[2]:.2f}x (goal >= 1.8x; the machine has "
-          f"{os.cpu_count()} cores)")
+        print(
+            f"--cores {cores}: {times[cores]:7.1f} s wall-clock for {len(targets)} wall runs, their deposits "
+            f"and the calibration their friction angles need, at fidelity {args.fidelity} "
+            f"(load average before: {load:.2f})",
+            flush=True,
+        )
+    print(
+        f"speed-up --cores 2 / --cores 1: {times[1] / times[2]:.2f}x (goal >= 1.8x; the machine has "
+        f"{os.cpu_count()} cores)"
+    )
     if not args.keep:
         shutil.rmtree(work, ignore_errors=True)
     else:

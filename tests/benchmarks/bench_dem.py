@@ -40,20 +40,45 @@ def main():
     work = Path(tempfile.mkdtemp(prefix="bench_dem_"))
     deposit = Path(args.deposit) if args.deposit else work / "deposit"
     if not args.deposit:
-        subprocess.run([sys.executable, str(YADE_DIR / "deposit.py"), "--spec",
-                        str(YADE_DIR / "smoke_deposit.json"), "--out", str(deposit)],
-                       check=True, capture_output=True)
+        subprocess.run(
+            [
+                sys.executable,
+                str(YADE_DIR / "deposit.py"),
+                "--spec",
+                str(YADE_DIR / "smoke_deposit.json"),
+                "--out",
+                str(deposit),
+            ],
+            check=True,
+            capture_output=True,
+        )
     spec = json.loads((YADE_DIR / "smoke_translate.json").read_text())
-    spec.update(wall_speed_m_s=args.speed, displacement_m=args.displacement,
-                history_every_m=args.history_every, checkpoint_every_s=1e6, max_steps=10**9)
+    spec.update(
+        wall_speed_m_s=args.speed,
+        displacement_m=args.displacement,
+        history_every_m=args.history_every,
+        checkpoint_every_s=1e6,
+        max_steps=10**9,
+    )
     spec_path = work / "translate.json"
     spec_path.write_text(json.dumps(spec))
     recorded = 0.0
     for index in range(args.repeat):
         run = work / f"translate{index}"
-        subprocess.run([sys.executable, str(YADE_DIR / "translate.py"), "--spec", str(spec_path),
-                        "--deposit", str(deposit), "--out", str(run)], check=True,
-                       capture_output=True)
+        subprocess.run(
+            [
+                sys.executable,
+                str(YADE_DIR / "translate.py"),
+                "--spec",
+                str(spec_path),
+                "--deposit",
+                str(deposit),
+                "--out",
+                str(run),
+            ],
+            check=True,
+            capture_output=True,
+        )
         meta = json.loads((run / "meta.json").read_text())
         recorded = max(recorded, meta["timing"]["phases"]["moving"]["particle_steps_per_s"])
     n_steps = meta["steps"]["moving"]
@@ -76,15 +101,19 @@ def main():
             _scene.run_steps(n_steps)
         seconds = time.perf_counter() - start
         results[mode] = max(results.get(mode, 0.0), n * n_steps / seconds)
-    print(f"deposit {deposit}: {meta['n_particles']} discs, {n_steps} moving steps, "
-          f"{meta['steps_per_history_row']} steps per history row")
+    print(
+        f"deposit {deposit}: {meta['n_particles']} discs, {n_steps} moving steps, "
+        f"{meta['steps_per_history_row']} steps per history row"
+    )
     print(f"{'loop':<32}{'particle-steps/s':>18}")
     print(f"{'bare O.run(n, True)':<32}{results['O.run']:>18.4g}")
     print(f"{'bare O.step() loop':<32}{results['O.step loop']:>18.4g}")
     print(f"{'translate.py moving (recorded)':<32}{recorded:>18.4g}")
-    print(f"recording + checks cost: {100 * (1 - recorded / results['O.run']):.1f} % of the bare "
-          f"O.run loop ({100 * (1 - results['O.step loop'] / results['O.run']):.1f} % of it "
-          f"is the O.step loop)")
+    print(
+        f"recording + checks cost: {100 * (1 - recorded / results['O.run']):.1f} % of the bare "
+        f"O.run loop ({100 * (1 - results['O.step loop'] / results['O.run']):.1f} % of it "
+        f"is the O.step loop)"
+    )
 
 
 if __name__ == "__main__":

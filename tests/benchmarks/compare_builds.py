@@ -53,9 +53,11 @@ def main():
         if stop not in args.stops or (scene, stop) not in before.index:
             continue
         b, a = before.loc[(scene, stop)], after.loc[(scene, stop)]
-        print(f"| {scene} | {stop} | {b.mu_s:.3f} -> {a.mu_s:.3f} | {b.E_relaxed_kN_per_m:.1f} -> "
-              f"{a.E_relaxed_kN_per_m:.1f} | {b.h0_over_H_relaxed:.3f} -> {a.h0_over_H_relaxed:.3f} | "
-              f"{b.theta} -> {a.theta} | {b.delta_deg:.1f} -> {a.delta_deg:.1f} |")
+        print(
+            f"| {scene} | {stop} | {b.mu_s:.3f} -> {a.mu_s:.3f} | {b.E_relaxed_kN_per_m:.1f} -> "
+            f"{a.E_relaxed_kN_per_m:.1f} | {b.h0_over_H_relaxed:.3f} -> {a.h0_over_H_relaxed:.3f} | "
+            f"{b.theta} -> {a.theta} | {b.delta_deg:.1f} -> {a.delta_deg:.1f} |"
+        )
 
 
 if __name__ == "__main__":

@@ -34,8 +34,11 @@ QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute,
 def compare(reference: pd.DataFrame, other: pd.DataFrame, scenes, stops) -> list[dict]:
     rows = []
     for (scene, stop), ref in reference.set_index(["scene", "stop"]).iterrows():
-        if stop not in stops or (scenes and scene not in scenes) or (scene, stop) not in other.set_index(
-                ["scene", "stop"]).index:
+        if (
+            stop not in stops
+            or (scenes and scene not in scenes)
+            or (scene, stop) not in other.set_index(["scene", "stop"]).index
+        ):
             continue
         oth = other.set_index(["scene", "stop"]).loc[(scene, stop)]
         row = {"scene": scene, "stop": stop, "b_m": ref["b_m"], "agrees": True}
@@ -43,15 +46,24 @@ def compare(reference: pd.DataFrame, other: pd.DataFrame, scenes, stops) -> list
             if f"{column}_mean" not in ref or f"{column}_mean" not in oth:
                 continue
             a, b = float(ref[f"{column}_mean"]), float(oth[f"{column}_mean"])
-            floor = float(noise_floor(float(ref[f"{column}_std"]), int(oth[f"{column}_n"]), int(ref[f"{column}_n"]),
-                                      float(oth[f"{column}_std"])))
+            floor = float(
+                noise_floor(
+                    float(ref[f"{column}_std"]),
+                    int(oth[f"{column}_n"]),
+                    int(ref[f"{column}_n"]),
+                    float(oth[f"{column}_std"]),
+                )
+            )
             difference = b - a
             score = abs(difference) / floor if floor > 0 else math.inf
             row[label] = (a, b, difference, floor, score)
             if not math.isfinite(difference):
                 continue
-            limit = None if resolution is None else (resolution[1] * abs(a) if resolution[0] == "fraction"
-                                                     else resolution[1])
+            limit = (
+                None
+                if resolution is None
+                else (resolution[1] * abs(a) if resolution[0] == "fraction" else resolution[1])
+            )
             if score > NOISE_K or (limit is not None and abs(difference) > limit):
                 if resolution is not None:
                     row["agrees"] = False
@@ -82,8 +94,10 @@ def main():
             cells.append(f"{a:.{digits}f} -> {b:.{digits}f} ({score:.1f})" if math.isfinite(difference) else "n/a")
         print(f"| {row['scene']} | {row['stop']} | " + " | ".join(cells) + f" | {'yes' if row['agrees'] else 'no'} |")
     agreeing = sum(row["agrees"] for row in rows)
-    print(f"\n{agreeing} of {len(rows)} scene-stops agree (NOISE_K = {NOISE_K:g}; figures: E_h {FIGURES_FRAC:.0%}, "
-          f"h0/H {FIGURES_H0:g}, theta {FIGURES_THETA_DEG:g} deg)")
+    print(
+        f"\n{agreeing} of {len(rows)} scene-stops agree (NOISE_K = {NOISE_K:g}; figures: E_h {FIGURES_FRAC:.0%}, "
+        f"h0/H {FIGURES_H0:g}, theta {FIGURES_THETA_DEG:g} deg)"
+    )
 
 
 if __name__ == "__main__":

@@ -28,8 +28,7 @@ def smoke_deposit(tmp_path_factory):
 def smoke_translate(smoke_deposit, tmp_path_factory):
     out = tmp_path_factory.mktemp("translate")
     start = time.monotonic()
-    proc = run_script("translate.py", "--spec", SMOKE_TRANSLATE, "--deposit",
-                      smoke_deposit["dir"], "--out", out)
+    proc = run_script("translate.py", "--spec", SMOKE_TRANSLATE, "--deposit", smoke_deposit["dir"], "--out", out)
     return {"dir": out, "seconds": time.monotonic() - start, "stderr": proc.stderr}
 
 

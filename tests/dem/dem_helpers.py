@@ -19,15 +19,18 @@ SMOKE_TRANSLATE = YADE_DIR / "smoke_translate.json"
 
 
 def yade_available() -> bool:
-    return Path("/usr/lib/x86_64-linux-gnu/yade-double/py/yade").exists() and Path(
-        YADE_PYTHON).exists()
+    return Path("/usr/lib/x86_64-linux-gnu/yade-double/py/yade").exists() and Path(YADE_PYTHON).exists()
 
 
 def run_script(name, *args, timeout=300, check=True):
     """Run workflow/yade/<name> with Debian's python; returns CompletedProcess."""
-    proc = subprocess.run([YADE_PYTHON, str(YADE_DIR / name), *map(str, args)],
-                          capture_output=True, text=True, timeout=timeout,
-                          env={**os.environ, "PYTHONHASHSEED": "0"})
+    proc = subprocess.run(
+        [YADE_PYTHON, str(YADE_DIR / name), *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env={**os.environ, "PYTHONHASHSEED": "0"},
+    )
     if check and proc.returncode != 0:
         raise AssertionError(f"{name} {args} failed ({proc.returncode}):\n{proc.stderr[-4000:]}")
     return proc

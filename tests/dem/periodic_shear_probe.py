@@ -30,12 +30,16 @@ def shear_after(case):
     O.cell.hSize = Matrix3(1, 0, 0, 0, 1, 0, 0, 0, 1)
     ids = []
     for x in (0.049, 0.9509):
-        body = _scene.U.sphere((x, 0.5, 0.5), RADIUS, material=biaxial_script.disc_material(SPEC, RADIUS, 1900.0),
-                               fixed=True)
+        body = _scene.U.sphere(
+            (x, 0.5, 0.5), RADIUS, material=biaxial_script.disc_material(SPEC, RADIUS, 1900.0), fixed=True
+        )
         ids.append(O.bodies.append(body))
-    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
-                 W.InteractionLoop(*[[functor] for functor in biaxial_script.contact_functors()]),
-                 W.NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    O.engines = [
+        W.ForceResetter(),
+        W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
+        W.InteractionLoop(*[[functor] for functor in biaxial_script.contact_functors()]),
+        W.NewtonIntegrator(damping=0.0, gravity=(0, 0, 0)),
+    ]
     O.dt = DT
     O.cell.velGrad = Matrix3(0, 0, 0, 1.0, 0, 0, 0, 0, 0)
     O.step()
@@ -45,8 +49,12 @@ def shear_after(case):
     O.bodies[ids[0]].state.vel = shift if case == "still" else Vector3(0, 0, 0)
     for _ in range(STEPS):
         O.step()
-    return {"shear_N": contact.phys.shearForce.norm(), "kn": contact.phys.kn, "ks": contact.phys.ks,
-            "expected_sliding_N": contact.phys.ks * abs(shift[1]) * DT * STEPS}
+    return {
+        "shear_N": contact.phys.shearForce.norm(),
+        "kn": contact.phys.kn,
+        "ks": contact.phys.ks,
+        "expected_sliding_N": contact.phys.ks * abs(shift[1]) * DT * STEPS,
+    }
 
 
 print(json.dumps({case: shear_after(case) for case in ("still", "sliding")}))

@@ -10,19 +10,32 @@ import time
 from pathlib import Path
 
 import pytest
-
 from dem_helpers import run_script, yade_available
+
 from narrowbackfill import biaxial
 
 pytestmark = pytest.mark.dem
 
 # About 320 discs (paper radii), 3 % axial strain at inertial number 1e-3: ~5-10 s.
 SMOKE_BIAXIAL = {
-    "width_m": 1.0, "height_m": 2.0, "radius_min_m": 0.03, "radius_max_m": 0.05, "seed": 1,
-    "mu_deposit": 0.5, "mu_s": 1.5, "kn_particle_N_m": 75e6, "ks_particle_N_m": 62.5e6,
-    "confining_kPa": 20.0, "axial_strain_max": 0.03, "inertial_number": 1e-3,
-    "damping": 0.7, "dt_safety": 0.8, "tolerance": 1e-3, "checkpoint_every_s": 600,
-    "max_steps": 2_000_000, "output_points": 30,
+    "width_m": 1.0,
+    "height_m": 2.0,
+    "radius_min_m": 0.03,
+    "radius_max_m": 0.05,
+    "seed": 1,
+    "mu_deposit": 0.5,
+    "mu_s": 1.5,
+    "kn_particle_N_m": 75e6,
+    "ks_particle_N_m": 62.5e6,
+    "confining_kPa": 20.0,
+    "axial_strain_max": 0.03,
+    "inertial_number": 1e-3,
+    "damping": 0.7,
+    "dt_safety": 0.8,
+    "tolerance": 1e-3,
+    "checkpoint_every_s": 600,
+    "max_steps": 2_000_000,
+    "output_points": 30,
 }
 COLUMNS = ["axial_strain", "volumetric_strain", "sigma_1_kPa", "sigma_3_kPa", "q_kPa", "p_kPa"]
 
@@ -70,8 +83,7 @@ def test_outputs_complete_and_finite(smoke_runs):
     de = SMOKE_BIAXIAL["axial_strain_max"] / n
     assert all(abs(s - de) < 0.02 * de for s in steps)  # regular strain intervals
     assert curve["axial_strain"][-1] == pytest.approx(SMOKE_BIAXIAL["axial_strain_max"], rel=1e-3)
-    for s1, s3, q, p in zip(curve["sigma_1_kPa"], curve["sigma_3_kPa"], curve["q_kPa"],
-                            curve["p_kPa"]):
+    for s1, s3, q, p in zip(curve["sigma_1_kPa"], curve["sigma_3_kPa"], curve["q_kPa"], curve["p_kPa"]):
         assert q == pytest.approx(0.5 * (s1 - s3), rel=1e-9, abs=1e-9)
         assert p == pytest.approx(0.5 * (s1 + s3), rel=1e-9)
 
@@ -81,7 +93,7 @@ def test_loading_mobilises_shear_at_constant_lateral_stress(smoke_runs):
     p0 = SMOKE_BIAXIAL["confining_kPa"]
     assert curve["sigma_1_kPa"][0] == pytest.approx(p0, rel=0.02)  # isotropic start
     assert curve["sigma_3_kPa"][0] == pytest.approx(p0, rel=0.02)
-    loaded = curve["q_kPa"][len(curve["q_kPa"]) // 3:]
+    loaded = curve["q_kPa"][len(curve["q_kPa"]) // 3 :]
     assert min(loaded) > 0 and max(curve["q_kPa"]) > 0.1 * p0
     s3 = curve["sigma_3_kPa"][1:]
     assert sum(s3) / len(s3) == pytest.approx(p0, rel=0.005)
@@ -105,8 +117,9 @@ def test_a_servo_that_does_not_hold_sigma_3_fails_the_test(tmp_path):
     beyond the tolerance instead of reporting the servo as a friction angle."""
     if not yade_available():
         pytest.skip("YADE (Debian package) not installed")
-    spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, "lateral_servo_damping": 0.25,
-                                          "lateral_servo_update_steps": 5})
+    spec = write(
+        tmp_path / "spec.json", {**SMOKE_BIAXIAL, "lateral_servo_damping": 0.25, "lateral_servo_update_steps": 5}
+    )
     proc = run_script("biaxial.py", "--spec", spec, "--out", tmp_path / "out", check=False, timeout=120)
     assert proc.returncode == 3
     assert "sigma_3_tolerance" in proc.stderr and "does not hold it" in proc.stderr
@@ -129,8 +142,7 @@ def test_meta(smoke_runs):
     assert meta["contact_stiffness_N_m"]["ks"] == pytest.approx([31.25e6, 31.25e6])
     assert meta["inertial_number"] == pytest.approx(1e-3)
     peak, res = meta["peak"], meta["residual"]
-    assert 0 < peak["q_over_p"] < 1 and peak["phi_deg"] == pytest.approx(
-        math.degrees(math.asin(peak["q_over_p"])))
+    assert 0 < peak["q_over_p"] < 1 and peak["phi_deg"] == pytest.approx(math.degrees(math.asin(peak["q_over_p"])))
     assert res["window_axial_strain"] == pytest.approx([0.024, 0.03])
     assert res["n_rows"] == 7 and res["q_over_p"] <= peak["q_over_p"]
     assert meta["timing"]["particle_steps_per_s"] > 0
@@ -184,15 +196,26 @@ def test_a_shared_sample_is_compressed_once_for_every_mu_s(shared_sample, smoke_
 
 def test_a_test_refuses_a_sample_of_another_spec(shared_sample, tmp_path):
     spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, "confining_kPa": 40.0})
-    proc = run_script("biaxial.py", "--spec", spec, "--sample", shared_sample["dir"], "--out", tmp_path / "out",
-                      check=False, timeout=60)
+    proc = run_script(
+        "biaxial.py",
+        "--spec",
+        spec,
+        "--sample",
+        shared_sample["dir"],
+        "--out",
+        tmp_path / "out",
+        check=False,
+        timeout=60,
+    )
     assert proc.returncode == 2
     assert "'confining_kPa'" in proc.stderr and "compressed for another test" in proc.stderr
     assert not (tmp_path / "out" / "meta.json").exists()
 
 
-@pytest.mark.parametrize("change, key", [({"mu_s": -0.5}, "mu_s"), ({"shape": "disc"}, "shape"),
-                                         ({"rolling_resistance": 0.2}, "rolling_resistance")])
+@pytest.mark.parametrize(
+    "change, key",
+    [({"mu_s": -0.5}, "mu_s"), ({"shape": "disc"}, "shape"), ({"rolling_resistance": 0.2}, "rolling_resistance")],
+)
 def test_bad_spec_refused_fast(tmp_path, change, key):
     if not yade_available():
         pytest.skip("YADE (Debian package) not installed")
@@ -209,8 +232,7 @@ def test_blow_up_is_detected(tmp_path):
     if not yade_available():
         pytest.skip("YADE (Debian package) not installed")
     spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, "dt_safety": 5.0})
-    proc = run_script("biaxial.py", "--spec", spec, "--out", tmp_path / "out", check=False,
-                      timeout=60)
+    proc = run_script("biaxial.py", "--spec", spec, "--out", tmp_path / "out", check=False, timeout=60)
     assert proc.returncode == 3
     assert "blow-up" in proc.stderr
     assert not (tmp_path / "out" / "meta.json").exists()
@@ -225,8 +247,13 @@ def test_contacts_across_the_periodic_boundary_shear_only_with_relative_motion()
     from dem_helpers import YADE_PYTHON
 
     probe = Path(__file__).with_name("periodic_shear_probe.py")
-    out = subprocess.run([YADE_PYTHON, str(probe)], capture_output=True, text=True, timeout=120,
-                         env={**os.environ, "OMP_NUM_THREADS": "1"})
+    out = subprocess.run(
+        [YADE_PYTHON, str(probe)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "OMP_NUM_THREADS": "1"},
+    )
     assert out.returncode == 0, out.stderr[-2000:]
     result = json.loads(out.stdout.strip().splitlines()[-1])
     expected = result["sliding"]["expected_sliding_N"]  # ks |shiftVel| dt steps = 312.5 N

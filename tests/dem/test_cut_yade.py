@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 
 import pytest
-
 from dem_helpers import SMOKE_DEPOSIT, run_script
 
 pytestmark = pytest.mark.dem
@@ -18,10 +17,13 @@ def cut(smoke_deposit, tmp_path_factory):
     out = tmp_path_factory.mktemp("cut")
     spec = {**json.loads(SMOKE_DEPOSIT.read_text()), "b_m": CUT_WIDTH_M}
     (out.parent / "cut_spec.json").write_text(json.dumps(spec))
-    proc = run_script("cut.py", "--spec", out.parent / "cut_spec.json", "--source", smoke_deposit["dir"],
-                      "--out", out)
-    return {"dir": out, "stderr": proc.stderr, "spec": spec,
-            "source": json.loads((smoke_deposit["dir"] / "sample.json").read_text())}
+    proc = run_script("cut.py", "--spec", out.parent / "cut_spec.json", "--source", smoke_deposit["dir"], "--out", out)
+    return {
+        "dir": out,
+        "stderr": proc.stderr,
+        "spec": spec,
+        "source": json.loads((smoke_deposit["dir"] / "sample.json").read_text()),
+    }
 
 
 def test_a_cut_fill_is_a_complete_deposit_of_the_narrower_width(cut):
@@ -45,7 +47,15 @@ def test_a_cut_is_refused_from_a_deposit_that_is_not_wider_or_of_other_particles
     base = json.loads(SMOKE_DEPOSIT.read_text())
     for change, key in (({"b_m": 1.2}, "'b_m'"), ({"b_m": CUT_WIDTH_M, "radius_max_m": 0.06}, "'radius_max_m'")):
         (tmp_path / "spec.json").write_text(json.dumps({**base, **change}))
-        proc = run_script("cut.py", "--spec", tmp_path / "spec.json", "--source", smoke_deposit["dir"],
-                          "--out", tmp_path / "out", check=False)
+        proc = run_script(
+            "cut.py",
+            "--spec",
+            tmp_path / "spec.json",
+            "--source",
+            smoke_deposit["dir"],
+            "--out",
+            tmp_path / "out",
+            check=False,
+        )
         assert proc.returncode == 2 and key in proc.stderr
         assert not (tmp_path / "out" / "sample.json").exists()

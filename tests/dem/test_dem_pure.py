@@ -9,23 +9,46 @@ import os
 import numpy as np
 import pytest
 
-from narrowbackfill.dem import analysis, runtime, spec as specmod
+from narrowbackfill.dem import analysis, runtime
+from narrowbackfill.dem import spec as specmod
 
 DEPOSIT_OK = {
-    "b_m": 0.8, "H_m": 2.0, "cushion_m": 0.2, "radius_min_m": 0.03, "radius_max_m": 0.05,
-    "seed": 1, "n_layers": 3, "gamma_target_kN_m3": 15.2, "mu_deposit": 0.5,
-    "kn_particle_N_m": 75e6, "ks_particle_N_m": 62.5e6, "kn_wall_N_m": 2e9,
-    "ks_wall_N_m": 2e9, "damping": 0.7, "dt_safety": 0.8, "tolerance": 1e-3,
-    "checkpoint_every_s": 60, "max_steps": 1000000,
+    "b_m": 0.8,
+    "H_m": 2.0,
+    "cushion_m": 0.2,
+    "radius_min_m": 0.03,
+    "radius_max_m": 0.05,
+    "seed": 1,
+    "n_layers": 3,
+    "gamma_target_kN_m3": 15.2,
+    "mu_deposit": 0.5,
+    "kn_particle_N_m": 75e6,
+    "ks_particle_N_m": 62.5e6,
+    "kn_wall_N_m": 2e9,
+    "ks_wall_N_m": 2e9,
+    "damping": 0.7,
+    "dt_safety": 0.8,
+    "tolerance": 1e-3,
+    "checkpoint_every_s": 60,
+    "max_steps": 1000000,
 }
 TRANSLATE_OK = {
-    "mu_s": 0.5, "mu_w": 0.5, "wall_speed_m_s": 0.01, "displacement_m": 0.004,
-    "n_zones": 10, "history_every_m": 1e-4, "damping": 0.7, "dt_safety": 0.8,
-    "tolerance": 1e-3, "checkpoint_every_s": 60, "max_steps": 1000000,
+    "mu_s": 0.5,
+    "mu_w": 0.5,
+    "wall_speed_m_s": 0.01,
+    "displacement_m": 0.004,
+    "n_zones": 10,
+    "history_every_m": 1e-4,
+    "damping": 0.7,
+    "dt_safety": 0.8,
+    "tolerance": 1e-3,
+    "checkpoint_every_s": 60,
+    "max_steps": 1000000,
 }
 
 
 # --- spec -----------------------------------------------------------------------------
+
 
 def test_valid_specs_get_defaults_and_types():
     out = specmod.validate_deposit(DEPOSIT_OK)
@@ -35,17 +58,20 @@ def test_valid_specs_get_defaults_and_types():
     assert out["plateau_window_fraction"] == 0.15
 
 
-@pytest.mark.parametrize("key, value, words", [
-    ("radius_min_m", -0.01, ["radius_min_m", "-0.01", "(0, 1]"]),
-    ("damping", 1.0, ["damping", "1.0", "[0, 1)"]),
-    ("seed", 1.5, ["seed", "1.5", "integer"]),
-    ("n_layers", True, ["n_layers", "True", "not a number"]),
-    ("b_m", "wide", ["b_m", "'wide'"]),
-    ("tolerance", float("nan"), ["tolerance", "nan"]),
-    ("radius_min_m", 0.06, ["radius_min_m", "0.06", "radius_max_m"]),
-    ("b_m", 0.1, ["b_m", "0.1", "4 radius_max_m"]),
-    ("layer_tolerance", 1e-4, ["layer_tolerance", "0.0001", "below tolerance", "[tolerance, 1)"]),
-])
+@pytest.mark.parametrize(
+    "key, value, words",
+    [
+        ("radius_min_m", -0.01, ["radius_min_m", "-0.01", "(0, 1]"]),
+        ("damping", 1.0, ["damping", "1.0", "[0, 1)"]),
+        ("seed", 1.5, ["seed", "1.5", "integer"]),
+        ("n_layers", True, ["n_layers", "True", "not a number"]),
+        ("b_m", "wide", ["b_m", "'wide'"]),
+        ("tolerance", float("nan"), ["tolerance", "nan"]),
+        ("radius_min_m", 0.06, ["radius_min_m", "0.06", "radius_max_m"]),
+        ("b_m", 0.1, ["b_m", "0.1", "4 radius_max_m"]),
+        ("layer_tolerance", 1e-4, ["layer_tolerance", "0.0001", "below tolerance", "[tolerance, 1)"]),
+    ],
+)
 def test_deposit_spec_errors_name_key_value_range(key, value, words):
     with pytest.raises(specmod.SpecError) as info:
         specmod.validate_deposit({**DEPOSIT_OK, key: value})
@@ -78,6 +104,7 @@ def test_load_json_and_hash(tmp_path):
 
 # --- analysis -------------------------------------------------------------------------
 
+
 def test_disc_mass_inertia():
     m = analysis.disc_mass_kg(2000.0, 0.05)
     assert m == pytest.approx(2000.0 * math.pi * 0.0025)
@@ -93,9 +120,8 @@ def test_disc_area_below_and_strip():
     y = rng.uniform(0, 10, 50)
     radii = rng.uniform(0.1, 0.3, 50)
     total = analysis.disc_area_in_strip(y, radii, -1.0, 11.0)
-    split = (analysis.disc_area_in_strip(y, radii, -1.0, 4.2)
-             + analysis.disc_area_in_strip(y, radii, 4.2, 11.0))
-    assert total == pytest.approx(np.sum(np.pi * radii ** 2))
+    split = analysis.disc_area_in_strip(y, radii, -1.0, 4.2) + analysis.disc_area_in_strip(y, radii, 4.2, 11.0)
+    assert total == pytest.approx(np.sum(np.pi * radii**2))
     assert split == pytest.approx(total)
 
 
@@ -135,7 +161,8 @@ def test_bin_wall_forces_sums_and_zones():
 def test_resultant_height_and_K():
     assert analysis.resultant_height_m([1.0, 2.0], [1.0, 1.0], 0.0) == pytest.approx(1.5)
     assert analysis.resultant_height_m([0.2], [1.0], 0.5) != analysis.resultant_height_m(
-        [0.2], [1.0], 0.5)  # nan: nothing above the base
+        [0.2], [1.0], 0.5
+    )  # nan: nothing above the base
     assert analysis.earth_pressure_coefficient(0.5 * 15.0 * 4.0, 15.0, 2.0) == pytest.approx(1.0)
 
 
@@ -178,6 +205,7 @@ def test_motion_steps_exact_displacement():
 
 # --- runtime --------------------------------------------------------------------------
 
+
 def test_format_duration_and_eta():
     assert runtime.format_duration(12.34) == "12.3s"
     assert runtime.format_duration(245) == "4m05s"
@@ -191,8 +219,7 @@ def test_format_duration_and_eta():
 
 def test_progress_emits_every_step_fraction():
     lines, now = [], [0.0]
-    progress = runtime.Progress("p", lines.append, step_fraction=0.1, max_silence_s=100.0,
-                                clock=lambda: now[0])
+    progress = runtime.Progress("p", lines.append, step_fraction=0.1, max_silence_s=100.0, clock=lambda: now[0])
     for k in range(1, 101):
         now[0] = k
         progress.update(k / 100)
@@ -202,10 +229,10 @@ def test_progress_emits_every_step_fraction():
 
 
 def test_atomic_writes(tmp_path):
-    runtime.atomic_write_json(tmp_path / "a.json", {"x": np.float64(1.5), "n": np.int64(2),
-                                                    "bad": float("nan"), "v": np.arange(2)})
-    assert json.loads((tmp_path / "a.json").read_text()) == {"bad": None, "n": 2, "v": [0, 1],
-                                                             "x": 1.5}
+    runtime.atomic_write_json(
+        tmp_path / "a.json", {"x": np.float64(1.5), "n": np.int64(2), "bad": float("nan"), "v": np.arange(2)}
+    )
+    assert json.loads((tmp_path / "a.json").read_text()) == {"bad": None, "n": 2, "v": [0, 1], "x": 1.5}
     runtime.atomic_save_npz(tmp_path / "f.npz", a=np.arange(3))
     first = (tmp_path / "f.npz").read_bytes()
     runtime.atomic_save_npz(tmp_path / "f.npz", a=np.arange(3))
@@ -234,14 +261,39 @@ def test_csv_text():
 
 def test_readme_documents_every_key_and_column():
     from pathlib import Path
+
     readme = (Path(__file__).resolve().parents[2] / "workflow" / "yade" / "README.md").read_text()
     for key in list(specmod.DEPOSIT) + list(specmod.TRANSLATE):
         assert key in readme, key
-    for column in ("wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa",
-                   "tau_kPa", "contacts", "step", "time_s", "wall_displacement_m",
-                   "wall_force_kN_per_m", "resultant_height_m", "phase",
-                   "stable_wall_force_kN_per_m", "retaining_shear_kN_per_m",
-                   "stable_shear_kN_per_m", "unbalanced_force", "kinetic_energy_J_per_m",
-                   "sigma_x_kPa_zone00", "position0", "displacement", "radius", "fixed",
-                   "layer", "wall_displacement", "state_digest", "K0", "plateau"):
+    for column in (
+        "wall",
+        "zone",
+        "z_top_m",
+        "z_bottom_m",
+        "z_centre_m",
+        "sigma_x_kPa",
+        "tau_kPa",
+        "contacts",
+        "step",
+        "time_s",
+        "wall_displacement_m",
+        "wall_force_kN_per_m",
+        "resultant_height_m",
+        "phase",
+        "stable_wall_force_kN_per_m",
+        "retaining_shear_kN_per_m",
+        "stable_shear_kN_per_m",
+        "unbalanced_force",
+        "kinetic_energy_J_per_m",
+        "sigma_x_kPa_zone00",
+        "position0",
+        "displacement",
+        "radius",
+        "fixed",
+        "layer",
+        "wall_displacement",
+        "state_digest",
+        "K0",
+        "plateau",
+    ):
         assert f"`{column}`" in readme, column

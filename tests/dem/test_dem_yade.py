@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import io
 import json
 import os
 import signal
@@ -13,16 +12,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from dem_helpers import (SMOKE_DEPOSIT, SMOKE_TRANSLATE, YADE_DIR, YADE_PYTHON, run_script,
-                      write_spec)
+from dem_helpers import SMOKE_DEPOSIT, SMOKE_TRANSLATE, YADE_DIR, YADE_PYTHON, run_script, write_spec
 
 pytestmark = pytest.mark.dem
 
-PROFILE_COLUMNS = ["wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa",
-                   "tau_kPa", "contacts"]
-HISTORY_COLUMNS = ["step", "time_s", "wall_displacement_m", "wall_force_kN_per_m",
-                   "resultant_height_m", "phase"]
+PROFILE_COLUMNS = ["wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa", "tau_kPa", "contacts"]
+HISTORY_COLUMNS = ["step", "time_s", "wall_displacement_m", "wall_force_kN_per_m", "resultant_height_m", "phase"]
 
 
 def read_csv(path):
@@ -44,17 +39,30 @@ def strip_timing(obj):
 
 # --- outputs --------------------------------------------------------------------------
 
+
 def test_deposit_outputs(smoke_deposit):
     out = smoke_deposit["dir"]
-    assert sorted(p.name for p in out.iterdir()) == ["layers.npz", "sample.json",
-                                                     "state.yade.gz"]  # no checkpoints left
+    assert sorted(p.name for p in out.iterdir()) == [
+        "layers.npz",
+        "sample.json",
+        "state.yade.gz",
+    ]  # no checkpoints left
     sample = load_json(out / "sample.json")
     spec = load_json(SMOKE_DEPOSIT)
     assert sample["complete"] is True
     for key, value in spec.items():
         assert sample["spec"][key] == value
-    for key in ("n_particles", "gamma_kN_m3", "porosity", "seed", "density_kg_m3", "steps",
-                "dt_s", "unbalanced_force", "timing"):
+    for key in (
+        "n_particles",
+        "gamma_kN_m3",
+        "porosity",
+        "seed",
+        "density_kg_m3",
+        "steps",
+        "dt_s",
+        "unbalanced_force",
+        "timing",
+    ):
         assert key in sample
     assert sample["gamma_kN_m3"] == pytest.approx(spec["gamma_target_kN_m3"], rel=0.02)
     assert 0.1 < sample["porosity"] < 0.35
@@ -70,8 +78,7 @@ def test_deposit_outputs(smoke_deposit):
 
 def test_translate_outputs(smoke_translate, smoke_deposit):
     out = smoke_translate["dir"]
-    assert sorted(p.name for p in out.iterdir()) == ["field.npz", "history.csv", "meta.json",
-                                                     "profile.csv"]
+    assert sorted(p.name for p in out.iterdir()) == ["field.npz", "history.csv", "meta.json", "profile.csv"]
     spec = load_json(SMOKE_TRANSLATE)
     meta = load_json(out / "meta.json")
     sample = load_json(smoke_deposit["dir"] / "sample.json")
@@ -112,10 +119,23 @@ def test_translate_outputs(smoke_translate, smoke_deposit):
     assert meta["contacts_at_load"] == sample["n_contacts"]
     for key, value in spec.items():
         assert meta["spec"][key] == value
-    for key in ("seed", "yade_version", "n_particles", "gamma_kN_m3", "porosity", "dt_s",
-                "steps", "unbalanced_force", "timing", "inertial_number", "plateau",
-                "wall_force_end_of_motion_kN_per_m", "wall_force_relaxed_kN_per_m",
-                "mobilised_wall_friction", "K0"):
+    for key in (
+        "seed",
+        "yade_version",
+        "n_particles",
+        "gamma_kN_m3",
+        "porosity",
+        "dt_s",
+        "steps",
+        "unbalanced_force",
+        "timing",
+        "inertial_number",
+        "plateau",
+        "wall_force_end_of_motion_kN_per_m",
+        "wall_force_relaxed_kN_per_m",
+        "mobilised_wall_friction",
+        "K0",
+    ):
         assert key in meta, key
     assert meta["yade_version"] == "2023.02a"
     assert set(meta["steps"]) >= {"at_rest", "moving", "relaxing", "total"}
@@ -138,7 +158,8 @@ def test_zone_forces_sum_to_wall_force(smoke_translate):
         assert zone_sum == pytest.approx(relaxed["normal_force_kN_per_m"], rel=1e-9)
         # zones + cushion contacts = the force YADE applied to the wall body
         assert zone_sum + relaxed["below_fill_normal_force_kN_per_m"] == pytest.approx(
-            relaxed["engine_normal_force_kN_per_m"], rel=1e-9)
+            relaxed["engine_normal_force_kN_per_m"], rel=1e-9
+        )
         shear_sum = sum(float(r["tau_kPa"]) * dz for r in rows)
         assert shear_sum == pytest.approx(relaxed["shear_force_kN_per_m"], rel=1e-9, abs=1e-12)
     history = read_csv(out / "history.csv")
@@ -146,8 +167,7 @@ def test_zone_forces_sum_to_wall_force(smoke_translate):
     dz = meta["H_m"] / meta["spec"]["n_zones"]
     zones = [float(v) for k, v in last.items() if k.startswith("sigma_x_kPa_zone")]
     assert sum(zones) * dz == pytest.approx(float(last["wall_force_kN_per_m"]), rel=1e-9)
-    assert float(last["wall_force_kN_per_m"]) == pytest.approx(
-        meta["wall_force_relaxed_kN_per_m"], rel=1e-12)
+    assert float(last["wall_force_kN_per_m"]) == pytest.approx(meta["wall_force_relaxed_kN_per_m"], rel=1e-12)
 
 
 def test_at_rest_pressure_grows_with_depth_below_overburden(smoke_translate):
@@ -161,7 +181,7 @@ def test_at_rest_pressure_grows_with_depth_below_overburden(smoke_translate):
         dz = H / sigma.size
         for k in (half, sigma.size):
             depth = k * dz
-            assert sigma[:k].sum() * dz < 0.5 * gamma * depth ** 2
+            assert sigma[:k].sum() * dz < 0.5 * gamma * depth**2
     assert 0.2 < meta["K0"] < 1.0
 
 
@@ -182,32 +202,30 @@ def test_contact_stiffness_is_series_rule():
     result = json.loads(proc.stdout)
     for pair in ("particle_particle", "particle_wall"):
         for k in ("kn", "ks"):
-            assert result[pair][f"{k}_measured_N_m"] == pytest.approx(
-                result[pair][f"{k}_series_rule_N_m"], rel=1e-6)
+            assert result[pair][f"{k}_measured_N_m"] == pytest.approx(result[pair][f"{k}_series_rule_N_m"], rel=1e-6)
     assert result["particle_particle"]["kn_measured_N_m"] == pytest.approx(37.5e6, rel=1e-6)
 
 
 # --- determinism ----------------------------------------------------------------------
 
+
 def test_determinism_two_runs_identical(smoke_deposit, smoke_translate, tmp_path):
     deposit2, translate2 = tmp_path / "deposit", tmp_path / "translate"
     run_script("deposit.py", "--spec", SMOKE_DEPOSIT, "--out", deposit2)
-    run_script("translate.py", "--spec", SMOKE_TRANSLATE, "--deposit", deposit2, "--out",
-               translate2)
+    run_script("translate.py", "--spec", SMOKE_TRANSLATE, "--deposit", deposit2, "--out", translate2)
     first, second = smoke_deposit["dir"], deposit2
     # state.yade.gz holds YADE's wall-clock 'speed': compared through sample.json's
     # state_digest (positions, velocities, contact forces) instead of its bytes
     assert (first / "layers.npz").read_bytes() == (second / "layers.npz").read_bytes()
-    assert strip_timing(load_json(first / "sample.json")) == strip_timing(
-        load_json(second / "sample.json"))
+    assert strip_timing(load_json(first / "sample.json")) == strip_timing(load_json(second / "sample.json"))
     first = smoke_translate["dir"]
     for name in ("profile.csv", "history.csv", "field.npz"):
         assert (first / name).read_bytes() == (translate2 / name).read_bytes(), name
-    assert strip_timing(load_json(first / "meta.json")) == strip_timing(
-        load_json(translate2 / "meta.json"))
+    assert strip_timing(load_json(first / "meta.json")) == strip_timing(load_json(translate2 / "meta.json"))
 
 
 # --- reliability ----------------------------------------------------------------------
+
 
 def listening_socket_inodes():
     inodes = set()
@@ -232,19 +250,32 @@ def process_socket_inodes(pid):
         except OSError:
             continue
         if target.startswith("socket:["):
-            inodes.add(target[len("socket:["):-1])
+            inodes.add(target[len("socket:[") : -1])
     return inodes
 
 
 def start_translate(spec_path, deposit, out):
-    return subprocess.Popen([YADE_PYTHON, str(YADE_DIR / "translate.py"), "--spec",
-                             str(spec_path), "--deposit", str(deposit), "--out", str(out)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [
+            YADE_PYTHON,
+            str(YADE_DIR / "translate.py"),
+            "--spec",
+            str(spec_path),
+            "--deposit",
+            str(deposit),
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def test_resume_after_kill_and_no_listening_socket(deposit_copy, tmp_path):
-    spec = write_spec(tmp_path / "slow.json", SMOKE_TRANSLATE, wall_speed_m_s=0.001,
-                      history_every_m=0.0002, checkpoint_every_s=0.3)
+    spec = write_spec(
+        tmp_path / "slow.json", SMOKE_TRANSLATE, wall_speed_m_s=0.001, history_every_m=0.0002, checkpoint_every_s=0.3
+    )
     out = tmp_path / "translate"
     proc = start_translate(spec, deposit_copy, out)
     checked = 0
@@ -295,18 +326,20 @@ def test_layers_before_the_last_two_settle_to_layer_tolerance(smoke_deposit, tmp
 def test_blow_up_is_detected(deposit_copy, tmp_path):
     spec = write_spec(tmp_path / "absurd.json", SMOKE_TRANSLATE, dt_safety=50)
     out = tmp_path / "translate"
-    proc = run_script("translate.py", "--spec", spec, "--deposit", deposit_copy, "--out", out,
-                      check=False, timeout=120)
+    proc = run_script("translate.py", "--spec", spec, "--deposit", deposit_copy, "--out", out, check=False, timeout=120)
     assert proc.returncode == 3, proc.stderr[-2000:]
     assert "blow-up at step" in proc.stderr
     assert not (out / "meta.json").exists()
 
 
-@pytest.mark.parametrize("script, changes, words", [
-    ("deposit.py", {"radius_min_m": -0.03}, ["radius_min_m", "-0.03", "allowed"]),
-    ("deposit.py", {"speed": 1}, ["unknown key 'speed'"]),
-    ("translate.py", {"n_zones": 0}, ["n_zones", "0", "[1, 1000]"]),
-])
+@pytest.mark.parametrize(
+    "script, changes, words",
+    [
+        ("deposit.py", {"radius_min_m": -0.03}, ["radius_min_m", "-0.03", "allowed"]),
+        ("deposit.py", {"speed": 1}, ["unknown key 'speed'"]),
+        ("translate.py", {"n_zones": 0}, ["n_zones", "0", "[1, 1000]"]),
+    ],
+)
 def test_bad_spec_refused_before_simulation(script, changes, words, smoke_deposit, tmp_path):
     base = SMOKE_DEPOSIT if script == "deposit.py" else SMOKE_TRANSLATE
     spec = write_spec(tmp_path / "bad.json", base, **changes)

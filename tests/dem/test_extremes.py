@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 import yaml
-
 from dem_helpers import SMOKE_TRANSLATE, run_script, write_spec
+
 from narrowbackfill import config as config_module
 from narrowbackfill.config import ConfigError, validate_config
 
@@ -64,7 +64,10 @@ def test_too_few_particles_across_is_refused_with_a_message():
 
 def test_particle_cap_is_refused_with_a_message():
     # 100 diameters across a 1 m fill: radii x 0.125, about 92,000 discs.
-    with pytest.raises(ConfigError, match=r"dem.scenes.\w+ \(b = 1.0 m\) at fidelity 'default': about [\d,]+ discs .* above the cap of 50,000"):
+    with pytest.raises(
+        ConfigError,
+        match=r"dem.scenes.\w+ \(b = 1.0 m\) at fidelity 'default': about [\d,]+ discs .* above the cap of 50,000",
+    ):
         with_scene(1.0, "default", {"min_particles_across": 100})
     with_scene(1.0, "default", {"min_particles_across": 60})  # about 33,000: accepted
 
@@ -77,12 +80,15 @@ def test_estimated_particle_count_matches_a_deposit():
     assert config_module.estimated_particles(spec) == pytest.approx(1202, rel=0.1)
 
 
-@pytest.mark.parametrize("changes, refused", [
-    ({"inertial_number": 1.0e-3}, False),
-    ({"inertial_number": 1.5e-3}, True),
-    ({"inertial_number": None, "wall_speed": 0.02}, False),  # I about 4e-4 at b = 1 m
-    ({"inertial_number": None, "wall_speed": 0.2}, True),    # I about 4e-3 at b = 1 m
-])
+@pytest.mark.parametrize(
+    "changes, refused",
+    [
+        ({"inertial_number": 1.0e-3}, False),
+        ({"inertial_number": 1.5e-3}, True),
+        ({"inertial_number": None, "wall_speed": 0.02}, False),  # I about 4e-4 at b = 1 m
+        ({"inertial_number": None, "wall_speed": 0.2}, True),  # I about 4e-3 at b = 1 m
+    ],
+)
 def test_wall_speed_above_the_quasi_static_limit_is_refused(changes, refused):
     level = {key: value for key, value in changes.items() if value is not None}
     config = copy.deepcopy(DEFAULT)
@@ -91,8 +97,11 @@ def test_wall_speed_above_the_quasi_static_limit_is_refused(changes, refused):
         default.pop(key)
     default.update(level)
     if refused:
-        with pytest.raises(ConfigError, match=r"inertial number [\d.e+-]+ of the wall motion is above the "
-                                              r"quasi-static limit 0.001"):
+        with pytest.raises(
+            ConfigError,
+            match=r"inertial number [\d.e+-]+ of the wall motion is above the "
+            r"quasi-static limit 0.001",
+        ):
             validate_config(config, SCHEMA)
     else:
         validate_config(config, SCHEMA)
@@ -135,11 +144,14 @@ def test_config_refuses_a_time_step_safety_factor_above_one():
         validate_config(config, SCHEMA)
 
 
-@pytest.mark.parametrize("dt_safety, outcome", [
-    (STABLE_DT_SAFETY, "passes"),
-    (1.5, "no equilibrium"),
-    (3.0, "blow-up"),
-])
+@pytest.mark.parametrize(
+    "dt_safety, outcome",
+    [
+        (STABLE_DT_SAFETY, "passes"),
+        (1.5, "no equilibrium"),
+        (3.0, "blow-up"),
+    ],
+)
 def test_time_step_safety_factor_edges(dt_safety, outcome, deposit_copy, tmp_path):
     # max_steps counts from the deposit's last step: give the wall run 20,000 steps.
     deposit_steps = json.loads((Path(deposit_copy) / "sample.json").read_text())["steps"]
@@ -147,8 +159,7 @@ def test_time_step_safety_factor_edges(dt_safety, outcome, deposit_copy, tmp_pat
     spec = write_spec(tmp_path / "spec.json", SMOKE_TRANSLATE, dt_safety=dt_safety, max_steps=max_steps)
     out = tmp_path / "translate"
     start = time.monotonic()
-    proc = run_script("translate.py", "--spec", spec, "--deposit", deposit_copy, "--out", out,
-                      check=False, timeout=120)
+    proc = run_script("translate.py", "--spec", spec, "--deposit", deposit_copy, "--out", out, check=False, timeout=120)
     seconds = time.monotonic() - start
     if outcome == "passes":
         assert proc.returncode == 0, proc.stderr[-2000:]

@@ -36,5 +36,6 @@ def slurm_timings(pytestconfig) -> dict:
 def pytest_terminal_summary(terminalreporter, config):
     timings = config.stash.get(TIMINGS, None)
     if timings:
-        terminalreporter.write_line("SLURM test: " + ", ".join(f"{name} {seconds:.1f} s"
-                                                               for name, seconds in timings.items()))
+        terminalreporter.write_line(
+            "SLURM test: " + ", ".join(f"{name} {seconds:.1f} s" for name, seconds in timings.items())
+        )

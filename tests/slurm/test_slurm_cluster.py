@@ -41,8 +41,11 @@ from test_workflow import copy_project  # noqa: E402
 from narrowbackfill import resources, scenes  # noqa: E402
 
 REASON = cluster.unavailable_reason() or (None if yade_available() else "YADE (Debian package) not installed")
-pytestmark = [pytest.mark.workflow, pytest.mark.dem,
-              pytest.mark.skipif(REASON is not None, reason=f"SLURM test skipped: {REASON}")]
+pytestmark = [
+    pytest.mark.workflow,
+    pytest.mark.dem,
+    pytest.mark.skipif(REASON is not None, reason=f"SLURM test skipped: {REASON}"),
+]
 
 PARTITION = "nbfill"
 SMOKE = ("--config", "fidelity=smoke")
@@ -52,17 +55,30 @@ OVERRIDE = {"calibration": {"mu_s": [0.0, 1.5, 3.0], "pressures": [20]}}
 SCENE = "fig4_b1"
 TARGETS = (
     "results/analytic/table2.csv",
-    *[f"results/analytic/cases/{case}_{kind}.csv" for case in ("case1", "case2") for kind in ("profiles", "resultants")],
+    *[
+        f"results/analytic/cases/{case}_{kind}.csv"
+        for case in ("case1", "case2")
+        for kind in ("profiles", "resultants")
+    ],
     *[f"results/analytic/sweeps/{sweep}.csv" for sweep in ("width", "phi", "delta")],
     *[f"results/analytic/location/{parameter}.csv" for parameter in ("phi", "delta")],
     "results/figures/fig14.png",
     "results/dem/smoke/scene_angles.csv",
-    *[f"results/dem/smoke/scenes/{SCENE}/seed1/{stop}/{name}.json" for stop in ("paper", "plateau") for name in ("meta", "slip")],
+    *[
+        f"results/dem/smoke/scenes/{SCENE}/seed1/{stop}/{name}.json"
+        for stop in ("paper", "plateau")
+        for name in ("meta", "slip")
+    ],
 )
 # The plugin checks the job states every 2 s (default 40 s) after a job has finished, and
 # keeps the SLURM log of every job (default: only of failed ones) as evidence.
-SLURM_ARGUMENTS = ("--workflow-profile", "workflow/profiles/slurm", "--slurm-init-seconds-before-status-checks", "2",
-                   "--slurm-keep-successful-logs")
+SLURM_ARGUMENTS = (
+    "--workflow-profile",
+    "workflow/profiles/slurm",
+    "--slurm-init-seconds-before-status-checks",
+    "2",
+    "--slurm-keep-successful-logs",
+)
 LOCAL_ARGUMENTS = ("--workflow-profile", "workflow/profiles/default", "--cores", "2")
 
 
@@ -120,19 +136,31 @@ def slurm(scratch, slurm_timings):
 def slurm_build(projects, slurm, scratch, slurm_timings):
     directory = projects["slurm"]
     start = time.monotonic()
-    completed = slurm["cluster"].run(snakemake_command(*SLURM_ARGUMENTS), cwd=directory, check=False, timeout=900,
-                                     env={"NARROWBACKFILL_SLURM_PARTITION": PARTITION,
-                                          "XDG_CACHE_HOME": str(scratch / "cache")})
+    completed = slurm["cluster"].run(
+        snakemake_command(*SLURM_ARGUMENTS),
+        cwd=directory,
+        check=False,
+        timeout=900,
+        env={"NARROWBACKFILL_SLURM_PARTITION": PARTITION, "XDG_CACHE_HOME": str(scratch / "cache")},
+    )
     seconds = slurm_timings["build on SLURM"] = time.monotonic() - start
     log = completed.stdout + completed.stderr
-    assert completed.returncode == 0, (f"the SLURM build failed:\n{log[-6000:]}\n{failed_job_logs(directory)}\n"
-                                       f"{slurm['cluster'].logs()}")
+    assert completed.returncode == 0, (
+        f"the SLURM build failed:\n{log[-6000:]}\n{failed_job_logs(directory)}\n{slurm['cluster'].logs()}"
+    )
     queue = slurm["cluster"].run(["squeue", "--noheader", "--states=all", "--format=%i|%T|%P|%j|%k|%l|%m|%C"]).stdout
     jobs = {}
     for line in queue.splitlines():
         job_id, state, partition, name, comment, limit, memory, cpus = line.strip().split("|")
-        jobs[job_id] = {"state": state, "partition": partition, "name": name, "comment": comment, "limit": limit,
-                        "memory": memory, "cpus": cpus}
+        jobs[job_id] = {
+            "state": state,
+            "partition": partition,
+            "name": name,
+            "comment": comment,
+            "limit": limit,
+            "memory": memory,
+            "cpus": cpus,
+        }
     return {"dir": directory, "log": log, "seconds": seconds, "queue": jobs}
 
 
@@ -140,8 +168,14 @@ def slurm_build(projects, slurm, scratch, slurm_timings):
 def local_build(scratch, projects, slurm_build, slurm_timings):
     directory = projects["local"]
     start = time.monotonic()
-    completed = subprocess.run(snakemake_command(*LOCAL_ARGUMENTS), cwd=directory, capture_output=True, text=True,
-                               timeout=900, env=cluster.clean_env({"XDG_CACHE_HOME": str(scratch / "cache")}))
+    completed = subprocess.run(
+        snakemake_command(*LOCAL_ARGUMENTS),
+        cwd=directory,
+        capture_output=True,
+        text=True,
+        timeout=900,
+        env=cluster.clean_env({"XDG_CACHE_HOME": str(scratch / "cache")}),
+    )
     assert completed.returncode == 0, f"the local build failed:\n{completed.stdout}\n{completed.stderr}"
     seconds = slurm_timings["local build"] = time.monotonic() - start
     return {"dir": directory, "log": completed.stdout + completed.stderr, "seconds": seconds}
@@ -155,8 +189,15 @@ def test_every_job_went_through_the_scheduler(slurm_build):
     log, queue = slurm_build["log"], slurm_build["queue"]
     planned = job_stats(log)
     total = sum(planned.values())
-    assert {"dem_deposit", "dem_translate", "calibration_sample", "calibration_biaxial", "slip", "figure",
-            "analytic_case"} <= set(planned)
+    assert {
+        "dem_deposit",
+        "dem_translate",
+        "calibration_sample",
+        "calibration_biaxial",
+        "slip",
+        "figure",
+        "analytic_case",
+    } <= set(planned)
     submitted = re.findall(r"Job (\d+) has been submitted with SLURM jobid (\d+)", log)
     assert len(submitted) == total and len({job for job, _ in submitted}) == total
     slurm_ids = {slurm_id for _, slurm_id in submitted}
@@ -187,20 +228,21 @@ def parse_limit_minutes(text: str) -> float:
 
 def parse_memory_mb(text: str) -> float:
     number, unit = float(text[:-1]), text[-1].upper()
-    return number * {"M": 1, "G": 1024, "T": 1024 ** 2}[unit]
+    return number * {"M": 1, "G": 1024, "T": 1024**2}[unit]
 
 
 def test_dem_jobs_asked_for_their_estimated_resources(slurm_build):
     config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     dem, fidelity = config["dem"], config["dem"]["fidelities"]["smoke"]
     deposit = scenes.deposit_spec(dem, fidelity, dem["scenes"][SCENE]["b"], scenes.wall_seeds(dem, fidelity)[0])
-    expected = {"rule_dem_deposit": resources.deposit_resources(deposit),
-                "rule_dem_translate": resources.translate_resources(
-                    deposit, scenes.translate_settings(dem, fidelity, dem["scenes"][SCENE], "plateau")),
-                "rule_calibration_biaxial": resources.biaxial_resources(
-                    scenes.biaxial_spec(dem, fidelity, 3.0, 20, 1)),
-                "rule_calibration_sample": resources.biaxial_sample_resources(
-                    scenes.biaxial_sample_spec(dem, fidelity, 20, 1))}
+    expected = {
+        "rule_dem_deposit": resources.deposit_resources(deposit),
+        "rule_dem_translate": resources.translate_resources(
+            deposit, scenes.translate_settings(dem, fidelity, dem["scenes"][SCENE], "plateau")
+        ),
+        "rule_calibration_biaxial": resources.biaxial_resources(scenes.biaxial_spec(dem, fidelity, 3.0, 20, 1)),
+        "rule_calibration_sample": resources.biaxial_sample_resources(scenes.biaxial_sample_spec(dem, fidelity, 20, 1)),
+    }
     seen = set()
     for job in slurm_build["queue"].values():
         assert job["cpus"] == "1"
@@ -243,16 +285,26 @@ def npz_equal(first: Path, second: Path) -> None:
 
 def test_results_equal_a_local_run(slurm_build, local_build):
     on_slurm, local = slurm_build["dir"] / "results", local_build["dir"] / "results"
-    exact = sorted(path.relative_to(local) for pattern in
-                   ("analytic/**/*.csv", "calibration/smoke/*.csv", "calibration/biaxial/smoke/*/curve.csv",
-                    "dem/smoke/*.csv", "dem/smoke/scenes/*/*/*/*.csv", "figures/fig14.csv")
-                   for path in local.glob(pattern))
+    exact = sorted(
+        path.relative_to(local)
+        for pattern in (
+            "analytic/**/*.csv",
+            "calibration/smoke/*.csv",
+            "calibration/biaxial/smoke/*/curve.csv",
+            "dem/smoke/*.csv",
+            "dem/smoke/scenes/*/*/*/*.csv",
+            "figures/fig14.csv",
+        )
+        for path in local.glob(pattern)
+    )
     assert len(exact) >= 10 + 1 + 2 + 1 + 4 + 1
     for relative in exact:
         assert (on_slurm / relative).read_bytes() == (local / relative).read_bytes(), relative
     deposit = Path("dem/smoke/deposits") / scenes.deposit_name(1.0, 1)
-    assert read_json(on_slurm / deposit / "sample.json")["state_digest"] == \
-        read_json(local / deposit / "sample.json")["state_digest"]
+    assert (
+        read_json(on_slurm / deposit / "sample.json")["state_digest"]
+        == read_json(local / deposit / "sample.json")["state_digest"]
+    )
     npz_equal(on_slurm / deposit / "layers.npz", local / deposit / "layers.npz")
     for stop in ("paper", "plateau"):
         run = Path("dem/smoke/scenes") / SCENE / "seed1" / stop
@@ -272,7 +324,10 @@ def test_stopping_ends_the_daemons_it_started_and_leaves_no_trace(slurm, slurm_b
     running.stop()
     slurm_timings["cluster stop"] = time.monotonic() - start
     assert not [pid for pid in pids if cluster.alive(pid)]
-    assert not [entry for entry in Path("/proc").iterdir() if entry.name.isdigit()
-                and running._mount_namespace(int(entry.name)) == namespace]
+    assert not [
+        entry
+        for entry in Path("/proc").iterdir()
+        if entry.name.isdigit() and running._mount_namespace(int(entry.name)) == namespace
+    ]
     # The test's slurm.conf was only ever visible inside the namespace.
     assert sorted((path.name, path.stat().st_mtime) for path in cluster.SLURM_ETC.iterdir()) == slurm["etc_before"]

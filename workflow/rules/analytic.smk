@@ -11,11 +11,11 @@ rule analytic_case:
         "logs/analytic/case_{case}.log",
     benchmark:
         "results/benchmarks/analytic_case/{case}.tsv"
+    conda:
+        "../envs/narrowbackfill.yaml"
     params:
         parameters=case_parameters,
         points=ANALYTIC["profile_points"],
-    conda:
-        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_case.py"
 
@@ -29,12 +29,12 @@ rule analytic_sweep:
         "logs/analytic/sweep_{sweep}.log",
     benchmark:
         "results/benchmarks/analytic_sweep/{sweep}.tsv"
+    conda:
+        "../envs/narrowbackfill.yaml"
     params:
         study=ANALYTIC["study"],
         values=sweep_values,
         points=ANALYTIC["profile_points"],
-    conda:
-        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_sweep.py"
 
@@ -48,11 +48,11 @@ rule analytic_location:
         "logs/analytic/location_{parameter}.log",
     benchmark:
         "results/benchmarks/analytic_location/{parameter}.tsv"
+    conda:
+        "../envs/narrowbackfill.yaml"
     params:
         study=ANALYTIC["study"],
         span=location_range,
-    conda:
-        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_location.py"
 
@@ -66,11 +66,11 @@ rule analytic_table2:
         "logs/analytic/table2.log",
     benchmark:
         "results/benchmarks/analytic_table2.tsv"
+    conda:
+        "../envs/narrowbackfill.yaml"
     params:
         study=ANALYTIC["study"],
         widths=ANALYTIC["table2_widths"],
-    conda:
-        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_table2.py"
 
@@ -86,10 +86,10 @@ rule analytic_schematic:
         "logs/analytic/schematic.log",
     benchmark:
         "results/benchmarks/analytic_schematic.tsv"
+    conda:
+        "../envs/narrowbackfill.yaml"
     params:
         case=ANALYTIC["study"],
         points=ANALYTIC["profile_points"],
-    conda:
-        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/analytic_schematic.py"

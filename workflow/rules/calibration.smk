@@ -14,15 +14,15 @@ rule calibration_sample:
         "logs/calibration/{fidelity}/sample_{sample}.log",
     benchmark:
         "results/benchmarks/calibration_sample/{fidelity}_{sample}.tsv"
-    params:
-        spec=biaxial_sample_spec_of,
-        yade_python=YADE_PYTHON,
+    conda:
+        "../envs/narrowbackfill.yaml"
     threads: 1
     resources:
         runtime=dem_runtime("calibration_sample"),
         mem_mb=dem_mem_mb("calibration_sample"),
-    conda:
-        "../envs/narrowbackfill.yaml"
+    params:
+        spec=biaxial_sample_spec_of,
+        yade_python=YADE_PYTHON,
     script:
         "../scripts/calibration_sample.py"
 
@@ -38,15 +38,15 @@ rule calibration_biaxial:
         "logs/calibration/{fidelity}/biaxial_{test}.log",
     benchmark:
         "results/benchmarks/calibration_biaxial/{fidelity}_{test}.tsv"
-    params:
-        spec=biaxial_spec_of,
-        yade_python=YADE_PYTHON,
+    conda:
+        "../envs/narrowbackfill.yaml"
     threads: 1
     resources:
         runtime=dem_runtime("calibration_biaxial"),
         mem_mb=dem_mem_mb("calibration_biaxial"),
-    conda:
-        "../envs/narrowbackfill.yaml"
+    params:
+        spec=biaxial_spec_of,
+        yade_python=YADE_PYTHON,
     script:
         "../scripts/calibration_biaxial.py"
 
@@ -78,10 +78,10 @@ rule scene_angles:
         "logs/dem/{fidelity}/scene_angles.log",
     benchmark:
         "results/benchmarks/scene_angles/{fidelity}.tsv"
+    conda:
+        "../envs/narrowbackfill.yaml"
     params:
         scenes=DEM["scenes"],
         basis=CALIBRATION["basis"],
-    conda:
-        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/scene_angles.py"

@@ -14,10 +14,10 @@ rule checks:
         "logs/checks.log",
     benchmark:
         "results/benchmarks/checks.tsv"
-    params:
-        width_scenes=DEM["figures"]["width_scenes"],
     conda:
         "../envs/narrowbackfill.yaml"
+    params:
+        width_scenes=DEM["figures"]["width_scenes"],
     script:
         "../scripts/checks.py"
 

@@ -17,18 +17,22 @@ def refuse_scenes_beyond_the_built_calibration():
     if not path.exists():
         return
     table = calibration.read_table(path)
-    grid = {**config["calibration"], "seeds": scenes.calibration_seeds(config["calibration"],
-                                                                       config["dem"]["fidelities"][config["fidelity"]])}
+    grid = {
+        **config["calibration"],
+        "seeds": scenes.calibration_seeds(config["calibration"], config["dem"]["fidelities"][config["fidelity"]]),
+    }
     if not calibration.table_matches_calibration(table, grid):
         return  # another grid: the table will be rebuilt, and scene_angles judges the scenes then
     problems = calibration.unreachable_scenes(config["dem"]["scenes"], table, config["calibration"]["basis"])
     if problems:
-        raise ValueError(f"config error: {problems[0]}" + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
-                         + f"; declare a reachable phi or mu_s (remove {path} to rebuild the calibration first)")
+        raise ValueError(
+            f"config error: {problems[0]}"
+            + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
+            + f"; declare a reachable phi or mu_s (remove {path} to rebuild the calibration first)"
+        )
 
 
 refuse_scenes_beyond_the_built_calibration()
-
 
 
 def canonical(value):
@@ -43,8 +47,10 @@ def canonical(value):
 
 ANALYTIC = canonical(config["analytic"])
 # Source files of the solver: a change to them reruns the analytical jobs.
-SOLVER_SOURCES = [f"src/narrowbackfill/{name}.py" for name in
-                  ("_special", "analytic", "classic", "checks", "methods", "parameters", "studies")]
+SOLVER_SOURCES = [
+    f"src/narrowbackfill/{name}.py"
+    for name in ("_special", "analytic", "classic", "checks", "methods", "parameters", "studies")
+]
 # DEM: the interpreter that has YADE (Debian's python3), and the engine's sources (a change
 # reruns the DEM jobs).
 YADE_PYTHON = config["yade_python"]
@@ -60,12 +66,10 @@ SCENES = {**DEM["scenes"], **(fidelity_study.study_scenes(STUDY) if STUDY else {
 
 DEM_PACKAGE_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/dem").glob("*.py"))
 DEM_ENGINE_SOURCES = sorted(
-    [str(path) for path in Path("workflow/yade").glob("*.py") if path.name != "biaxial.py"]
-    + DEM_PACKAGE_SOURCES
+    [str(path) for path in Path("workflow/yade").glob("*.py") if path.name != "biaxial.py"] + DEM_PACKAGE_SOURCES
 )
 CALIBRATION_ENGINE_SOURCES = sorted(
-    ["workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/biaxial.py"]
-    + DEM_PACKAGE_SOURCES
+    ["workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/biaxial.py"] + DEM_PACKAGE_SOURCES
 )
 CALIBRATION = canonical(config["calibration"])
 DEM_STOPS = sorted(DEM["loading"]["stops"])
@@ -73,12 +77,28 @@ SLIP = canonical(config["slip"])
 SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
 CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cases"].items()}
 # Figures 5 and 6 at the paper's stop, and again (b) at the plateau stop.
-FIELD_FIGURES = {"fig05": ("width_scenes", "paper"), "fig05b": ("width_scenes", "plateau"),
-                 "fig06": ("phi_scenes", "paper"), "fig06b": ("phi_scenes", "plateau")}
+FIELD_FIGURES = {
+    "fig05": ("width_scenes", "paper"),
+    "fig05b": ("width_scenes", "plateau"),
+    "fig06": ("phi_scenes", "paper"),
+    "fig06b": ("phi_scenes", "plateau"),
+}
 # Figures 7 and 8: the free-body diagrams, drawn for the study case.
 SCHEMATIC_FIGURES = {"fig07": "notebooks/fig_arching_element.ipynb", "fig08": "notebooks/fig_trapezoid.ipynb"}
-FIGURES = sorted([*CASE_FIGURES, *SWEEP_FIGURES, *FIELD_FIGURES, *SCHEMATIC_FIGURES, "fig02", "fig03", "fig04",
-                  "fig14", "figS1", "figS2"])
+FIGURES = sorted(
+    [
+        *CASE_FIGURES,
+        *SWEEP_FIGURES,
+        *FIELD_FIGURES,
+        *SCHEMATIC_FIGURES,
+        "fig02",
+        "fig03",
+        "fig04",
+        "fig14",
+        "figS1",
+        "figS2",
+    ]
+)
 
 
 wildcard_constraints:
@@ -117,61 +137,87 @@ def figure_inputs(wildcards):
     figure = wildcards.figure
     if figure in CASE_FIGURES:
         case = CASE_FIGURES[figure]
-        return {"notebook": "notebooks/fig_case.ipynb",
-                "profiles": f"results/analytic/cases/{case}_profiles.csv",
-                "resultants": f"results/analytic/cases/{case}_resultants.csv",
-                "measured": measured_points(case)}
+        return {
+            "notebook": "notebooks/fig_case.ipynb",
+            "profiles": f"results/analytic/cases/{case}_profiles.csv",
+            "resultants": f"results/analytic/cases/{case}_resultants.csv",
+            "measured": measured_points(case),
+        }
     if figure in SWEEP_FIGURES:
-        return {"notebook": "notebooks/fig_sweep.ipynb",
-                "sweep": f"results/analytic/sweeps/{SWEEP_FIGURES[figure]}.csv"}
+        return {
+            "notebook": "notebooks/fig_sweep.ipynb",
+            "sweep": f"results/analytic/sweeps/{SWEEP_FIGURES[figure]}.csv",
+        }
     if figure in SCHEMATIC_FIGURES:
         return {"notebook": SCHEMATIC_FIGURES[figure], "schematic": "results/analytic/schematic.json"}
     if figure == "fig14":
-        return {"notebook": "notebooks/fig_location.ipynb",
-                "phi": "results/analytic/location/phi.csv",
-                "delta": "results/analytic/location/delta.csv",
-                "paper": "config/paper.yaml"}
+        return {
+            "notebook": "notebooks/fig_location.ipynb",
+            "phi": "results/analytic/location/phi.csv",
+            "delta": "results/analytic/location/delta.csv",
+            "paper": "config/paper.yaml",
+        }
     if figure == "fig02":
         run = first_run(DEM["figures"]["model_scene"], "paper")
         return {"notebook": "notebooks/fig_dem_model.ipynb", "field": f"{run}/field.npz", "meta": f"{run}/meta.json"}
     if figure == "fig04":
         scene = DEM["figures"]["profile_scene"]
-        return {"notebook": "notebooks/fig_dem_profile.ipynb",
-                "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
-                "ensemble_profiles": f"results/dem/{FIDELITY}/ensemble_profiles.csv",
-                "meta": f"{first_run(scene, 'paper')}/meta.json", "measured": measured_points("fig04")}
+        return {
+            "notebook": "notebooks/fig_dem_profile.ipynb",
+            "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
+            "ensemble_profiles": f"results/dem/{FIDELITY}/ensemble_profiles.csv",
+            "meta": f"{first_run(scene, 'paper')}/meta.json",
+            "measured": measured_points("fig04"),
+        }
     if figure == "fig03":
         folders = [f"results/calibration/biaxial/{FIDELITY}/{test}" for test in biaxial_tests()]
-        return {"notebook": "notebooks/fig_calibration.ipynb",
-                "curves": [f"{folder}/curve.csv" for folder in folders],
-                "metas": [f"{folder}/meta.json" for folder in folders],
-                "table": f"results/calibration/{FIDELITY}/phi_of_mu.csv", "paper": "config/paper.yaml"}
+        return {
+            "notebook": "notebooks/fig_calibration.ipynb",
+            "curves": [f"{folder}/curve.csv" for folder in folders],
+            "metas": [f"{folder}/meta.json" for folder in folders],
+            "table": f"results/calibration/{FIDELITY}/phi_of_mu.csv",
+            "paper": "config/paper.yaml",
+        }
     if figure in FIELD_FIGURES:
         group, stop = FIELD_FIGURES[figure]
         folders = [first_run(scene, stop) for scene in DEM["figures"][group]]
-        return {"notebook": "notebooks/fig_dem_fields.ipynb", "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
-                "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
-                "fields": [f"{folder}/field.npz" for folder in folders],
-                "metas": [f"{folder}/meta.json" for folder in folders],
-                "slips": [f"{folder}/slip.json" for folder in folders]}
+        return {
+            "notebook": "notebooks/fig_dem_fields.ipynb",
+            "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
+            "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
+            "fields": [f"{folder}/field.npz" for folder in folders],
+            "metas": [f"{folder}/meta.json" for folder in folders],
+            "slips": [f"{folder}/slip.json" for folder in folders],
+        }
     if figure == "figS2":
-        return {"notebook": "notebooks/fig_dem_theory.ipynb", "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
-                "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
-                "ensemble_profiles": f"results/dem/{FIDELITY}/ensemble_profiles.csv"}
+        return {
+            "notebook": "notebooks/fig_dem_theory.ipynb",
+            "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
+            "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
+            "ensemble_profiles": f"results/dem/{FIDELITY}/ensemble_profiles.csv",
+        }
     if figure == "figStudy":
-        return {"notebook": "notebooks/fig_study.ipynb", "table": "results/study/table.csv",
-                "points": "results/study/points.csv"}
+        return {
+            "notebook": "notebooks/fig_study.ipynb",
+            "table": "results/study/table.csv",
+            "points": "results/study/points.csv",
+        }
     if figure == "figS1":
-        return {"notebook": "notebooks/fig_dem_history.ipynb",
-                "summary": f"results/dem/{FIDELITY}/summary.csv",
-                "histories": [f"{first_run(scene, stop)}/history.csv" for scene in DEM["scenes"] for stop in DEM_STOPS]}
+        return {
+            "notebook": "notebooks/fig_dem_history.ipynb",
+            "summary": f"results/dem/{FIDELITY}/summary.csv",
+            "histories": [f"{first_run(scene, stop)}/history.csv" for scene in DEM["scenes"] for stop in DEM_STOPS],
+        }
     raise ValueError(f"figure = {figure!r} is not one of {', '.join(FIGURES)}")
 
 
 def figure_parameters(wildcards, input, output):
     """Papermill parameters of a figure notebook (strings, numbers and booleans)."""
-    parameters = {name: " ".join(map(str, path)) if isinstance(path, list) else str(path)
-                  for name, path in input.items() if name != "notebook"}
+    parameters = {
+        name: " ".join(map(str, path)) if isinstance(path, list) else str(path)
+        for name, path in input.items()
+        if name != "notebook"
+    }
     parameters.update(figure=wildcards.figure, png=output.png, pdf=output.pdf, csv=output.csv)
     if "measured" in input.keys():
         parameters["measured"] = str(input.measured) if input.measured else ""
@@ -180,16 +226,22 @@ def figure_parameters(wildcards, input, output):
         scenes_shown = DEM["figures"][group]
         for name in ("fields", "metas", "slips"):
             parameters.pop(name)
-        parameters.update(runs=" ".join(first_run(scene, stop) for scene in scenes_shown),
-                          labels=" ".join(scenes_shown), stop=stop,
-                          summary="phi" if group == "phi_scenes" else "b")
+        parameters.update(
+            runs=" ".join(first_run(scene, stop) for scene in scenes_shown),
+            labels=" ".join(scenes_shown),
+            stop=stop,
+            summary="phi" if group == "phi_scenes" else "b",
+        )
     if wildcards.figure == "figS2":
         parameters.update(scenes=" ".join(DEM["figures"]["width_scenes"]))
     if wildcards.figure == "fig04":
         parameters.update(scene=DEM["figures"]["profile_scene"])
     if wildcards.figure == "figS1":
-        parameters.update(history_runs=" ".join(f"{scene}/{scene_seeds(scene)[0]}/{stop}" for scene in DEM["scenes"]
-                                                for stop in DEM_STOPS))
+        parameters.update(
+            history_runs=" ".join(
+                f"{scene}/{scene_seeds(scene)[0]}/{stop}" for scene in DEM["scenes"] for stop in DEM_STOPS
+            )
+        )
     if wildcards.figure == "fig03":
         for name in ("curves", "metas"):
             parameters[name] = " ".join(str(path) for path in input[name])
@@ -217,8 +269,9 @@ def report_inputs(wildcards):
         "wall_metas": [f"{scene_run(*run)}/meta.json" for run in dem_runs()],
         "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
         "biaxial_metas": [f"results/calibration/biaxial/{FIDELITY}/{test}/meta.json" for test in biaxial_tests()],
-        "biaxial_samples": [f"results/calibration/samples/{FIDELITY}/{sample}/sample.json"
-                            for sample in biaxial_samples()],
+        "biaxial_samples": [
+            f"results/calibration/samples/{FIDELITY}/{sample}/sample.json" for sample in biaxial_samples()
+        ],
         "benchmarks": benchmark_files(),
         "paper": "config/paper.yaml",
         "captions": "report/captions.yaml",
@@ -229,16 +282,21 @@ def report_inputs(wildcards):
 
 # The configuration the report shows: the fidelity study's block only when the report includes
 # the study, so that editing an excluded study reruns no report.
-REPORT_CONFIG = canonical({key: value for key, value in config.items()
-                           if key != "fidelity_study" or STUDY.get("include_in_report")})
+REPORT_CONFIG = canonical(
+    {key: value for key, value in config.items() if key != "fidelity_study" or STUDY.get("include_in_report")}
+)
 
 
 def study_report_inputs():
     """The fidelity study's table, recommendation and figure, when fidelity_study.include_in_report."""
     if not STUDY.get("include_in_report"):
         return {}
-    return {"study_points": "results/study/points.csv", "study_recommendation": "results/study/recommendation.json",
-            "study_figure": "results/figures/figStudy.png", "study_figure_data": "results/figures/figStudy.csv"}
+    return {
+        "study_points": "results/study/points.csv",
+        "study_recommendation": "results/study/recommendation.json",
+        "study_figure": "results/figures/figStudy.png",
+        "study_figure_data": "results/figures/figStudy.csv",
+    }
 
 
 def benchmark_files():
@@ -251,9 +309,11 @@ def benchmark_files():
         "results/benchmarks/analytic_schematic.tsv",
         *expand("results/benchmarks/figure/{figure}.tsv", figure=FIGURES),
         "results/benchmarks/checks.tsv",
-        *expand("results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv", fidelity=FIDELITY,
-                deposit=main_deposits()),
-        *[f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_seed{seed}_{stop}.tsv" for scene, seed, stop in dem_runs()],
+        *expand("results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv", fidelity=FIDELITY, deposit=main_deposits()),
+        *[
+            f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_seed{seed}_{stop}.tsv"
+            for scene, seed, stop in dem_runs()
+        ],
         f"results/benchmarks/dem_summary/{FIDELITY}.tsv",
         f"results/benchmarks/dem_ensemble/{FIDELITY}.tsv",
         *[f"results/benchmarks/slip/{FIDELITY}_{scene}_seed{seed}_{stop}.tsv" for scene, seed, stop in dem_runs()],
@@ -302,8 +362,11 @@ def deposit_fidelity(fidelity, scene, seed):
     if not fidelity.startswith(fidelity_study.PREFIX):
         return fidelity
     own = scene_deposit_spec(fidelity, scene, seed)
-    return next(name for name in sorted(FIDELITIES) if name.startswith(fidelity_study.PREFIX)
-                and scene_deposit_spec(name, scene, seed) == own)
+    return next(
+        name
+        for name in sorted(FIDELITIES)
+        if name.startswith(fidelity_study.PREFIX) and scene_deposit_spec(name, scene, seed) == own
+    )
 
 
 def deposit_spec_of(wildcards):
@@ -328,8 +391,11 @@ def deposit_inputs(wildcards):
         return {"engine": DEM_ENGINE_SOURCES}
     folder = f"results/dem/{wildcards.fidelity}/deposits/{source}"
     # layers.npz is written before sample.json, the completion marker: the source is complete with it.
-    return {"engine": DEM_ENGINE_SOURCES, "source_state": f"{folder}/state.yade.gz",
-            "source_sample": f"{folder}/sample.json"}
+    return {
+        "engine": DEM_ENGINE_SOURCES,
+        "source_state": f"{folder}/state.yade.gz",
+        "source_sample": f"{folder}/sample.json",
+    }
 
 
 def deposit_source_of(wildcards):
@@ -338,24 +404,32 @@ def deposit_source_of(wildcards):
 
 def translate_inputs(wildcards):
     seed = int(wildcards.seed)
-    deposit = (f"results/dem/{deposit_fidelity(wildcards.fidelity, wildcards.scene, seed)}/deposits/"
-               f"{deposit_of(wildcards.scene, seed)}")
-    inputs = {"engine": DEM_ENGINE_SOURCES, "deposit_spec": f"{deposit}/spec.json",
-              "state": f"{deposit}/state.yade.gz", "sample": f"{deposit}/sample.json"}
+    deposit = (
+        f"results/dem/{deposit_fidelity(wildcards.fidelity, wildcards.scene, seed)}/deposits/"
+        f"{deposit_of(wildcards.scene, seed)}"
+    )
+    inputs = {
+        "engine": DEM_ENGINE_SOURCES,
+        "deposit_spec": f"{deposit}/spec.json",
+        "state": f"{deposit}/state.yade.gz",
+        "sample": f"{deposit}/sample.json",
+    }
     if "phi" in SCENES[wildcards.scene]:
         inputs["calibration"] = f"results/calibration/{wildcards.fidelity}/phi_of_mu.csv"
     return inputs
 
 
 def translate_settings_of(wildcards):
-    return scenes.translate_settings(DEM, FIDELITIES[wildcards.fidelity],
-                                     SCENES[wildcards.scene], wildcards.stop)
+    return scenes.translate_settings(DEM, FIDELITIES[wildcards.fidelity], SCENES[wildcards.scene], wildcards.stop)
 
 
 def dem_scene_outputs(fidelity=FIDELITY):
     """meta.json and slip.json of every run, and the ensemble tables: the DEM part of the default target."""
-    return [f"{scene_run(scene, seed, stop, fidelity)}/{name}.json" for scene, seed, stop in dem_runs()
-            for name in ("meta", "slip")] + [f"results/dem/{fidelity}/ensemble.csv"]
+    return [
+        f"{scene_run(scene, seed, stop, fidelity)}/{name}.json"
+        for scene, seed, stop in dem_runs()
+        for name in ("meta", "slip")
+    ] + [f"results/dem/{fidelity}/ensemble.csv"]
 
 
 def dem_runs(wildcards=None):
@@ -364,16 +438,19 @@ def dem_runs(wildcards=None):
 
 
 def dem_summary_inputs(wildcards):
-    return {"metas": [f"{scene_run(scene, seed, stop, wildcards.fidelity)}/meta.json"
-                      for scene, seed, stop in dem_runs()]}
+    return {
+        "metas": [f"{scene_run(scene, seed, stop, wildcards.fidelity)}/meta.json" for scene, seed, stop in dem_runs()]
+    }
 
 
 def dem_ensemble_inputs(wildcards):
     runs = dem_runs()
-    return {"summary": f"results/dem/{wildcards.fidelity}/summary.csv",
-            "slips": [f"{scene_run(*run, wildcards.fidelity)}/slip.json" for run in runs],
-            "profiles": [f"{scene_run(*run, wildcards.fidelity)}/profile.csv" for run in runs],
-            "code": "src/narrowbackfill/ensemble.py"}
+    return {
+        "summary": f"results/dem/{wildcards.fidelity}/summary.csv",
+        "slips": [f"{scene_run(*run, wildcards.fidelity)}/slip.json" for run in runs],
+        "profiles": [f"{scene_run(*run, wildcards.fidelity)}/profile.csv" for run in runs],
+        "code": "src/narrowbackfill/ensemble.py",
+    }
 
 
 def slip_files(wildcards=None):
@@ -382,8 +459,14 @@ def slip_files(wildcards=None):
 
 def study_run_folders():
     """(point, seed, stop, folder) of every run of the fidelity study."""
-    return [(point, seed, stop, scene_run(scene, seed, stop, fidelity))
-            for point, fidelity, scene, stop, seed in fidelity_study.study_runs(STUDY)] if STUDY else []
+    return (
+        [
+            (point, seed, stop, scene_run(scene, seed, stop, fidelity))
+            for point, fidelity, scene, stop, seed in fidelity_study.study_runs(STUDY)
+        ]
+        if STUDY
+        else []
+    )
 
 
 def study_run_outputs():
@@ -395,39 +478,55 @@ def study_table_runs(wildcards=None):
     records = []
     for point, seed, stop, folder in study_run_folders():
         fidelity, scene = fidelity_study.fidelity_name(point), fidelity_study.scene_name(seed)
-        records.append({
-            "point": point, "seed": seed, "stop": stop, "fidelity": fidelity, "folder": folder,
-            "sample": f"results/dem/{deposit_fidelity(fidelity, scene, seed)}/deposits/{deposit_of(scene, seed)}/sample.json",
-            "deposit_benchmark": f"results/benchmarks/dem_deposit/{deposit_fidelity(fidelity, scene, seed)}_"
-                                 f"{deposit_of(scene, seed)}.tsv",
-            "translate_benchmark": f"results/benchmarks/dem_translate/{fidelity}_{scene}_seed{seed}_{stop}.tsv",
-        })
+        records.append(
+            {
+                "point": point,
+                "seed": seed,
+                "stop": stop,
+                "fidelity": fidelity,
+                "folder": folder,
+                "sample": f"results/dem/{deposit_fidelity(fidelity, scene, seed)}/deposits/{deposit_of(scene, seed)}/sample.json",
+                "deposit_benchmark": f"results/benchmarks/dem_deposit/{deposit_fidelity(fidelity, scene, seed)}_"
+                f"{deposit_of(scene, seed)}.tsv",
+                "translate_benchmark": f"results/benchmarks/dem_translate/{fidelity}_{scene}_seed{seed}_{stop}.tsv",
+            }
+        )
     return records
 
 
 def study_table_inputs(wildcards):
     runs = study_table_runs()
-    return {"metas": [f"{run['folder']}/meta.json" for run in runs],
-            "profiles": [f"{run['folder']}/profile.csv" for run in runs],
-            "slips": [f"{run['folder']}/slip.json" for run in runs],
-            "samples": [run["sample"] for run in runs],
-            "benchmarks": [run[key] for run in runs for key in ("deposit_benchmark", "translate_benchmark")],
-            "code": "src/narrowbackfill/fidelity_study.py",
-            **({"calibration": f"results/calibration/{FIDELITY}/phi_of_mu.csv"}
-               if STUDY.get("rankine_phi") is None else {})}
+    return {
+        "metas": [f"{run['folder']}/meta.json" for run in runs],
+        "profiles": [f"{run['folder']}/profile.csv" for run in runs],
+        "slips": [f"{run['folder']}/slip.json" for run in runs],
+        "samples": [run["sample"] for run in runs],
+        "benchmarks": [run[key] for run in runs for key in ("deposit_benchmark", "translate_benchmark")],
+        "code": "src/narrowbackfill/fidelity_study.py",
+        **(
+            {"calibration": f"results/calibration/{FIDELITY}/phi_of_mu.csv"} if STUDY.get("rankine_phi") is None else {}
+        ),
+    }
 
 
 CALIBRATION_SEEDS = scenes.calibration_seeds(CALIBRATION, FIDELITIES[FIDELITY])
 
 
 def biaxial_tests():
-    return [scenes.biaxial_name(mu, pressure, seed) for mu in CALIBRATION["mu_s"]
-            for pressure in CALIBRATION["pressures"] for seed in CALIBRATION_SEEDS]
+    return [
+        scenes.biaxial_name(mu, pressure, seed)
+        for mu in CALIBRATION["mu_s"]
+        for pressure in CALIBRATION["pressures"]
+        for seed in CALIBRATION_SEEDS
+    ]
 
 
 def biaxial_samples():
-    return [scenes.biaxial_sample_name(pressure, seed) for pressure in CALIBRATION["pressures"]
-            for seed in CALIBRATION_SEEDS]
+    return [
+        scenes.biaxial_sample_name(pressure, seed)
+        for pressure in CALIBRATION["pressures"]
+        for seed in CALIBRATION_SEEDS
+    ]
 
 
 def biaxial_test_grid(test):
@@ -449,15 +548,20 @@ def biaxial_sample_spec_of(wildcards):
 def biaxial_inputs(wildcards):
     _, pressure, seed = biaxial_test_grid(wildcards.test)
     folder = f"results/calibration/samples/{wildcards.fidelity}/{scenes.biaxial_sample_name(pressure, seed)}"
-    return {"engine": CALIBRATION_ENGINE_SOURCES, "sample": f"{folder}/sample.json",
-            "sample_state": f"{folder}/state.yade.gz"}
+    return {
+        "engine": CALIBRATION_ENGINE_SOURCES,
+        "sample": f"{folder}/sample.json",
+        "sample_state": f"{folder}/state.yade.gz",
+    }
 
 
 def calibration_inputs(wildcards):
     folders = [f"results/calibration/biaxial/{wildcards.fidelity}/{test}" for test in biaxial_tests()]
-    return {"metas": [f"{folder}/meta.json" for folder in folders],
-            "curves": [f"{folder}/curve.csv" for folder in folders],
-            "code": ["src/narrowbackfill/calibration.py", "src/narrowbackfill/biaxial.py"]}
+    return {
+        "metas": [f"{folder}/meta.json" for folder in folders],
+        "curves": [f"{folder}/curve.csv" for folder in folders],
+        "code": ["src/narrowbackfill/calibration.py", "src/narrowbackfill/biaxial.py"],
+    }
 
 
 # Scheduler resources (issue 8)
@@ -486,9 +590,12 @@ def biaxial_sample_job_resources(wildcards):
 
 
 # {"runtime", "mem_mb", "particles", "steps"} of one job, by DEM rule.
-DEM_JOB_RESOURCES = {"dem_deposit": deposit_job_resources, "dem_translate": translate_job_resources,
-                     "calibration_biaxial": biaxial_job_resources,
-                     "calibration_sample": biaxial_sample_job_resources}
+DEM_JOB_RESOURCES = {
+    "dem_deposit": deposit_job_resources,
+    "dem_translate": translate_job_resources,
+    "calibration_biaxial": biaxial_job_resources,
+    "calibration_sample": biaxial_sample_job_resources,
+}
 
 
 def dem_runtime(rule):

@@ -13,18 +13,18 @@ rule dem_deposit:
         "logs/dem/{fidelity}/deposit_{deposit}.log",
     benchmark:
         "results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv"
-    params:
-        spec=deposit_spec_of,
-        source=deposit_source_of,
-        yade_python=YADE_PYTHON,
-    threads: 1
-    resources:
-        runtime=dem_runtime("dem_deposit"),
-        mem_mb=dem_mem_mb("dem_deposit"),
     # The deposits first: they are the longest jobs, and each one gates its scenes' wall runs.
     priority: 10
     conda:
         "../envs/narrowbackfill.yaml"
+    threads: 1
+    resources:
+        runtime=dem_runtime("dem_deposit"),
+        mem_mb=dem_mem_mb("dem_deposit"),
+    params:
+        spec=deposit_spec_of,
+        source=deposit_source_of,
+        yade_python=YADE_PYTHON,
     script:
         "../scripts/dem_deposit.py"
 
@@ -42,16 +42,16 @@ rule dem_translate:
         "logs/dem/{fidelity}/translate_{scene}_seed{seed}_{stop}.log",
     benchmark:
         "results/benchmarks/dem_translate/{fidelity}_{scene}_seed{seed}_{stop}.tsv"
-    params:
-        settings=translate_settings_of,
-        calibration_basis=CALIBRATION["basis"],
-        yade_python=YADE_PYTHON,
+    conda:
+        "../envs/narrowbackfill.yaml"
     threads: 1
     resources:
         runtime=dem_runtime("dem_translate"),
         mem_mb=dem_mem_mb("dem_translate"),
-    conda:
-        "../envs/narrowbackfill.yaml"
+    params:
+        settings=translate_settings_of,
+        calibration_basis=CALIBRATION["basis"],
+        yade_python=YADE_PYTHON,
     script:
         "../scripts/dem_translate.py"
 
@@ -65,10 +65,10 @@ rule dem_summary:
         "logs/dem/{fidelity}/summary.log",
     benchmark:
         "results/benchmarks/dem_summary/{fidelity}.tsv"
-    params:
-        runs=dem_runs,
     conda:
         "../envs/narrowbackfill.yaml"
+    params:
+        runs=dem_runs,
     script:
         "../scripts/dem_summary.py"
 
@@ -85,10 +85,10 @@ rule dem_ensemble:
         "logs/dem/{fidelity}/ensemble.log",
     benchmark:
         "results/benchmarks/dem_ensemble/{fidelity}.tsv"
-    params:
-        runs=dem_runs,
     conda:
         "../envs/narrowbackfill.yaml"
+    params:
+        runs=dem_runs,
     script:
         "../scripts/dem_ensemble.py"
 
@@ -105,9 +105,9 @@ rule slip:
         "logs/dem/{fidelity}/slip_{scene}_seed{seed}_{stop}.log",
     benchmark:
         "results/benchmarks/slip/{fidelity}_{scene}_seed{seed}_{stop}.tsv"
-    params:
-        settings=SLIP,
     conda:
         "../envs/narrowbackfill.yaml"
+    params:
+        settings=SLIP,
     script:
         "../scripts/slip.py"

@@ -13,9 +13,9 @@ rule figure:
         "logs/figures/{figure}.log",
     benchmark:
         "results/benchmarks/figure/{figure}.tsv"
-    params:
-        parameters=figure_parameters,
     conda:
         "../envs/narrowbackfill.yaml"
+    params:
+        parameters=figure_parameters,
     script:
         "../scripts/figure.py"

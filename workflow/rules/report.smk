@@ -10,9 +10,9 @@ rule report:
         "logs/report.log",
     benchmark:
         "results/benchmarks/report.tsv"
-    params:
-        config=REPORT_CONFIG,
     conda:
         "../envs/narrowbackfill.yaml"
+    params:
+        config=REPORT_CONFIG,
     script:
         "../scripts/report.py"

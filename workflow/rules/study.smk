@@ -15,6 +15,8 @@ rule study_table:
         "logs/study/table.log",
     benchmark:
         "results/benchmarks/study_table.tsv"
+    conda:
+        "../envs/narrowbackfill.yaml"
     params:
         runs=study_table_runs,
         study=STUDY,
@@ -22,8 +24,6 @@ rule study_table:
         H_m=DEM["geometry"]["H"],
         gamma_kN_m3=DEM["material"]["gamma"],
         basis=CALIBRATION["basis"],
-    conda:
-        "../envs/narrowbackfill.yaml"
     script:
         "../scripts/study_table.py"
 

@@ -6,6 +6,5 @@ from narrowbackfill.io import write_csv
 from narrowbackfill.studies import location_rows
 
 span = snakemake.params.span
-rows = location_rows(snakemake.params.study, snakemake.wildcards.parameter, span["from"], span["to"],
-                     span["points"])
+rows = location_rows(snakemake.params.study, snakemake.wildcards.parameter, span["from"], span["to"], span["points"])
 write_csv(rows, snakemake.output[0])

@@ -9,7 +9,16 @@ from narrowbackfill.dem_jobs import run_yade_stage
 from narrowbackfill.io import write_text
 
 write_text(json_text(snakemake.params.spec), snakemake.output.spec)
-run_yade_stage(snakemake.params.yade_python, "workflow/yade/biaxial.py",
-               ["--spec", snakemake.output.spec, "--sample", str(Path(snakemake.input.sample).parent),
-                "--out", str(Path(snakemake.output.meta).parent)],
-               snakemake.log[0])
+run_yade_stage(
+    snakemake.params.yade_python,
+    "workflow/yade/biaxial.py",
+    [
+        "--spec",
+        snakemake.output.spec,
+        "--sample",
+        str(Path(snakemake.input.sample).parent),
+        "--out",
+        str(Path(snakemake.output.meta).parent),
+    ],
+    snakemake.log[0],
+)

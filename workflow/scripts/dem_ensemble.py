@@ -11,8 +11,9 @@ from narrowbackfill.io import write_csv
 
 summary = pd.read_csv(snakemake.input.summary)
 slips, profiles = {}, []
-for slip_path, profile_path, (scene, seed, stop) in zip(snakemake.input.slips, snakemake.input.profiles,
-                                                        snakemake.params.runs):
+for slip_path, profile_path, (scene, seed, stop) in zip(
+    snakemake.input.slips, snakemake.input.profiles, snakemake.params.runs
+):
     with open(slip_path) as stream:
         slips[(scene, int(seed), stop)] = json.load(stream)
     profiles.append(pd.read_csv(profile_path).assign(scene=scene, seed=int(seed), stop=stop))

@@ -10,8 +10,7 @@ from narrowbackfill.io import write_text
 rows = pd.read_csv(snakemake.input.checks).to_dict("records")
 failures = failed_strict(rows)
 if failures:
-    message = f"{len(failures)} strict regression check(s) failed:\n" + "\n".join(
-        f"  - {line}" for line in failures)
+    message = f"{len(failures)} strict regression check(s) failed:\n" + "\n".join(f"  - {line}" for line in failures)
     print(message, file=sys.stderr)
     print(message, file=sys.__stderr__)
     sys.exit(1)

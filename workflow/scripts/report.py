@@ -33,27 +33,45 @@ for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
     measured_note = ""
     if name in measured_keys:
         measured = Path("config/measured") / f"{measured_keys[name]}.csv"
-        measured_note = (f"Measured points: {measured} (user supplied)." if measured.is_file() else
-                         f"No measured points were supplied (no {measured}); the paper's measurements "
-                         "are not available to this project and none are invented.")
-    variables = {"config": config, "case": case, "study": config["analytic"]["study"],
-                 "measured_note": measured_note, "seeds": seeds}
+        measured_note = (
+            f"Measured points: {measured} (user supplied)."
+            if measured.is_file()
+            else f"No measured points were supplied (no {measured}); the paper's measurements "
+            "are not available to this project and none are invented."
+        )
+    variables = {
+        "config": config,
+        "case": case,
+        "study": config["analytic"]["study"],
+        "measured_note": measured_note,
+        "seeds": seeds,
+    }
     entry = captions[name]
-    figures.append({
-        "name": name, "title": entry["title"],
-        "caption": jinja2.Template(entry["caption"]).render(**variables),
-        "image": report.data_uri(png, "image/png"),
-        "csv": report.data_uri(csv, "text/csv"), "csv_name": Path(csv).name,
-    })
+    figures.append(
+        {
+            "name": name,
+            "title": entry["title"],
+            "caption": jinja2.Template(entry["caption"]).render(**variables),
+            "image": report.data_uri(png, "image/png"),
+            "csv": report.data_uri(csv, "text/csv"),
+            "csv_name": Path(csv).name,
+        }
+    )
 
 checks = pd.read_csv(snakemake.input.checks)
 dem_runs = pd.read_csv(snakemake.input.dem_summary)
 ensemble = pd.read_csv(snakemake.input.ensemble)
-table2 = report.table2_frame(pd.read_csv(snakemake.input.table2), paper["table2"], ensemble,
-                             {scene: config["dem"]["scenes"][scene]["b"]
-                              for scene in config["dem"]["figures"]["width_scenes"]}, config["fidelity"])
-resultants = pd.concat([pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", ""))
-                        for path in snakemake.input.resultants], ignore_index=True)
+table2 = report.table2_frame(
+    pd.read_csv(snakemake.input.table2),
+    paper["table2"],
+    ensemble,
+    {scene: config["dem"]["scenes"][scene]["b"] for scene in config["dem"]["figures"]["width_scenes"]},
+    config["fidelity"],
+)
+resultants = pd.concat(
+    [pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", "")) for path in snakemake.input.resultants],
+    ignore_index=True,
+)
 runtimes = report.runtime_rows(snakemake.input.benchmarks)
 samples = {}
 for path in snakemake.input.samples:
@@ -65,13 +83,17 @@ for name in ("wall_metas", "biaxial_metas", "biaxial_samples"):
     for path in snakemake.input[name]:
         with open(path) as stream:
             records[name].append(json.load(stream))
-dem_cost = cost_rows(list(samples.values()), records["wall_metas"], records["biaxial_metas"],
-                     records["biaxial_samples"])
+dem_cost = cost_rows(
+    list(samples.values()), records["wall_metas"], records["biaxial_metas"], records["biaxial_samples"]
+)
 angles = pd.read_csv(snakemake.input.scene_angles)
 scene_table = report.scene_rows(config, angles)
-claims = report.claim_sentences(checks, config["dem"]["figures"]["width_scenes"], config["dem"]["figures"]["phi_scenes"])
-differences = report.differences_from_paper(config, paper["dem_model"], angles, dem_runs,
-                                            pd.read_csv(snakemake.input.calibration_table))
+claims = report.claim_sentences(
+    checks, config["dem"]["figures"]["width_scenes"], config["dem"]["figures"]["phi_scenes"]
+)
+differences = report.differences_from_paper(
+    config, paper["dem_model"], angles, dem_runs, pd.read_csv(snakemake.input.calibration_table)
+)
 fidelity = {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]}
 
 study = None
@@ -85,24 +107,43 @@ if "study_points" in snakemake.input.keys():  # fidelity_study.include_in_report
     with open(snakemake.input.study_recommendation) as stream:
         recommendation = json.load(stream)
     headings, rows = fidelity_study.report_rows(study_points)
-    study = {"config": config["fidelity_study"], "headings": headings, "rows": rows,
-             "recommendations": fidelity_study.recommendation_text(study_points, recommendation),
-             "noise_k": recommendation["noise_k"], "rankine_phi_deg": recommendation.get("rankine_phi_deg"),
-             "image": report.data_uri(snakemake.input.study_figure, "image/png"),
-             "csv": report.data_uri(snakemake.input.study_figure_data, "text/csv")}
+    study = {
+        "config": config["fidelity_study"],
+        "headings": headings,
+        "rows": rows,
+        "recommendations": fidelity_study.recommendation_text(study_points, recommendation),
+        "noise_k": recommendation["noise_k"],
+        "rankine_phi_deg": recommendation.get("rankine_phi_deg"),
+        "image": report.data_uri(snakemake.input.study_figure, "image/png"),
+        "csv": report.data_uri(snakemake.input.study_figure_data, "text/csv"),
+    }
 
-environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(snakemake.input.template).parent),
-                                 autoescape=jinja2.select_autoescape(["html", "j2"]))
+environment = jinja2.Environment(
+    loader=jinja2.FileSystemLoader(Path(snakemake.input.template).parent),
+    autoescape=jinja2.select_autoescape(["html", "j2"]),
+)
 html = environment.get_template(Path(snakemake.input.template).name).render(
-    config=config, config_yaml=yaml.safe_dump(config, sort_keys=False),
-    figures=figures, checks=checks.to_dict("records"),
+    config=config,
+    config_yaml=yaml.safe_dump(config, sort_keys=False),
+    figures=figures,
+    checks=checks.to_dict("records"),
     strict_failed=int(((~checks["passed"]) & checks["strict"]).sum()),
-    table2=table2, resultants=resultants, runtimes=runtimes, dem_runs=dem_runs, fidelity=fidelity,
-    ensemble=ensemble, claims=claims,
+    table2=table2,
+    resultants=resultants,
+    runtimes=runtimes,
+    dem_runs=dem_runs,
+    fidelity=fidelity,
+    ensemble=ensemble,
+    claims=claims,
     total_seconds=float(runtimes["seconds"].sum()),
-    packages=report.locked_packages("environment.lock"), debian=report.debian_pins("environment.lock"),
-    commit=report.git_commit(), environment=report.environment_summary(),
-    study=study, dem_cost=dem_cost, samples=report.sample_rows(samples), scene_table=scene_table,
+    packages=report.locked_packages("environment.lock"),
+    debian=report.debian_pins("environment.lock"),
+    commit=report.git_commit(),
+    environment=report.environment_summary(),
+    study=study,
+    dem_cost=dem_cost,
+    samples=report.sample_rows(samples),
+    scene_table=scene_table,
     differences=differences,
 )
 write_text(html, snakemake.output[0])

@@ -9,15 +9,24 @@ import pandas as pd
 from narrowbackfill import calibration, fidelity_study
 from narrowbackfill.io import write_csv, write_text
 
-records = [{**run, "meta": f"{run['folder']}/meta.json", "profile": f"{run['folder']}/profile.csv",
-            "slip": f"{run['folder']}/slip.json"} for run in snakemake.params.runs]
+records = [
+    {
+        **run,
+        "meta": f"{run['folder']}/meta.json",
+        "profile": f"{run['folder']}/profile.csv",
+        "slip": f"{run['folder']}/slip.json",
+    }
+    for run in snakemake.params.runs
+]
 study = snakemake.params.study
 rankine_phi = None
 if study.get("rankine_phi") is None:  # the main fidelity's calibration at the reference mu_s
-    rankine_phi = calibration.phi_for_mu(pd.read_csv(snakemake.input.calibration), study["reference_scene"]["mu_s"],
-                                         snakemake.params.basis)
+    rankine_phi = calibration.phi_for_mu(
+        pd.read_csv(snakemake.input.calibration), study["reference_scene"]["mu_s"], snakemake.params.basis
+    )
 table, points, recommendation = fidelity_study.study_tables(
-    records, study, snakemake.params.fidelities, snakemake.params.H_m, snakemake.params.gamma_kN_m3, rankine_phi)
+    records, study, snakemake.params.fidelities, snakemake.params.H_m, snakemake.params.gamma_kN_m3, rankine_phi
+)
 write_csv(table, snakemake.output.table)
 write_csv(points, snakemake.output.points)
 write_text(json.dumps(recommendation, indent=2, sort_keys=True) + "\n", snakemake.output.recommendation)

@@ -51,8 +51,8 @@ def import_yade():
         sys.stdout = sys.stderr  # YADE prints its banner on import
         try:
             import yade as _yade
-            from yade import wrapper as _wrapper
             from yade import utils as _utils
+            from yade import wrapper as _wrapper
         finally:
             sys.stdout = stdout
         yade, O, W, U = _yade, _yade.O, _wrapper, _utils
@@ -63,19 +63,37 @@ def import_yade():
 
 def yade_version() -> str:
     import yade.config as config
+
     return str(config.version)
 
 
 # --- scene construction ---------------------------------------------------------------
 
+
 def add_materials(spec, density_kg_m3, mu_particles, mu_walls):
     """Two ViscElMat materials (stiffness in N/m, no viscosity). Returns their ids."""
-    pmat = O.materials.append(W.ViscElMat(
-        kn=spec["kn_particle_N_m"], ks=spec["ks_particle_N_m"], cn=0.0, cs=0.0,
-        frictionAngle=math.atan(mu_particles), density=density_kg_m3, label=PARTICLE_MATERIAL))
-    wmat = O.materials.append(W.ViscElMat(
-        kn=spec["kn_wall_N_m"], ks=spec["ks_wall_N_m"], cn=0.0, cs=0.0,
-        frictionAngle=math.atan(mu_walls), density=density_kg_m3, label=WALL_MATERIAL))
+    pmat = O.materials.append(
+        W.ViscElMat(
+            kn=spec["kn_particle_N_m"],
+            ks=spec["ks_particle_N_m"],
+            cn=0.0,
+            cs=0.0,
+            frictionAngle=math.atan(mu_particles),
+            density=density_kg_m3,
+            label=PARTICLE_MATERIAL,
+        )
+    )
+    wmat = O.materials.append(
+        W.ViscElMat(
+            kn=spec["kn_wall_N_m"],
+            ks=spec["ks_wall_N_m"],
+            cn=0.0,
+            cs=0.0,
+            frictionAngle=math.atan(mu_walls),
+            density=density_kg_m3,
+            label=WALL_MATERIAL,
+        )
+    )
     return pmat, wmat
 
 
@@ -87,9 +105,11 @@ def material_ids():
 def friction_matchmaker(pmat, wmat, mu_particles, mu_walls):
     """Friction angle (rad) of new contacts by material pair: grain-grain mu_particles,
     grain-wall mu_walls (not the default min rule)."""
-    return W.MatchMaker(matches=[(pmat, pmat, math.atan(mu_particles)),
-                                 (pmat, wmat, math.atan(mu_walls)),
-                                 (wmat, wmat, 0.0)], algo="val", val=0.0)
+    return W.MatchMaker(
+        matches=[(pmat, pmat, math.atan(mu_particles)), (pmat, wmat, math.atan(mu_walls)), (wmat, wmat, 0.0)],
+        algo="val",
+        val=0.0,
+    )
 
 
 def build_engines(pmat, wmat, mu_particles, mu_walls, damping, dt_safety, dt_cap_s):
@@ -98,12 +118,12 @@ def build_engines(pmat, wmat, mu_particles, mu_walls, damping, dt_safety, dt_cap
         W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
         W.InteractionLoop(
             [W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()],
-            [W.Ip2_ViscElMat_ViscElMat_ViscElPhys(
-                frictAngle=friction_matchmaker(pmat, wmat, mu_particles, mu_walls))],
-            [W.Law2_ScGeom_ViscElPhys_Basic()]),
-        W.GlobalStiffnessTimeStepper(timestepSafetyCoefficient=dt_safety,
-                                     timeStepUpdateInterval=50, defaultDt=0.5 * dt_cap_s,
-                                     maxDt=dt_cap_s),
+            [W.Ip2_ViscElMat_ViscElMat_ViscElPhys(frictAngle=friction_matchmaker(pmat, wmat, mu_particles, mu_walls))],
+            [W.Law2_ScGeom_ViscElPhys_Basic()],
+        ),
+        W.GlobalStiffnessTimeStepper(
+            timestepSafetyCoefficient=dt_safety, timeStepUpdateInterval=50, defaultDt=0.5 * dt_cap_s, maxDt=dt_cap_s
+        ),
         W.NewtonIntegrator(damping=damping, gravity=(0.0, -analysis.G_M_S2, 0.0)),
     ]
 
@@ -145,9 +165,11 @@ def contact_dt_cap_s(spec, density_kg_m3, r_min_m):
 
 
 def add_walls(b_m, wmat):
-    ids = [O.bodies.append(U.wall(0.0, axis=1, material=wmat, color=(0.5, 0.5, 0.5))),
-           O.bodies.append(U.wall(0.0, axis=0, material=wmat, color=(0.8, 0.2, 0.2))),
-           O.bodies.append(U.wall(b_m, axis=0, material=wmat, color=(0.2, 0.2, 0.8)))]
+    ids = [
+        O.bodies.append(U.wall(0.0, axis=1, material=wmat, color=(0.5, 0.5, 0.5))),
+        O.bodies.append(U.wall(0.0, axis=0, material=wmat, color=(0.8, 0.2, 0.2))),
+        O.bodies.append(U.wall(b_m, axis=0, material=wmat, color=(0.2, 0.2, 0.8))),
+    ]
     if ids != [BOTTOM, RETAINING, STABLE]:
         raise RunError(f"walls got ids {ids}; expected {[BOTTOM, RETAINING, STABLE]}")
 
@@ -182,6 +204,7 @@ def discs():
 
 # --- wall forces ----------------------------------------------------------------------
 
+
 def wall_contacts(wall_id):
     """Contact heights (m), normal push on the wall (N/m, positive away from the fill) and
     downward drag (N/m) of every real contact of a side wall."""
@@ -208,6 +231,7 @@ def wall_force_from_engine(wall_id):
 
 # --- reliability ----------------------------------------------------------------------
 
+
 class Guard:
     """Blow-up detector: non-finite state, kinetic energy above the potential energy
     available at the start of the phase (energy created from nothing), discs outside the
@@ -231,21 +255,27 @@ class Guard:
         values = [ke, lo[0], lo[1], hi[0], hi[1]]
         step = O.iter
         if not all(math.isfinite(v) for v in values):
-            raise RunError(f"blow-up at step {step} ({where}): non-finite positions or "
-                           f"velocities (kinetic energy {ke!r}, box {tuple(lo)}..{tuple(hi)})")
+            raise RunError(
+                f"blow-up at step {step} ({where}): non-finite positions or "
+                f"velocities (kinetic energy {ke!r}, box {tuple(lo)}..{tuple(hi)})"
+            )
         if ke > self.energy_cap:
-            raise RunError(f"blow-up at step {step} ({where}): kinetic energy {ke:.6g} J/m "
-                           f"exceeds the potential energy available {self.energy_cap:.6g} J/m")
+            raise RunError(
+                f"blow-up at step {step} ({where}): kinetic energy {ke:.6g} J/m "
+                f"exceeds the potential energy available {self.energy_cap:.6g} J/m"
+            )
         x_left = min(self.x_min, O.bodies[RETAINING].state.pos[0])
-        if (lo[0] < x_left - self.margin or hi[0] > self.b + self.margin
-                or lo[1] < -self.margin or hi[1] > self.y_max):
-            raise RunError(f"blow-up at step {step} ({where}): particles left the box "
-                           f"(centres span x {lo[0]:.4g}..{hi[0]:.4g} m, y {lo[1]:.4g}.."
-                           f"{hi[1]:.4g} m; box x {x_left:.4g}..{self.b:.4g} m, y 0.."
-                           f"{self.y_max:.4g} m)")
+        if lo[0] < x_left - self.margin or hi[0] > self.b + self.margin or lo[1] < -self.margin or hi[1] > self.y_max:
+            raise RunError(
+                f"blow-up at step {step} ({where}): particles left the box "
+                f"(centres span x {lo[0]:.4g}..{hi[0]:.4g} m, y {lo[1]:.4g}.."
+                f"{hi[1]:.4g} m; box x {x_left:.4g}..{self.b:.4g} m, y 0.."
+                f"{self.y_max:.4g} m)"
+            )
 
 
 # --- checkpoints ----------------------------------------------------------------------
+
 
 class Checkpointer:
     """O.save into DIR/checkpoint-<iter>.yade.gz plus DIR/checkpoint.json (written last,
@@ -267,8 +297,9 @@ class Checkpointer:
         tmp = self.dir / f".tmp-{state_name}"
         O.save(str(tmp))
         os.replace(tmp, self.dir / state_name)
-        runtime.atomic_write_json(self.json_path, {"spec_hash": self.hash, "state": state_name,
-                                                   "iter": O.iter, "progress": progress})
+        runtime.atomic_write_json(
+            self.json_path, {"spec_hash": self.hash, "state": state_name, "iter": O.iter, "progress": progress}
+        )
         for old in glob.glob(str(self.dir / "checkpoint-*.yade.gz")):
             if Path(old).name != state_name:
                 os.unlink(old)
@@ -281,6 +312,7 @@ class Checkpointer:
             return None
         try:
             import json
+
             info = json.loads(self.json_path.read_text())
         except (OSError, ValueError) as error:
             log(f"[checkpoint] ignoring unreadable {self.json_path}: {error}")
@@ -299,8 +331,7 @@ class Checkpointer:
         return info["progress"]
 
     def remove(self):
-        for old in glob.glob(str(self.dir / "checkpoint-*.yade.gz")) + glob.glob(
-                str(self.dir / ".tmp-checkpoint-*")):
+        for old in glob.glob(str(self.dir / "checkpoint-*.yade.gz")) + glob.glob(str(self.dir / ".tmp-checkpoint-*")):
             os.unlink(old)
         if self.json_path.exists():
             self.json_path.unlink()
@@ -310,19 +341,18 @@ def state_digest() -> str:
     """sha256 of the mechanical state: every body's id, dynamic flag, mass, radius,
     position, orientation, velocities, and every real interaction's ids and forces."""
     import hashlib
+
     digest = hashlib.sha256()
     for body in O.bodies:
         if body is None:
             continue
         st = body.state
         radius = getattr(body.shape, "radius", 0.0)
-        values = [body.id, int(body.dynamic), st.mass, radius, *st.pos, *st.ori, *st.vel,
-                  *st.angVel, *st.refPos]
+        values = [body.id, int(body.dynamic), st.mass, radius, *st.pos, *st.ori, *st.vel, *st.angVel, *st.refPos]
         digest.update(repr(values).encode())
     for inter in O.interactions:
         if inter.isReal:
-            digest.update(repr([inter.id1, inter.id2, *inter.phys.normalForce,
-                                *inter.phys.shearForce]).encode())
+            digest.update(repr([inter.id1, inter.id2, *inter.phys.normalForce, *inter.phys.shearForce]).encode())
     return digest.hexdigest()
 
 
@@ -348,6 +378,7 @@ def save_state_atomic(path):
 def main_wrapper(main):
     """Run main(argv); a SpecError or RunError becomes a one-line message and exit 2 / 3."""
     from narrowbackfill.dem.spec import SpecError
+
     try:
         main(sys.argv[1:])
     except SpecError as error:

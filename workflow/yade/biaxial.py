@@ -26,24 +26,41 @@ from pathlib import Path
 
 import _scene
 from _scene import RunError, log
+
 from narrowbackfill import biaxial
-from narrowbackfill.dem import analysis, runtime, spec as specmod
+from narrowbackfill.dem import analysis, runtime
+from narrowbackfill.dem import spec as specmod
 
 PARTICLES = "particles"
 PHASES = ("compression", "friction", "loading")
-CURVE_COLUMNS = ["axial_strain", "volumetric_strain", "sigma_1_kPa", "sigma_3_kPa", "q_kPa",
-                 "p_kPa", "q_over_p", "step", "time_s", "lateral_strain", "porosity",
-                 "coordination_number", "unbalanced_force"]
-LATERAL_RATE_FACTOR = 20.0          # lateral servo strain-rate cap = factor x axial rate
-LATERAL_RATE_MIN = 0.01             # 1/s, lower bound of that cap
+CURVE_COLUMNS = [
+    "axial_strain",
+    "volumetric_strain",
+    "sigma_1_kPa",
+    "sigma_3_kPa",
+    "q_kPa",
+    "p_kPa",
+    "q_over_p",
+    "step",
+    "time_s",
+    "lateral_strain",
+    "porosity",
+    "coordination_number",
+    "unbalanced_force",
+]
+LATERAL_RATE_FACTOR = 20.0  # lateral servo strain-rate cap = factor x axial rate
+LATERAL_RATE_MIN = 0.01  # 1/s, lower bound of that cap
 
 
 def parse(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--spec", required=True, help="biaxial spec JSON")
     parser.add_argument("--out", required=True, help="output directory")
-    parser.add_argument("--compress-only", action="store_true",
-                        help="run the compression only and save the sample (spec: a sample spec)")
+    parser.add_argument(
+        "--compress-only",
+        action="store_true",
+        help="run the compression only and save the sample (spec: a sample spec)",
+    )
     parser.add_argument("--sample", help="directory of a compressed sample to start the test from")
     args = parser.parse_args(argv)
     if args.compress_only and args.sample:
@@ -67,6 +84,7 @@ def load_sample(directory, spec):
 
 # --- scene ----------------------------------------------------------------------------
 
+
 def dt_cap_s(spec):
     """dt_safety x sqrt(m_min / k) of the stiffest contact (series rule kn/2)."""
     k = spec["kn_particle_N_m"] / 2.0
@@ -86,35 +104,47 @@ def disc_material(spec, radius_m, density_kg_m3):
     motion where Cundall-Strack builds 16 N; BIAXIAL.md). The wall scenes are not periodic,
     and there the two laws agree to 0.1 %."""
     W = _scene.W
-    return _scene.O.materials.append(W.FrictMat(
-        young=spec["kn_particle_N_m"] / (2.0 * radius_m), poisson=spec["ks_particle_N_m"] / spec["kn_particle_N_m"],
-        frictionAngle=math.atan(spec["mu_deposit"]), density=density_kg_m3, label=PARTICLES))
+    return _scene.O.materials.append(
+        W.FrictMat(
+            young=spec["kn_particle_N_m"] / (2.0 * radius_m),
+            poisson=spec["ks_particle_N_m"] / spec["kn_particle_N_m"],
+            frictionAngle=math.atan(spec["mu_deposit"]),
+            density=density_kg_m3,
+            label=PARTICLES,
+        )
+    )
 
 
 def contact_functors():
     """(Ig2, Ip2, Law2) of the disc contacts: linear springs with Coulomb friction."""
     W = _scene.W
-    return (W.Ig2_Sphere_Sphere_ScGeom(), W.Ip2_FrictMat_FrictMat_FrictPhys(),
-            W.Law2_ScGeom_FrictPhys_CundallStrack())
+    return (W.Ig2_Sphere_Sphere_ScGeom(), W.Ip2_FrictMat_FrictMat_FrictPhys(), W.Law2_ScGeom_FrictPhys_CundallStrack())
 
 
 def build(spec):
     """Periodic cell with a loose cloud (fixed seed) and the engines. Returns n discs."""
-    O, W, U = _scene.O, _scene.W, _scene.U
+    O, W = _scene.O, _scene.W
     from yade._packSpheres import SpherePack
     from yade.minieigenHP import Matrix3
+
     r_min, r_max = spec["radius_min_m"], spec["radius_max_m"]
     n = biaxial.particle_count(spec)
     solid = n * math.pi * analysis.mean_square_radius_uniform(r_min, r_max)
     area = solid / spec["cloud_solid_fraction"]
     aspect = spec["height_m"] / spec["width_m"]
-    for attempt in range(20):
+    for _attempt in range(20):
         w0 = math.sqrt(area / aspect)
         h0 = aspect * w0
         pack = SpherePack()
-        placed = pack.makeCloud((0.0, 0.0, 0.0), (w0, h0, 0.0), rMean=0.5 * (r_min + r_max),
-                                rRelFuzz=(r_max - r_min) / (r_max + r_min), num=n,
-                                periodic=True, seed=spec["seed"])
+        placed = pack.makeCloud(
+            (0.0, 0.0, 0.0),
+            (w0, h0, 0.0),
+            rMean=0.5 * (r_min + r_max),
+            rRelFuzz=(r_max - r_min) / (r_max + r_min),
+            num=n,
+            periodic=True,
+            seed=spec["seed"],
+        )
         if placed == n:
             break
         area *= 1.25
@@ -133,13 +163,19 @@ def build(spec):
         W.ForceResetter(),
         W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
         W.InteractionLoop([geometry], [physics], [law]),
-        W.PeriTriaxController(dynCell=True, stressMask=0b011, goal=(-p_pa, -p_pa, 0.0),
-                              maxStrainRate=(spec["compression_strain_rate_1_s"],
-                                             spec["compression_strain_rate_1_s"], 0.0),
-                              maxUnbalanced=spec["tolerance"], relStressTol=spec["stress_tolerance"],
-                              globUpdate=5, label="triax"),
-        W.GlobalStiffnessTimeStepper(timestepSafetyCoefficient=spec["dt_safety"],
-                                     timeStepUpdateInterval=50, defaultDt=0.5 * cap, maxDt=cap),
+        W.PeriTriaxController(
+            dynCell=True,
+            stressMask=0b011,
+            goal=(-p_pa, -p_pa, 0.0),
+            maxStrainRate=(spec["compression_strain_rate_1_s"], spec["compression_strain_rate_1_s"], 0.0),
+            maxUnbalanced=spec["tolerance"],
+            relStressTol=spec["stress_tolerance"],
+            globUpdate=5,
+            label="triax",
+        ),
+        W.GlobalStiffnessTimeStepper(
+            timestepSafetyCoefficient=spec["dt_safety"], timeStepUpdateInterval=50, defaultDt=0.5 * cap, maxDt=cap
+        ),
         W.NewtonIntegrator(damping=spec["damping"], gravity=(0.0, 0.0, 0.0)),
     ]
     O.dt = 0.5 * cap
@@ -163,7 +199,7 @@ def stresses_kPa():
 
 
 def disc_area():
-    return sum(math.pi * b.shape.radius ** 2 for b in _scene.discs())
+    return sum(math.pi * b.shape.radius**2 for b in _scene.discs())
 
 
 def coordination():
@@ -196,6 +232,7 @@ def set_friction(mu):
 
 # --- guard ----------------------------------------------------------------------------
 
+
 class Guard:
     """Blow-up detector of the periodic cell: non-finite state or stresses, kinetic energy
     above the work the confining stress can do on the whole cell (p V at the phase start),
@@ -218,18 +255,24 @@ class Guard:
         size = (O.cell.size[0], O.cell.size[1])
         step = O.iter
         if not all(math.isfinite(v) for v in (ke, s3, s1, *size)):
-            raise RunError(f"blow-up at step {step} ({where}): non-finite state (kinetic "
-                           f"energy {ke!r} J/m, stresses {s1!r}, {s3!r} kPa, cell {size})")
+            raise RunError(
+                f"blow-up at step {step} ({where}): non-finite state (kinetic "
+                f"energy {ke!r} J/m, stresses {s1!r}, {s3!r} kPa, cell {size})"
+            )
         if ke > self.energy_cap:
-            raise RunError(f"blow-up at step {step} ({where}): kinetic energy {ke:.6g} J/m "
-                           f"exceeds p V = {self.energy_cap:.6g} J/m")
+            raise RunError(
+                f"blow-up at step {step} ({where}): kinetic energy {ke:.6g} J/m exceeds p V = {self.energy_cap:.6g} J/m"
+            )
         if max(abs(s1), abs(s3)) > 1000.0 * self.p:
-            raise RunError(f"blow-up at step {step} ({where}): stress {max(abs(s1), abs(s3)):.6g}"
-                           f" kPa exceeds 1000 x confining {self.p:g} kPa")
+            raise RunError(
+                f"blow-up at step {step} ({where}): stress {max(abs(s1), abs(s3)):.6g}"
+                f" kPa exceeds 1000 x confining {self.p:g} kPa"
+            )
         for axis, (now, start) in enumerate(zip(size, self.size0)):
             if not 0.05 * start <= now <= 20.0 * start:
-                raise RunError(f"blow-up at step {step} ({where}): cell side {axis} = "
-                               f"{now:.6g} m left [0.05, 20] x {start:.6g} m")
+                raise RunError(
+                    f"blow-up at step {step} ({where}): cell side {axis} = {now:.6g} m left [0.05, 20] x {start:.6g} m"
+                )
 
 
 def lateral_rate_at_cap():
@@ -249,8 +292,16 @@ class Sigma3Record:
 
     @staticmethod
     def empty():
-        return {"n": 0, "sum_rel": 0.0, "sum_abs_rel": 0.0, "sum_sq_rel": 0.0, "max_abs_rel": 0.0,
-                "min_kPa": math.inf, "max_kPa": -math.inf, "at_cap": 0}
+        return {
+            "n": 0,
+            "sum_rel": 0.0,
+            "sum_abs_rel": 0.0,
+            "sum_sq_rel": 0.0,
+            "max_abs_rel": 0.0,
+            "min_kPa": math.inf,
+            "max_kPa": -math.inf,
+            "at_cap": 0,
+        }
 
     def sample(self, sigma_3_kPa, at_cap, step):
         rel = sigma_3_kPa / self.target - 1.0
@@ -264,20 +315,29 @@ class Sigma3Record:
         r["max_kPa"] = max(r["max_kPa"], sigma_3_kPa)
         r["at_cap"] += int(at_cap)
         if not abs(rel) <= self.tolerance:
-            raise RunError(f"loading: sigma_3 = {sigma_3_kPa:.5g} kPa at step {step} deviates from the "
-                           f"confining stress {self.target:g} kPa by {rel:+.2%}, beyond sigma_3_tolerance "
-                           f"= {self.tolerance:g}: the lateral servo does not hold it (raise "
-                           f"lateral_servo_damping or lower the strain rate)")
+            raise RunError(
+                f"loading: sigma_3 = {sigma_3_kPa:.5g} kPa at step {step} deviates from the "
+                f"confining stress {self.target:g} kPa by {rel:+.2%}, beyond sigma_3_tolerance "
+                f"= {self.tolerance:g}: the lateral servo does not hold it (raise "
+                f"lateral_servo_damping or lower the strain rate)"
+            )
 
     def summary(self):
         r, n = self.record, max(self.record["n"], 1)
-        return {"samples": r["n"], "mean_kPa": self.target * (1.0 + r["sum_rel"] / n),
-                "mean_rel_deviation": r["sum_rel"] / n, "mean_abs_rel_deviation": r["sum_abs_rel"] / n,
-                "rms_rel_deviation": math.sqrt(r["sum_sq_rel"] / n), "max_abs_rel_deviation": r["max_abs_rel"],
-                "min_kPa": r["min_kPa"], "max_kPa": r["max_kPa"], "fraction_at_rate_cap": r["at_cap"] / n,
-                "tolerance": self.tolerance,
-                "definition": "true sigma_3 (Love formula, cell area x 1 m) every sigma_3_sample_steps "
-                              "steps of the loading, relative to confining_kPa"}
+        return {
+            "samples": r["n"],
+            "mean_kPa": self.target * (1.0 + r["sum_rel"] / n),
+            "mean_rel_deviation": r["sum_rel"] / n,
+            "mean_abs_rel_deviation": r["sum_abs_rel"] / n,
+            "rms_rel_deviation": math.sqrt(r["sum_sq_rel"] / n),
+            "max_abs_rel_deviation": r["max_abs_rel"],
+            "min_kPa": r["min_kPa"],
+            "max_kPa": r["max_kPa"],
+            "fraction_at_rate_cap": r["at_cap"] / n,
+            "tolerance": self.tolerance,
+            "definition": "true sigma_3 (Love formula, cell area x 1 m) every sigma_3_sample_steps "
+            "steps of the loading, relative to confining_kPa",
+        }
 
 
 def step_n(n, where):
@@ -288,6 +348,7 @@ def step_n(n, where):
 
 
 # --- phases ---------------------------------------------------------------------------
+
 
 def write_sample(out, spec, spec_hash, state, wall_clock_s, wall_clock_this_run_s):
     """The compressed sample: state.yade.gz, then sample.json (the completion marker)."""
@@ -309,14 +370,18 @@ def write_sample(out, spec, spec_hash, state, wall_clock_s, wall_clock_this_run_
         "porosity": record["porosity"],
         "cell_m": record["cell_m"],
         "state_digest": _scene.state_digest(),
-        "timing": {"wall_clock_s": wall_clock_s,
-                   "particle_steps_per_s": state["n_particles"] * O.iter / max(wall_clock_s, 1e-9),
-                   "resumed": state["resumed"],
-                   "total_wall_clock_s_this_run": wall_clock_this_run_s},
+        "timing": {
+            "wall_clock_s": wall_clock_s,
+            "particle_steps_per_s": state["n_particles"] * O.iter / max(wall_clock_s, 1e-9),
+            "resumed": state["resumed"],
+            "total_wall_clock_s_this_run": wall_clock_this_run_s,
+        },
     }
     runtime.atomic_write_json(out / "sample.json", sample)
-    log(f"[biaxial] sample done: {state['n_particles']} discs at {spec['confining_kPa']:g} kPa, "
-        f"porosity {record['porosity']:.4f}, {O.iter} steps, {runtime.format_duration(wall_clock_s)}")
+    log(
+        f"[biaxial] sample done: {state['n_particles']} discs at {spec['confining_kPa']:g} kPa, "
+        f"porosity {record['porosity']:.4f}, {O.iter} steps, {runtime.format_duration(wall_clock_s)}"
+    )
 
 
 def equilibrate(spec, state, guard, checkpointer, progress, label, elapsed):
@@ -330,9 +395,11 @@ def equilibrate(spec, state, guard, checkpointer, progress, label, elapsed):
         step_n(every, label)
         guard.check(label)
         if O.iter >= spec["max_steps"]:
-            raise RunError(f"{label}: reached max_steps = {spec['max_steps']} before "
-                           f"equilibrium (stresses {stresses_kPa()} kPa, unbalanced "
-                           f"{U.unbalancedForce():.3g})")
+            raise RunError(
+                f"{label}: reached max_steps = {spec['max_steps']} before "
+                f"equilibrium (stresses {stresses_kPa()} kPa, unbalanced "
+                f"{U.unbalancedForce():.3g})"
+            )
         s3, s1 = stresses_kPa()
         info["max_mean_stress_kPa"] = max(info.get("max_mean_stress_kPa", 0.0), 0.5 * (s1 + s3))
         unbalanced = U.unbalancedForce()
@@ -341,10 +408,15 @@ def equilibrate(spec, state, guard, checkpointer, progress, label, elapsed):
         fraction = 0.5 * min(max(0.5 * (s1 + s3) / p, 0.0), 1.0)
         if math.isfinite(unbalanced):
             fraction += 0.5 * min(1.0, spec["tolerance"] / max(unbalanced, 1e-300))
-        progress.update(min(fraction, 0.99), f"{label} step {O.iter} dt {O.dt:.3g}s sigma "
-                        f"{s1:.4g}/{s3:.4g} kPa unbalanced {unbalanced:.3g}")
-        if (O.iter - info["start_iter"] >= 2 * every and error <= spec["stress_tolerance"]
-                and unbalanced <= spec["tolerance"]):
+        progress.update(
+            min(fraction, 0.99),
+            f"{label} step {O.iter} dt {O.dt:.3g}s sigma {s1:.4g}/{s3:.4g} kPa unbalanced {unbalanced:.3g}",
+        )
+        if (
+            O.iter - info["start_iter"] >= 2 * every
+            and error <= spec["stress_tolerance"]
+            and unbalanced <= spec["tolerance"]
+        ):
             return O.iter - info["start_iter"], unbalanced, error
         if checkpointer.due():
             state["wall_clock_s"] = elapsed()
@@ -356,11 +428,21 @@ def curve_row(state, step0, time0):
     ref = state["ref"]
     s3, s1 = stresses_kPa()
     q, p = 0.5 * (s1 - s3), 0.5 * (s1 + s3)
-    return [1.0 - O.cell.size[1] / ref["height_m"], 1.0 - O.cell.volume / ref["volume_m3"],
-            s1, s3, q, p, q / p if p > 0 else float("nan"), O.iter - step0, O.time - time0,
-            1.0 - O.cell.size[0] / ref["width_m"],
-            1.0 - state["disc_area_m2"] / (O.cell.size[0] * O.cell.size[1]), coordination(),
-            U.unbalancedForce()]
+    return [
+        1.0 - O.cell.size[1] / ref["height_m"],
+        1.0 - O.cell.volume / ref["volume_m3"],
+        s1,
+        s3,
+        q,
+        p,
+        q / p if p > 0 else float("nan"),
+        O.iter - step0,
+        O.time - time0,
+        1.0 - O.cell.size[0] / ref["width_m"],
+        1.0 - state["disc_area_m2"] / (O.cell.size[0] * O.cell.size[1]),
+        coordination(),
+        U.unbalancedForce(),
+    ]
 
 
 def row_targets(spec, rate, dt):
@@ -368,15 +450,13 @@ def row_targets(spec, rate, dt):
     constant, so engineering strain e is reached at -ln(1 - e) / (rate dt) steps."""
     n_out = spec["output_points"]
     e_max = spec["axial_strain_max"]
-    return [max(1, int(round(-math.log(1.0 - e_max * k / n_out) / (rate * dt))))
-            for k in range(1, n_out + 1)]
+    return [max(1, int(round(-math.log(1.0 - e_max * k / n_out) / (rate * dt)))) for k in range(1, n_out + 1)]
 
 
 def main(argv):
     args = parse(argv)
     raw = specmod.load_json(args.spec)
-    spec = (biaxial.validate_biaxial_sample(raw) if args.compress_only
-            else biaxial.validate_biaxial(raw))
+    spec = biaxial.validate_biaxial_sample(raw) if args.compress_only else biaxial.validate_biaxial(raw)
     sample = load_sample(args.sample, spec) if args.sample else None
     phases_run = PHASES[:1] if args.compress_only else PHASES
     out = Path(args.out)
@@ -398,19 +478,37 @@ def main(argv):
     state = checkpointer.load()
     if state is None and sample is not None:
         O.load(str(Path(args.sample) / "state.yade.gz"))
-        state = {"phase": 1, "phase_info": {}, "phases": {"compression": sample["compression"]},
-                 "rows": [], "resumed": 0, "wall_clock_s": 0.0, "first_iter": O.iter,
-                 "n_particles": sample["n_particles"], "disc_area_m2": sample["disc_area_m2"]}
-        log(f"[biaxial] started from the compressed sample {args.sample} ({state['n_particles']} "
-            f"discs, step {O.iter})")
+        state = {
+            "phase": 1,
+            "phase_info": {},
+            "phases": {"compression": sample["compression"]},
+            "rows": [],
+            "resumed": 0,
+            "wall_clock_s": 0.0,
+            "first_iter": O.iter,
+            "n_particles": sample["n_particles"],
+            "disc_area_m2": sample["disc_area_m2"],
+        }
+        log(f"[biaxial] started from the compressed sample {args.sample} ({state['n_particles']} discs, step {O.iter})")
     elif state is None:
         n = build(spec)
         _scene.fix_tags(spec_hash[:16])
-        state = {"phase": 0, "phase_info": {}, "phases": {}, "rows": [], "resumed": 0,
-                 "wall_clock_s": 0.0, "first_iter": 0, "n_particles": n, "disc_area_m2": disc_area()}
-        log(f"[biaxial] {n} discs in a periodic cell {O.cell.size[0]:.4g} x "
+        state = {
+            "phase": 0,
+            "phase_info": {},
+            "phases": {},
+            "rows": [],
+            "resumed": 0,
+            "wall_clock_s": 0.0,
+            "first_iter": 0,
+            "n_particles": n,
+            "disc_area_m2": disc_area(),
+        }
+        log(
+            f"[biaxial] {n} discs in a periodic cell {O.cell.size[0]:.4g} x "
             f"{O.cell.size[1]:.4g} x 1 m (loose cloud, solid fraction "
-            f"{spec['cloud_solid_fraction']:g})")
+            f"{spec['cloud_solid_fraction']:g})"
+        )
     else:
         state["resumed"] += 1
         state.setdefault("first_iter", 0)
@@ -435,42 +533,58 @@ def main(argv):
                 # the dynamic cell (as in compression) relaxes the new contact forces
                 info["contacts_updated"] = changed
                 info["contact_stiffness_N_m"] = contact_stiffness_range()
-                log(f"[biaxial] friction {spec['mu_deposit']:g} -> {spec['mu_s']:g} on the "
-                    f"material and {changed} contacts")
+                log(
+                    f"[biaxial] friction {spec['mu_deposit']:g} -> {spec['mu_s']:g} on the "
+                    f"material and {changed} contacts"
+                )
             elif phase == "loading":
                 tri = triax()
                 tri.dynCell = False  # static-cell servo: the dynamic cell oscillates at mu_s
                 step = stepper()
                 step.dead = True  # dt frozen: rows fall on exact step counts
                 dt = O.dt
-                ref = {"width_m": O.cell.size[0], "height_m": O.cell.size[1],
-                       "volume_m3": O.cell.volume}
+                ref = {"width_m": O.cell.size[0], "height_m": O.cell.size[1], "volume_m3": O.cell.volume}
                 state["ref"] = ref
                 strain_y0 = math.log(O.cell.trsf[1, 1])
                 tri.stressMask = 0b001
-                tri.goal = (-p * 1000.0, strain_y0 + math.log(1.0 - spec["axial_strain_max"])
-                            - 0.05, 0.0)  # beyond the end: constant rate; stop by steps
+                tri.goal = (
+                    -p * 1000.0,
+                    strain_y0 + math.log(1.0 - spec["axial_strain_max"]) - 0.05,
+                    0.0,
+                )  # beyond the end: constant rate; stop by steps
                 tri.maxStrainRate = (max(LATERAL_RATE_FACTOR * rate, LATERAL_RATE_MIN), rate, 0.0)
                 tri.growDamping = spec["lateral_servo_damping"]
                 tri.globUpdate = spec["lateral_servo_update_steps"]
-                info.update({"dt_s": dt, "targets": row_targets(spec, rate, dt), "next": 0,
-                             "start_time": O.time, "sigma_3": Sigma3Record.empty()})
+                info.update(
+                    {
+                        "dt_s": dt,
+                        "targets": row_targets(spec, rate, dt),
+                        "next": 0,
+                        "start_time": O.time,
+                        "sigma_3": Sigma3Record.empty(),
+                    }
+                )
                 state["rows"] = [curve_row(state, O.iter, O.time)]
-                log(f"[biaxial] loading: axial true strain rate {rate:.4g} 1/s, dt {dt:.4g} s "
+                log(
+                    f"[biaxial] loading: axial true strain rate {rate:.4g} 1/s, dt {dt:.4g} s "
                     f"(frozen), {info['targets'][-1]} steps to axial strain "
-                    f"{spec['axial_strain_max']:g}")
+                    f"{spec['axial_strain_max']:g}"
+                )
         else:  # resumed inside this phase
             guard.size0, guard.energy_cap = tuple(info["guard_size0"]), info["guard_cap"]
 
         if phase in ("compression", "friction"):
-            steps, unbalanced, error = equilibrate(spec, state, guard, checkpointer, progress,
-                                                   phase, elapsed)
-            record = {"steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced,
-                      "stress_error": error,
-                      "porosity": 1.0 - state["disc_area_m2"] / (O.cell.size[0] * O.cell.size[1]),
-                      "coordination_number": coordination(),
-                      "cell_m": [O.cell.size[0], O.cell.size[1]],
-                      "max_mean_stress_kPa": info["max_mean_stress_kPa"]}
+            steps, unbalanced, error = equilibrate(spec, state, guard, checkpointer, progress, phase, elapsed)
+            record = {
+                "steps": steps,
+                "dt_s": O.dt,
+                "unbalanced_force": unbalanced,
+                "stress_error": error,
+                "porosity": 1.0 - state["disc_area_m2"] / (O.cell.size[0] * O.cell.size[1]),
+                "coordination_number": coordination(),
+                "cell_m": [O.cell.size[0], O.cell.size[1]],
+                "max_mean_stress_kPa": info["max_mean_stress_kPa"],
+            }
             if phase == "friction":
                 record["contacts_updated"] = info["contacts_updated"]
                 record["contact_stiffness_N_m"] = info["contact_stiffness_N_m"]
@@ -482,8 +596,9 @@ def main(argv):
             sigma_3 = Sigma3Record(info["sigma_3"], p, spec["sigma_3_tolerance"])
             while info["next"] < len(targets):
                 done = O.iter - start
-                chunk = min(every - (O.iter - last_check), targets[info["next"]] - done,
-                            sample_every - done % sample_every)
+                chunk = min(
+                    every - (O.iter - last_check), targets[info["next"]] - done, sample_every - done % sample_every
+                )
                 step_n(max(chunk, 0), phase)
                 if (O.iter - start) % sample_every == 0:
                     sigma_3.sample(stresses_kPa()[0], lateral_rate_at_cap(), O.iter)
@@ -494,18 +609,24 @@ def main(argv):
                     last_check = O.iter
                     guard.check(phase)
                     if O.iter >= spec["max_steps"]:
-                        raise RunError(f"loading: reached max_steps = {spec['max_steps']} at "
-                                       f"axial strain {1 - O.cell.size[1] / state['ref']['height_m']:.4g}")
+                        raise RunError(
+                            f"loading: reached max_steps = {spec['max_steps']} at "
+                            f"axial strain {1 - O.cell.size[1] / state['ref']['height_m']:.4g}"
+                        )
                     row = state["rows"][-1]
-                    progress.update((O.iter - start) / targets[-1],
-                                    f"step {O.iter} axial strain {row[0]:.4f} q/p {row[6]:.3f} "
-                                    f"sigma_3 {row[3]:.4g} kPa")
+                    progress.update(
+                        (O.iter - start) / targets[-1],
+                        f"step {O.iter} axial strain {row[0]:.4f} q/p {row[6]:.3f} sigma_3 {row[3]:.4g} kPa",
+                    )
                     if checkpointer.due():
                         state["wall_clock_s"] = elapsed()
                         checkpointer.save(state)
-            record = {"steps": O.iter - start, "dt_s": info["dt_s"],
-                      "unbalanced_force": _scene.U.unbalancedForce(),
-                      "sigma_3": sigma_3.summary()}
+            record = {
+                "steps": O.iter - start,
+                "dt_s": info["dt_s"],
+                "unbalanced_force": _scene.U.unbalancedForce(),
+                "sigma_3": sigma_3.summary(),
+            }
         clock = elapsed() - info["start_clock"]
         record["wall_clock_s"] = clock
         record["particle_steps_per_s"] = state["n_particles"] * record["steps"] / max(clock, 1e-9)
@@ -520,8 +641,7 @@ def main(argv):
         return
     # --- outputs ------------------------------------------------------------------------
     rows = state["rows"]
-    columns = {name: np.array([r[i] for r in rows], dtype=float)
-               for i, name in enumerate(CURVE_COLUMNS)}
+    columns = {name: np.array([r[i] for r in rows], dtype=float) for i, name in enumerate(CURVE_COLUMNS)}
     summary = biaxial.curve_summary(columns, spec["axial_strain_max"], spec["residual_from_fraction"])
     sigma3 = columns["sigma_3_kPa"][1:]
     wall_clock = elapsed()
@@ -538,10 +658,10 @@ def main(argv):
         "confining_kPa": p,
         "yade_version": _scene.yade_version(),
         "method": "periodic cell (PeriTriaxController, z size 1 m): dynamic cell for the "
-                  "isotropic compression and the relaxation after the friction change, "
-                  "static-cell servo on the lateral stress during loading (stress from the "
-                  "contacts every lateral_servo_update_steps, growDamping lateral_servo_damping; "
-                  "what it held: sigma_3_held)",
+        "isotropic compression and the relaxation after the friction change, "
+        "static-cell servo on the lateral stress during loading (stress from the "
+        "contacts every lateral_servo_update_steps, growDamping lateral_servo_damping; "
+        "what it held: sigma_3_held)",
         "n_particles": state["n_particles"],
         "disc_area_m2": state["disc_area_m2"],
         "cell_after_compression_m": phases["compression"]["cell_m"],
@@ -552,55 +672,73 @@ def main(argv):
         "coordination_number_at_loading_start": phases["friction"]["coordination_number"],
         "contacts_updated_at_friction_change": phases["friction"]["contacts_updated"],
         "contact_law": "Law2_ScGeom_FrictPhys_CundallStrack, one FrictMat per disc (E = kn / 2R, "
-                       "poisson = ks / kn: Table 1 in series)",
+        "poisson = ks / kn: Table 1 in series)",
         "contact_stiffness_N_m": phases["friction"]["contact_stiffness_N_m"],
         "density_kg_m3": spec["density_kg_m3"],
         "dt_s": phases["loading"]["dt_s"],
         "strain_rate_1_s": rate,
         "inertial_number": biaxial.inertial_number(rate, d, spec["density_kg_m3"], p),
         "inertial_number_definition": biaxial.INERTIAL_NUMBER_DEFINITION,
-        "steps": {**{k: phases[k]["steps"] for k in PHASES}, "total": steps_total,
-                  "this_job": steps_total - state["first_iter"]},
+        "steps": {
+            **{k: phases[k]["steps"] for k in PHASES},
+            "total": steps_total,
+            "this_job": steps_total - state["first_iter"],
+        },
         "phases": phases,
-        "sample": ({"dir": str(Path(args.sample).resolve()), "spec_hash": sample["spec_hash"],
-                    "steps": sample["steps"]} if sample else None),
-        "sigma_3_during_loading_kPa": {"mean": float(np.mean(sigma3)),
-                                       "min": float(np.min(sigma3)),
-                                       "max": float(np.max(sigma3)),
-                                       "max_rel_deviation": float(np.max(np.abs(sigma3 / p - 1))),
-                                       "of": "the curve rows after the start row"},
+        "sample": (
+            {"dir": str(Path(args.sample).resolve()), "spec_hash": sample["spec_hash"], "steps": sample["steps"]}
+            if sample
+            else None
+        ),
+        "sigma_3_during_loading_kPa": {
+            "mean": float(np.mean(sigma3)),
+            "min": float(np.min(sigma3)),
+            "max": float(np.max(sigma3)),
+            "max_rel_deviation": float(np.max(np.abs(sigma3 / p - 1))),
+            "of": "the curve rows after the start row",
+        },
         "sigma_3_held": phases["loading"]["sigma_3"],
         "peak": summary["peak"],
         "residual": summary["residual"],
-        "final": {"axial_strain": float(columns["axial_strain"][-1]),
-                  "volumetric_strain": float(columns["volumetric_strain"][-1]),
-                  "q_over_p": float(columns["q_over_p"][-1])},
+        "final": {
+            "axial_strain": float(columns["axial_strain"][-1]),
+            "volumetric_strain": float(columns["volumetric_strain"][-1]),
+            "q_over_p": float(columns["q_over_p"][-1]),
+        },
         "conventions": "compression positive; sigma_1 axial (y, strain-controlled), sigma_3 "
-                       "lateral (x, servo); stresses = Love-formula stress of the periodic "
-                       "cell with volume = cell area x 1 m, kPa; q = (s1 - s3)/2, p = "
-                       "(s1 + s3)/2; axial_strain = 1 - Ly/Ly0, volumetric_strain = 1 - V/V0 "
-                       "(dilation negative), from the start of loading",
+        "lateral (x, servo); stresses = Love-formula stress of the periodic "
+        "cell with volume = cell area x 1 m, kPa; q = (s1 - s3)/2, p = "
+        "(s1 + s3)/2; axial_strain = 1 - Ly/Ly0, volumetric_strain = 1 - V/V0 "
+        "(dilation negative), from the start of loading",
         "curve_columns": CURVE_COLUMNS,
-        "timing": {"wall_clock_s": wall_clock,
-                   "particle_steps_per_s": state["n_particles"] * (steps_total - state["first_iter"])
-                   / max(wall_clock, 1e-9),
-                   "resumed": state["resumed"],
-                   "phases": {k: {"wall_clock_s": phases[k]["wall_clock_s"],
-                                  "particle_steps_per_s": phases[k]["particle_steps_per_s"]}
-                              for k in PHASES},
-                   "total_wall_clock_s_this_run": time.time() - wall_start},
+        "timing": {
+            "wall_clock_s": wall_clock,
+            "particle_steps_per_s": state["n_particles"] * (steps_total - state["first_iter"]) / max(wall_clock, 1e-9),
+            "resumed": state["resumed"],
+            "phases": {
+                k: {
+                    "wall_clock_s": phases[k]["wall_clock_s"],
+                    "particle_steps_per_s": phases[k]["particle_steps_per_s"],
+                }
+                for k in PHASES
+            },
+            "total_wall_clock_s_this_run": time.time() - wall_start,
+        },
     }
     for k in PHASES:  # timing lives only under "timing" (the rest is deterministic)
-        meta["phases"][k] = {key: v for key, v in phases[k].items()
-                             if key not in ("wall_clock_s", "particle_steps_per_s")}
+        meta["phases"][k] = {
+            key: v for key, v in phases[k].items() if key not in ("wall_clock_s", "particle_steps_per_s")
+        }
     runtime.atomic_write_text(out / "curve.csv", runtime.csv_text(CURVE_COLUMNS, rows))
     runtime.atomic_write_json(out / "meta.json", meta)  # completion marker, last
     checkpointer.remove()
     pk, rs = summary["peak"], summary["residual"]
-    log(f"[biaxial] done: {state['n_particles']} discs, mu_s {spec['mu_s']:g}, p {p:g} kPa: "
+    log(
+        f"[biaxial] done: {state['n_particles']} discs, mu_s {spec['mu_s']:g}, p {p:g} kPa: "
         f"peak q/p {pk['q_over_p']:.4f} (phi {pk['phi_deg']:.2f} deg at axial strain "
         f"{pk['axial_strain']:.4f}), residual q/p {rs['q_over_p']:.4f} (phi "
-        f"{rs['phi_deg']:.2f} deg), {steps_total} steps, {runtime.format_duration(wall_clock)}")
+        f"{rs['phi_deg']:.2f} deg), {steps_total} steps, {runtime.format_duration(wall_clock)}"
+    )
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ import json
 import sys
 
 import _scene
+
 from narrowbackfill.dem import spec as specmod
 
 
@@ -54,9 +55,11 @@ def main(argv):
     O.engines = [
         W.ForceResetter(),
         W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
-        W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()],
-                          [W.Ip2_ViscElMat_ViscElMat_ViscElPhys()],
-                          [W.Law2_ScGeom_ViscElPhys_Basic()]),
+        W.InteractionLoop(
+            [W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()],
+            [W.Ip2_ViscElMat_ViscElMat_ViscElPhys()],
+            [W.Law2_ScGeom_ViscElPhys_Basic()],
+        ),
         W.NewtonIntegrator(damping=0.0, gravity=(0, 0, 0)),
     ]
     kp, sp = spec["kn_particle_N_m"], spec["ks_particle_N_m"]
@@ -66,13 +69,14 @@ def main(argv):
         kn, ks, kn_phys, ks_phys = measure(O, W, U, pmat, wmat, wall)
         other_n, other_s = (kw, sw) if wall else (kp, sp)
         result[name] = {
-            "kn_measured_N_m": kn, "ks_measured_N_m": ks,
-            "kn_phys_N_m": kn_phys, "ks_phys_N_m": ks_phys,
+            "kn_measured_N_m": kn,
+            "ks_measured_N_m": ks,
+            "kn_phys_N_m": kn_phys,
+            "ks_phys_N_m": ks_phys,
             "kn_series_rule_N_m": kp * other_n / (kp + other_n),
             "ks_series_rule_N_m": sp * other_s / (sp + other_s),
         }
-    result["materials"] = {"kn_particle_N_m": kp, "ks_particle_N_m": sp,
-                           "kn_wall_N_m": kw, "ks_wall_N_m": sw}
+    result["materials"] = {"kn_particle_N_m": kp, "ks_particle_N_m": sp, "kn_wall_N_m": kw, "ks_wall_N_m": sw}
     json.dump(result, sys.stdout, indent=2, sort_keys=True)
     sys.stdout.write("\n")
 

@@ -9,7 +9,8 @@ and the fill settles to the spec's tolerance against it (grains and walls as dur
 deposition: the source's materials). It slumps into the gap left at the wall, so a top-up
 layer (as a deposition's last, seed * 100 + n_layers + 1) is placed, settled and trimmed at
 cushion_m + H_m; then, as the last phase of a deposition, the particle density is rescaled so
-that the measured unit weight is gamma_target_kN_m3 and the fill settles again. Writes DIR2/state.yade.gz, DIR2/layers.npz and, last, DIR2/sample.json (the
+that the measured unit weight is gamma_target_kN_m3 and the fill settles again. Writes
+DIR2/state.yade.gz, DIR2/layers.npz and, last, DIR2/sample.json (the
 keys of deposit.py's, plus cut_from). Exit codes: 0 done, 2 refused spec or source, 3 run
 failed. One packing per seed then serves every width: one deposition at the widest b instead
 of one per width.
@@ -25,7 +26,9 @@ from pathlib import Path
 import _scene
 import deposit
 from _scene import STABLE, RunError, log
-from narrowbackfill.dem import analysis, runtime, spec as specmod
+
+from narrowbackfill.dem import analysis, runtime
+from narrowbackfill.dem import spec as specmod
 from narrowbackfill.scenes import CUT_KEYS  # the width, and the checkpoint interval (no effect)
 
 
@@ -45,12 +48,16 @@ def load_source(directory, spec):
     sample = json.loads(path.read_text())
     for key, value in spec.items():
         if key not in CUT_KEYS and sample["spec"].get(key) != value:
-            raise specmod.SpecError(f"source deposit {directory} differs from the cut in key '{key}' "
-                                    f"({sample['spec'].get(key)!r} against {value!r}); allowed: a deposit of the "
-                                    f"same spec but b_m")
+            raise specmod.SpecError(
+                f"source deposit {directory} differs from the cut in key '{key}' "
+                f"({sample['spec'].get(key)!r} against {value!r}); allowed: a deposit of the "
+                f"same spec but b_m"
+            )
     if not sample["b_m"] > spec["b_m"]:
-        raise specmod.SpecError(f"spec key 'b_m' = {spec['b_m']!r} is not narrower than the source deposit's "
-                                f"{sample['b_m']!r} m; allowed (4 radius_max_m, {sample['b_m']!r})")
+        raise specmod.SpecError(
+            f"spec key 'b_m' = {spec['b_m']!r} is not narrower than the source deposit's "
+            f"{sample['b_m']!r} m; allowed (4 radius_max_m, {sample['b_m']!r})"
+        )
     return sample
 
 
@@ -80,11 +87,20 @@ def main(argv):
         for body_id in doomed:
             O.bodies.erase(body_id)
         O.bodies[STABLE].state.pos = (b, 0.0, 0.0)
-        log(f"[cut] {source['b_m']:g} m -> {b:g} m: removed {len(doomed)} of {source['n_particles']} discs, "
-            f"stable wall moved to x = {b:g} m")
-        state = {"phase": "settle", "first_iter": O.iter, "phase_steps": [], "layer_counts": source["layer_counts"],
-                 "density_kg_m3": source["density_kg_m3"], "wall_clock_s": 0.0, "resumed": 0,
-                 "removed": len(doomed)}
+        log(
+            f"[cut] {source['b_m']:g} m -> {b:g} m: removed {len(doomed)} of {source['n_particles']} discs, "
+            f"stable wall moved to x = {b:g} m"
+        )
+        state = {
+            "phase": "settle",
+            "first_iter": O.iter,
+            "phase_steps": [],
+            "layer_counts": source["layer_counts"],
+            "density_kg_m3": source["density_kg_m3"],
+            "wall_clock_s": 0.0,
+            "resumed": 0,
+            "removed": len(doomed),
+        }
     else:
         state["resumed"] += 1
     layer_of = {key: value for key, value in layer_of.items() if key in {body.id for body in _scene.discs()}}
@@ -98,30 +114,38 @@ def main(argv):
 
     top = cushion + H
     if state["phase"] == "settle":
-        steps, unbalanced = deposit.settle(spec, spec["tolerance"], guard, checkpointer, progress, state,
-                                           "settle against the new wall", 0.0, elapsed)
-        state["phase_steps"].append({"phase": "cut settle", "steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced})
+        steps, unbalanced = deposit.settle(
+            spec, spec["tolerance"], guard, checkpointer, progress, state, "settle against the new wall", 0.0, elapsed
+        )
+        state["phase_steps"].append(
+            {"phase": "cut settle", "steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced}
+        )
         # The fill slumps into the gap the removed discs left at the new wall (about a radius over
         # the whole height): a top-up layer, as the last layer of a deposition, then the trim.
         surface = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
         state["slump_m"] = top - surface
         porosity_est = deposit.measured_porosity(spec, 0.0, surface - 2 * r_max)
         pmat, _ = _scene.material_ids()
-        added, cloud_top = deposit.generate_layer(spec, spec["n_layers"], top + 2.0 * r_max, state["density_kg_m3"],
-                                                  pmat, porosity_est, layer_of)
+        added, cloud_top = deposit.generate_layer(
+            spec, spec["n_layers"], top + 2.0 * r_max, state["density_kg_m3"], pmat, porosity_est, layer_of
+        )
         guard.y_max = max(guard.y_max, cloud_top + 4 * r_max)
         state.update({"phase": "top-up", "added": added, "layer_counts": [*state["layer_counts"], added]})
         guard.reset_energy()
-        log(f"[cut] settled top at {surface:.4g} m ({state['slump_m']:.3g} m below the fill top): "
-            f"top-up layer of {added} discs")
+        log(
+            f"[cut] settled top at {surface:.4g} m ({state['slump_m']:.3g} m below the fill top): "
+            f"top-up layer of {added} discs"
+        )
     if state["phase"] == "top-up":
-        steps, unbalanced = deposit.settle(spec, spec["tolerance"], guard, checkpointer, progress, state, "top-up",
-                                           0.33, elapsed)
+        steps, unbalanced = deposit.settle(
+            spec, spec["tolerance"], guard, checkpointer, progress, state, "top-up", 0.33, elapsed
+        )
         state["phase_steps"].append({"phase": "top-up", "steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced})
         reached = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
         if reached < top:
-            raise RunError(f"the cut fill reaches {reached:.4g} m after its top-up, below its top cushion_m + H_m "
-                           f"= {top:g} m")
+            raise RunError(
+                f"the cut fill reaches {reached:.4g} m after its top-up, below its top cushion_m + H_m = {top:g} m"
+            )
         doomed = [body.id for body in _scene.discs() if body.state.pos[1] > top]
         for body_id in doomed:
             O.bodies.erase(body_id)
@@ -137,16 +161,33 @@ def main(argv):
         guard.reset_energy()
         log(f"[cut] porosity {porosity:.4f} -> density {density:.1f} kg/m3")
     if state["phase"] == "rescale":
-        steps, unbalanced = deposit.settle(spec, spec["tolerance"], guard, checkpointer, progress, state, "rescale",
-                                           0.67, elapsed)
+        steps, unbalanced = deposit.settle(
+            spec, spec["tolerance"], guard, checkpointer, progress, state, "rescale", 0.67, elapsed
+        )
         state["phase_steps"].append({"phase": "rescale", "steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced})
         state["phase"] = "done"
-    deposit.save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed,
-                         extra={"cut_from": {"dir": str(Path(args.source).resolve()), "spec_hash": source["spec_hash"],
-                                             "b_m": source["b_m"], "n_particles": source["n_particles"],
-                                             "removed_discs": state["removed"], "slump_m": state["slump_m"],
-                                             "top_up_discs": state["added"], "trimmed_discs": state["trimmed"],
-                                             "steps": source["steps"]}})
+    deposit.save_deposit(
+        out,
+        spec,
+        spec_hash,
+        state,
+        layer_of,
+        wall_start,
+        elapsed,
+        extra={
+            "cut_from": {
+                "dir": str(Path(args.source).resolve()),
+                "spec_hash": source["spec_hash"],
+                "b_m": source["b_m"],
+                "n_particles": source["n_particles"],
+                "removed_discs": state["removed"],
+                "slump_m": state["slump_m"],
+                "top_up_discs": state["added"],
+                "trimmed_discs": state["trimmed"],
+                "steps": source["steps"],
+            }
+        },
+    )
     checkpointer.remove()
 
 

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 import time
 from pathlib import Path
 
 import _scene
 from _scene import BOTTOM, RETAINING, STABLE, RunError, log
-from narrowbackfill.dem import analysis, runtime, spec as specmod
+
+from narrowbackfill.dem import analysis, runtime
+from narrowbackfill.dem import spec as specmod
 
 
 def parse(argv):
@@ -52,22 +53,27 @@ def packing_arrays():
 def generate_layer(spec, k, top_target_m, density, pmat, porosity_est, layer_of):
     """Add the cloud of layer k (no overlaps, fixed seed). Returns the number of discs."""
     from yade._packSpheres import SpherePack
+
     r_min, r_max, b = spec["radius_min_m"], spec["radius_max_m"], spec["b_m"]
     ids, ys, rs = packing_arrays()
     existing_solid = sum(math.pi * r * r for r in rs)
     surface = max((y + r for y, r in zip(ys, rs)), default=0.0)
     need = b * top_target_m * (1.0 - porosity_est) - existing_solid
     num = max(1, int(round(need / (math.pi * analysis.mean_square_radius_uniform(r_min, r_max)))))
-    height = num * math.pi * analysis.mean_square_radius_uniform(r_min, r_max) / (
-        spec["cloud_solid_fraction"] * b)
+    height = num * math.pi * analysis.mean_square_radius_uniform(r_min, r_max) / (spec["cloud_solid_fraction"] * b)
     r_mean = 0.5 * (r_min + r_max)
     fuzz = (r_max - r_min) / (r_max + r_min)
     bottom = surface + 0.5 * r_max
-    for attempt in range(20):
+    for _attempt in range(20):
         pack = SpherePack()
-        placed = pack.makeCloud((1e-6 * b, bottom, 0.0), (b * (1 - 1e-6), bottom + height, 0.0),
-                                rMean=r_mean, rRelFuzz=fuzz, num=num,
-                                seed=spec["seed"] * 100 + k + 1)
+        placed = pack.makeCloud(
+            (1e-6 * b, bottom, 0.0),
+            (b * (1 - 1e-6), bottom + height, 0.0),
+            rMean=r_mean,
+            rRelFuzz=fuzz,
+            num=num,
+            seed=spec["seed"] * 100 + k + 1,
+        )
         if placed == num:
             break
         height *= 1.25
@@ -103,11 +109,12 @@ def settle(spec, tolerance, guard, checkpointer, progress, state, label, phase_f
         _scene.run_steps(every)
         guard.check(label)
         if O.iter >= spec["max_steps"]:
-            raise RunError(f"{label}: reached max_steps = {spec['max_steps']} before "
-                           f"equilibrium (unbalanced force {_scene.U.unbalancedForce():.3g})")
+            raise RunError(
+                f"{label}: reached max_steps = {spec['max_steps']} before "
+                f"equilibrium (unbalanced force {_scene.U.unbalancedForce():.3g})"
+            )
         unbalanced = _scene.U.unbalancedForce()
-        progress.update(phase_fraction, f"{label} step {O.iter} dt {O.dt:.3g}s "
-                                        f"unbalanced {unbalanced:.3g}")
+        progress.update(phase_fraction, f"{label} step {O.iter} dt {O.dt:.3g}s unbalanced {unbalanced:.3g}")
         if O.iter - start >= 2 * every and unbalanced <= tolerance:
             return O.iter - start, unbalanced
         if checkpointer.due():
@@ -129,26 +136,45 @@ def main(argv):
     wall_start = time.time()
     spec_hash = specmod.spec_hash(spec)
     checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
-    r_min, r_max, b, H, cushion = (spec["radius_min_m"], spec["radius_max_m"], spec["b_m"],
-                                   spec["H_m"], spec["cushion_m"])
+    r_min, r_max, b, H, cushion = (
+        spec["radius_min_m"],
+        spec["radius_max_m"],
+        spec["b_m"],
+        spec["H_m"],
+        spec["cushion_m"],
+    )
     tops = layer_targets(spec)
     programme = phases(spec)
     y_cap = 3.0 * (H + cushion) + 10 * r_max  # clouds stand up to ~2.5 layer heights high
 
     state = checkpointer.load()
-    resumed = state is not None
     if state is None:
         O.reset()
         _scene.fix_tags(spec_hash[:16])
         density = spec["density_nominal_kg_m3"]
         pmat, wmat = _scene.add_materials(spec, density, spec["mu_deposit"], 0.0)
         _scene.add_walls(b, wmat)
-        _scene.build_engines(pmat, wmat, spec["mu_deposit"], 0.0, spec["damping"],
-                             spec["dt_safety"], _scene.contact_dt_cap_s(spec, density, r_min))
+        _scene.build_engines(
+            pmat,
+            wmat,
+            spec["mu_deposit"],
+            0.0,
+            spec["damping"],
+            spec["dt_safety"],
+            _scene.contact_dt_cap_s(spec, density, r_min),
+        )
         O.dt = 0.5 * _scene.contact_dt_cap_s(spec, density, r_min)
-        state = {"phase": 0, "initialised": False, "layer_of": {}, "porosity_est":
-                 spec["porosity_guess"], "phase_steps": [], "layer_counts": [],
-                 "density_kg_m3": density, "wall_clock_s": 0.0, "resumed": 0}
+        state = {
+            "phase": 0,
+            "initialised": False,
+            "layer_of": {},
+            "porosity_est": spec["porosity_guess"],
+            "phase_steps": [],
+            "layer_counts": [],
+            "density_kg_m3": density,
+            "wall_clock_s": 0.0,
+            "resumed": 0,
+        }
     else:
         state["resumed"] += 1
     pmat, wmat = _scene.material_ids()
@@ -171,20 +197,25 @@ def main(argv):
                     ids, ys, rs = packing_arrays()
                     surface = min(max(y for y in ys), tops[k - 1])
                     state["porosity_est"] = measured_porosity(spec, 0.0, surface - 2 * r_max)
-                count, cloud_top = generate_layer(spec, k, tops[k], state["density_kg_m3"], pmat,
-                                                  state["porosity_est"], layer_of)
+                count, cloud_top = generate_layer(
+                    spec, k, tops[k], state["density_kg_m3"], pmat, state["porosity_est"], layer_of
+                )
                 state["layer_counts"].append(count)
                 guard.y_max = max(guard.y_max, cloud_top + 4 * r_max)
-                log(f"[deposit] {label}: {count} discs, cloud up to {cloud_top:.3f} m, "
-                    f"porosity estimate {state['porosity_est']:.4f}")
+                log(
+                    f"[deposit] {label}: {count} discs, cloud up to {cloud_top:.3f} m, "
+                    f"porosity estimate {state['porosity_est']:.4f}"
+                )
             elif kind == "trim":
                 top = cushion + H
                 reached = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
                 if reached < top:  # layers sized from a packing that kept settling afterwards
-                    raise RunError(f"the settled fill reaches {reached:.4g} m, below its top "
-                                   f"cushion_m + H_m = {top:g} m: the layers were sized from a "
-                                   f"packing that was not settled; lower layer_tolerance "
-                                   f"(now {spec['layer_tolerance']})")
+                    raise RunError(
+                        f"the settled fill reaches {reached:.4g} m, below its top "
+                        f"cushion_m + H_m = {top:g} m: the layers were sized from a "
+                        f"packing that was not settled; lower layer_tolerance "
+                        f"(now {spec['layer_tolerance']})"
+                    )
                 doomed = [body.id for body in _scene.discs() if body.state.pos[1] > top]
                 for body_id in doomed:
                     O.bodies.erase(body_id)
@@ -205,19 +236,22 @@ def main(argv):
                 O.materials[wmat].density = density
                 state["density_kg_m3"] = density
                 state["porosity_before_rescale"] = porosity
-                log(f"[deposit] cushion: fixed {fixed} discs below {cushion:g} m; porosity "
-                    f"{porosity:.4f} -> density {density:.1f} kg/m3")
+                log(
+                    f"[deposit] cushion: fixed {fixed} discs below {cushion:g} m; porosity "
+                    f"{porosity:.4f} -> density {density:.1f} kg/m3"
+                )
             state["initialised"] = True
             state["layer_of"] = {str(key): value for key, value in layer_of.items()}
             guard.reset_energy()
-        steps, unbalanced = settle(spec, phase_tolerance(spec, kind, k), guard, checkpointer,
-                                   progress, state, label, fraction, elapsed)
-        state["phase_steps"].append({"phase": label, "steps": steps, "dt_s": O.dt,
-                                     "unbalanced_force": unbalanced})
+        steps, unbalanced = settle(
+            spec, phase_tolerance(spec, kind, k), guard, checkpointer, progress, state, label, fraction, elapsed
+        )
+        state["phase_steps"].append({"phase": label, "steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced})
         state["phase"] += 1
         state["initialised"] = False
-        progress.update((state["phase"]) / len(programme),
-                        f"{label} settled in {steps} steps, unbalanced {unbalanced:.3g}")
+        progress.update(
+            (state["phase"]) / len(programme), f"{label} settled in {steps} steps, unbalanced {unbalanced:.3g}"
+        )
 
     save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed)
     checkpointer.remove()
@@ -230,13 +264,19 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
     O = _scene.O
     import numpy as np
 
-    r_min, r_max, b, H, cushion = (spec["radius_min_m"], spec["radius_max_m"], spec["b_m"],
-                                   spec["H_m"], spec["cushion_m"])
+    r_min, r_max, b, H, cushion = (
+        spec["radius_min_m"],
+        spec["radius_max_m"],
+        spec["b_m"],
+        spec["H_m"],
+        spec["cushion_m"],
+    )
     ids, ys, rs = packing_arrays()
     porosity = measured_porosity(spec, cushion, cushion + H)
     interior_low, interior_high = cushion + 2 * r_max, cushion + H - 2 * r_max
-    porosity_interior = (measured_porosity(spec, interior_low, interior_high)
-                         if interior_high > interior_low else porosity)
+    porosity_interior = (
+        measured_porosity(spec, interior_low, interior_high) if interior_high > interior_low else porosity
+    )
     density = state["density_kg_m3"]
     gamma = analysis.unit_weight_kN_m3(density, porosity)
     fixed = np.array([not O.bodies[i].dynamic for i in ids])
@@ -246,9 +286,13 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
     steps_total = O.iter - state.get("first_iter", 0)
 
     _scene.save_state_atomic(out / "state.yade.gz")
-    runtime.atomic_save_npz(out / "layers.npz", id=np.array(ids, dtype=np.int64),
-                            layer=np.array([layer_of.get(i, -1) for i in ids], dtype=np.int64),
-                            radius=np.array(rs), fixed=fixed)
+    runtime.atomic_save_npz(
+        out / "layers.npz",
+        id=np.array(ids, dtype=np.int64),
+        layer=np.array([layer_of.get(i, -1) for i in ids], dtype=np.int64),
+        radius=np.array(rs),
+        fixed=fixed,
+    )
     sample = {
         "complete": True,
         "stage": "deposit",
@@ -263,7 +307,7 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
         "gamma_kN_m3": gamma,
         "gamma_target_kN_m3": spec["gamma_target_kN_m3"],
         "gamma_definition": "particle density x g x (1 - porosity) of the full-width strip "
-                            "from the cushion top to the fill top (cushion_m .. cushion_m + H_m)",
+        "from the cushion top to the fill top (cushion_m .. cushion_m + H_m)",
         "porosity": porosity,
         "porosity_before_rescale": state["porosity_before_rescale"],
         "porosity_interior": porosity_interior,
@@ -272,8 +316,11 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
         "density_nominal_kg_m3": spec["density_nominal_kg_m3"],
         "fill_top_m": cushion + H,
         "highest_disc_top_m": float(np.max(y + np.array(rs))),
-        "b_m": b, "H_m": H, "cushion_m": cushion,
-        "radius_min_m": r_min, "radius_max_m": r_max,
+        "b_m": b,
+        "H_m": H,
+        "cushion_m": cushion,
+        "radius_min_m": r_min,
+        "radius_max_m": r_max,
         "wall_ids": {"bottom": BOTTOM, "retaining": RETAINING, "stable": STABLE},
         "steps": steps_total,
         "phase_steps": state["phase_steps"],
@@ -282,15 +329,19 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
         "n_contacts": O.interactions.countReal(),
         "state_digest": _scene.state_digest(),
         **(extra or {}),
-        "timing": {"wall_clock_s": wall_clock,
-                   "particle_steps_per_s": len(ids) * steps_total / max(wall_clock, 1e-9),
-                   "resumed": state["resumed"],
-                   "total_wall_clock_s_this_run": time.time() - wall_start},
+        "timing": {
+            "wall_clock_s": wall_clock,
+            "particle_steps_per_s": len(ids) * steps_total / max(wall_clock, 1e-9),
+            "resumed": state["resumed"],
+            "total_wall_clock_s_this_run": time.time() - wall_start,
+        },
     }
     runtime.atomic_write_json(out / "sample.json", sample)  # completion marker, last
-    log(f"[deposit] done: {len(ids)} discs ({sample['n_cushion']} cushion), porosity "
+    log(
+        f"[deposit] done: {len(ids)} discs ({sample['n_cushion']} cushion), porosity "
         f"{porosity:.4f}, gamma {gamma:.3f} kN/m3, {steps_total} steps, "
-        f"{runtime.format_duration(wall_clock)}")
+        f"{runtime.format_duration(wall_clock)}"
+    )
 
 
 if __name__ == "__main__":

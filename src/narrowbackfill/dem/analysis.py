@@ -17,6 +17,7 @@ G_M_S2 = 9.81  # gravity used by the DEM stages (paper: 9.81 m/s2)
 
 # --- discs and packings ---------------------------------------------------------------
 
+
 def disc_mass_kg(density_kg_m3, radius_m):
     """Mass of a disc of 1 m thickness: rho pi r^2 (kg)."""
     return density_kg_m3 * math.pi * np.square(radius_m)
@@ -29,7 +30,7 @@ def disc_inertia_kg_m2(mass_kg, radius_m):
 
 def mean_square_radius_uniform(r_min_m: float, r_max_m: float) -> float:
     """E[r^2] (m2) of radii uniform in [r_min, r_max]: (a^2 + a b + b^2) / 3."""
-    return (r_min_m ** 2 + r_min_m * r_max_m + r_max_m ** 2) / 3.0
+    return (r_min_m**2 + r_min_m * r_max_m + r_max_m**2) / 3.0
 
 
 def layer_particle_count(width_m, height_m, porosity, r_min_m, r_max_m) -> int:
@@ -50,8 +51,9 @@ def disc_area_below(y_centre_m, radius_m, level_m):
 
 def disc_area_in_strip(y_centre_m, radius_m, y_low_m, y_high_m) -> float:
     """Total disc area (m2 per m thickness) between the horizontal lines y_low < y_high."""
-    return float(np.sum(disc_area_below(y_centre_m, radius_m, y_high_m)
-                        - disc_area_below(y_centre_m, radius_m, y_low_m)))
+    return float(
+        np.sum(disc_area_below(y_centre_m, radius_m, y_high_m) - disc_area_below(y_centre_m, radius_m, y_low_m))
+    )
 
 
 def porosity_in_strip(y_centre_m, radius_m, width_m, y_low_m, y_high_m) -> float:
@@ -76,13 +78,13 @@ def density_for_unit_weight(gamma_kN_m3: float, porosity: float, g_m_s2: float =
 
 # --- wall forces ----------------------------------------------------------------------
 
+
 def zone_edges_depth_m(H_m: float, n_zones: int) -> np.ndarray:
     """Depths (m below the fill top) of the n_zones + 1 zone edges, zone 0 at the top."""
     return np.linspace(0.0, H_m, n_zones + 1)
 
 
-def bin_wall_forces(contact_y_m, normal_N, shear_N, fill_base_m: float, H_m: float,
-                    n_zones: int) -> dict:
+def bin_wall_forces(contact_y_m, normal_N, shear_N, fill_base_m: float, H_m: float, n_zones: int) -> dict:
     """Bin one wall's contact forces into n_zones equal zones over the fill height.
 
     contact_y_m: contact point heights above the bottom (m); normal_N / shear_N: the force
@@ -178,8 +180,9 @@ def trailing_mean(displacement_m, force, window_m: float) -> np.ndarray:
     return out
 
 
-def detect_plateau(displacement_m, force, total_displacement_m: float,
-                   window_fraction: float, rel_change: float) -> dict:
+def detect_plateau(
+    displacement_m, force, total_displacement_m: float, window_fraction: float, rel_change: float
+) -> dict:
     """Active-plateau test of a force-displacement history (see PLATEAU_CRITERION)."""
     d = np.asarray(displacement_m, dtype=float)
     window = window_fraction * total_displacement_m

@@ -16,8 +16,8 @@ import numpy as np
 
 from ..io import atomic_path
 
-
 # --- progress -------------------------------------------------------------------------
+
 
 def format_duration(seconds) -> str:
     """'12.3s', '4m05s', '1h02m03s'; '?' for an unknown (nan/inf/negative) duration."""
@@ -43,8 +43,10 @@ def eta_seconds(fraction_done: float, elapsed_s: float) -> float:
 def progress_line(phase: str, fraction_done: float, elapsed_s: float, detail: str = "") -> str:
     """One progress line: phase, percent done, elapsed time, ETA and a free detail."""
     pct = 100.0 * min(max(fraction_done, 0.0), 1.0)
-    text = (f"[{phase}] {pct:5.1f}% elapsed {format_duration(elapsed_s)} "
-            f"ETA {format_duration(eta_seconds(fraction_done, elapsed_s))}")
+    text = (
+        f"[{phase}] {pct:5.1f}% elapsed {format_duration(elapsed_s)} "
+        f"ETA {format_duration(eta_seconds(fraction_done, elapsed_s))}"
+    )
     return f"{text} {detail}".rstrip()
 
 
@@ -75,6 +77,7 @@ class Progress:
 
 
 # --- atomic writes --------------------------------------------------------------------
+
 
 def _atomic(path, write_bytes):
     with atomic_path(path) as temporary:
