@@ -301,12 +301,16 @@ def strain_rate_of(spec: Mapping) -> float:
     if spec.get("strain_rate_1_s") is not None:
         return float(spec["strain_rate_1_s"])
     d = spec["radius_min_m"] + spec["radius_max_m"]
-    return float(spec["inertial_number"]) / (d * math.sqrt(spec["density_kg_m3"] / (spec["confining_kPa"] * 1000.0)))
+    return float(
+        _analysis.rate_for_inertial_number(
+            float(spec["inertial_number"]), d, spec["density_kg_m3"], spec["confining_kPa"]
+        )
+    )
 
 
 def inertial_number(strain_rate_1_s, d_m, density_kg_m3, p_kPa) -> float:
-    """I = strain_rate x d x sqrt(rho / p), p in kPa."""
-    return float(strain_rate_1_s) * d_m * math.sqrt(density_kg_m3 / (p_kPa * 1000.0))
+    """I = strain_rate x d x sqrt(rho / p), p in kPa (dem.analysis.inertial_number_of_rate)."""
+    return float(_analysis.inertial_number_of_rate(float(strain_rate_1_s), d_m, density_kg_m3, p_kPa))
 
 
 # --- one test: peak and residual ------------------------------------------------------

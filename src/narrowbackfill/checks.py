@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import classic
+from . import analytic, classic
 from .ensemble import interval_verdict, t_quantile
 from .methods import get_method
 
@@ -56,7 +56,7 @@ def reproduce(check: dict) -> float:
     quantity = check["quantity"]
     p = _broadcast(check["parameters"])
     if quantity == "min_width_rankine":
-        values = classic.full_wedge_width(p["H"], 45.0 + p["phi"] / 2.0)
+        values = classic.full_wedge_width(p["H"], analytic.slip_angle_deg(p["phi"]))
     elif quantity == "min_width_coulomb":
         values = classic.full_wedge_width(p["H"], classic.coulomb_slip_angle_deg(p["phi"], p["delta"]))
     else:
@@ -154,7 +154,7 @@ def _stats(row, column: str) -> dict:
     return {key: float(row[f"{column}_{key}"]) for key in ("mean", "low", "high")} | {"n": int(row[f"{column}_n"])}
 
 
-def slip_checks(ensemble, scene_phi: dict, width_scenes, tolerance_deg: float = 3.0) -> list[dict]:
+def slip_checks(ensemble, scene_phi: dict, width_scenes, tolerance_deg: float) -> list[dict]:
     """Reported checks of the DEM slip angle against theta = 45 + phi/2 (equation 3), one per scene
     and stop, on the seed ensemble (ensemble.scene_ensemble: theta over the seeds with a surface or
     a band, how many of each); and per stop the slope of theta against b over the scenes of Figure

@@ -8,7 +8,6 @@ is allowed.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import jsonschema
@@ -181,27 +180,26 @@ QUASI_STATIC_I = 1.0e-3
 # stress profile, no slip surface to resolve (min_particles_across keeps the default and smoke
 # levels above it by shrinking the radii; the paper level keeps its radii and is refused).
 MIN_DIAMETERS_ACROSS = 5.0
-GRAVITY_M_S2 = 9.81
 
 
 def estimated_particles(deposit: dict) -> float:
-    """Disc count of a deposit spec: the fill and cushion area at the porosity guess over the
-    mean disc area (radii uniform between radius_min_m and radius_max_m)."""
-    from .dem import analysis
+    """Disc count of a deposit spec, as the job resources estimate it (resources.deposit_particles:
+    the fill and cushion area at the deposits' measured solid fraction over the mean disc area)."""
+    from . import resources
 
-    mean_area = math.pi * analysis.mean_square_radius_uniform(deposit["radius_min_m"], deposit["radius_max_m"])
-    area = deposit["b_m"] * (deposit["H_m"] + deposit["cushion_m"])
-    return area * (1.0 - deposit.get("porosity_guess", 0.18)) / mean_area
+    return float(resources.deposit_particles(deposit))
 
 
 def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float) -> float:
     """Inertial number of a wall run before the deposit exists: the level's, or that of its
-    wall_speed with the particle density gamma / (g (1 - porosity guess)) and p = gamma H / 2."""
+    wall_speed with the particle density of the deposits' measured solid fraction
+    (resources.fill_density) and p = gamma H / 2."""
     if level.get("inertial_number") is not None:
         return float(level["inertial_number"])
+    from . import resources
     from .dem import analysis
 
-    density = gamma_kN_m3 * 1000.0 / (GRAVITY_M_S2 * (1.0 - deposit.get("porosity_guess", 0.18)))
+    density = resources.fill_density(gamma_kN_m3)
     return float(
         analysis.inertial_number(
             level["wall_speed"],

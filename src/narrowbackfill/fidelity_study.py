@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from . import classic
 from .dem_cost import deposit_particle_steps, run_particle_steps
 
 PREFIX = "study-"
@@ -163,8 +164,8 @@ def run_row(meta: dict, sample: dict, slip: dict | None, profile: pd.DataFrame, 
 
 
 def rankine_sigma_x_kPa(z_m, gamma_kN_m3: float, phi_deg: float):
-    """Rankine's active sigma_x = K_a gamma z, K_a = tan^2(45 - phi/2)."""
-    return np.tan(np.radians(45.0 - 0.5 * phi_deg)) ** 2 * gamma_kN_m3 * np.asarray(z_m, dtype=float)
+    """Rankine's active sigma_x = K_a gamma z (kPa; z in m, gamma in kN/m3, phi in deg)."""
+    return classic.rankine_coefficient(phi_deg) * gamma_kN_m3 * np.asarray(z_m, dtype=float)
 
 
 def _rms(values, axis=-1):

@@ -55,7 +55,6 @@ import math
 from . import biaxial
 from .dem import analysis
 
-G = 9.81  # m/s2
 DEPOSIT_SOLID_FRACTION = 0.758
 BIAXIAL_FILL_FRACTION = 0.82
 BIAXIAL_DENSITY_KG_M3 = biaxial.BIAXIAL["density_kg_m3"].default  # the biaxial spec's default
@@ -104,7 +103,7 @@ def biaxial_particles(spec: dict) -> int:
 
 def fill_density(gamma_kN_m3: float) -> float:
     """Particle density (kg/m3) that gives the unit weight gamma at the deposit's solid fraction."""
-    return gamma_kN_m3 * 1000.0 / (G * DEPOSIT_SOLID_FRACTION)
+    return gamma_kN_m3 * 1000.0 / (analysis.G_M_S2 * DEPOSIT_SOLID_FRACTION)
 
 
 def time_step(radius_min_m: float, density_kg_m3: float, kn_N_m: float, dt_safety: float) -> float:
@@ -124,10 +123,16 @@ def wall_speed(deposit: dict, settings: dict) -> float:
     I = (v / b) d sqrt(rho / p) at p = gamma H / 2 (scenes.translate_spec)."""
     if settings.get("wall_speed") is not None:
         return settings["wall_speed"]
-    diameter = deposit["radius_min_m"] + deposit["radius_max_m"]
     gamma = deposit["gamma_target_kN_m3"]
-    pressure_pa = 0.5 * gamma * deposit["H_m"] * 1000.0
-    return settings["inertial_number"] * deposit["b_m"] / (diameter * math.sqrt(fill_density(gamma) / pressure_pa))
+    return float(
+        analysis.speed_for_inertial_number(
+            settings["inertial_number"],
+            deposit["b_m"],
+            deposit["radius_min_m"] + deposit["radius_max_m"],
+            fill_density(gamma),
+            0.5 * gamma * deposit["H_m"],
+        )
+    )
 
 
 def translate_steps(deposit: dict, settings: dict) -> int:

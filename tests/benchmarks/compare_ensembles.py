@@ -2,11 +2,14 @@
 the fidelity study's noise floors: is a lever (another deposition route, wall speed, ...) within
 the seed scatter of the route it would replace?
 
-    .venv/bin/python tests/benchmarks/compare_ensembles.py REFERENCE_ENSEMBLE.csv OTHER_ENSEMBLE.csv
+    .venv/bin/python tests/benchmarks/compare_ensembles.py REFERENCE OTHER
         [--stops plateau paper] [--scenes b2_phi30 b5_phi30 ...]
 
-Reads two results/dem/{fidelity}/ensemble.csv files (per scene and stop: means, standard
-deviations, n). For relaxed E_h, h0/H, theta, the mobilised wall friction and the porosity it
+REFERENCE and OTHER are results/dem/{fidelity}/ensemble.csv files (per scene and stop: means,
+standard deviations, n), or results/dem/{fidelity} folders whose ensembles are computed here from
+the wall runs found under scenes/ (with narrowbackfill.ensemble, as the dem_ensemble rule does),
+so that a lever can be measured on a few scenes without building the whole default target.
+For relaxed E_h, h0/H, theta, the mobilised wall friction and the porosity it
 prints the difference of the means, the noise floor (Welch's standard error of that difference,
 narrowbackfill.fidelity_study.noise_floor) and the difference in floors; a scene agrees when every
 difference is within NOISE_K floors and below what the figures resolve (FIGURES_FRAC of E_h,
@@ -16,10 +19,14 @@ FIGURES_H0 of h0/H, FIGURES_THETA_DEG of theta), the study's rule for the figure
 from __future__ import annotations
 
 import argparse
+import json
 import math
+from pathlib import Path
 
 import pandas as pd
 
+from narrowbackfill.dem_summary import COLUMNS, summary_row
+from narrowbackfill.ensemble import scene_ensemble
 from narrowbackfill.fidelity_study import FIGURES_FRAC, FIGURES_H0, FIGURES_THETA_DEG, NOISE_K, noise_floor
 
 QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute, or a fraction of the reference)
@@ -71,6 +78,25 @@ def compare(reference: pd.DataFrame, other: pd.DataFrame, scenes, stops) -> list
     return rows
 
 
+def ensemble_of(source: str, scenes) -> pd.DataFrame:
+    """The ensemble table of an ensemble.csv, or of the complete wall runs (slip.json written) of
+    the scenes (all when None) under a results/dem/{fidelity} folder."""
+    path = Path(source)
+    if path.is_file():
+        return pd.read_csv(path)
+    rows, slips = [], {}
+    for slip_path in sorted(path.glob("scenes/*/seed*/*/slip.json")):
+        run = slip_path.parent
+        scene, seed, stop = run.parent.parent.name, int(run.parent.name.removeprefix("seed")), run.name
+        if scenes and scene not in scenes:
+            continue
+        rows.append(summary_row(json.loads((run / "meta.json").read_text()), scene, seed, stop))
+        slips[(scene, seed, stop)] = json.loads(slip_path.read_text())
+    if not rows:
+        raise SystemExit(f"no complete wall runs under {path}/scenes")
+    return scene_ensemble(pd.DataFrame(rows, columns=COLUMNS), slips)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("reference")
@@ -78,7 +104,8 @@ def main():
     parser.add_argument("--stops", nargs="+", default=["plateau", "paper"])
     parser.add_argument("--scenes", nargs="*")
     args = parser.parse_args()
-    rows = compare(pd.read_csv(args.reference), pd.read_csv(args.other), args.scenes, args.stops)
+    reference, other = ensemble_of(args.reference, args.scenes), ensemble_of(args.other, args.scenes)
+    rows = compare(reference, other, args.scenes, args.stops)
     labels = [label for label, _ in QUANTITIES.values()]
     print(f"reference {args.reference}; other {args.other}; cells: reference -> other (difference, in noise floors)")
     print("| Scene | Stop | " + " | ".join(labels) + " | within 2 floors and the figures' resolution |")

@@ -215,13 +215,26 @@ INERTIAL_NUMBER_DEFINITION = (
 )
 
 
+# The one home of the inertial number I = gamma_dot d sqrt(rho / p) and its inverses: the wall run's
+# shear rate is v / b, the biaxial test's its axial strain rate (narrowbackfill.biaxial).
+def inertial_number_of_rate(rate_1_s, diameter_m, density_kg_m3, pressure_kPa):
+    """Inertial number I = gamma_dot d sqrt(rho / p) of a shear rate (1/s); p in kPa, converted to Pa."""
+    return rate_1_s * diameter_m * np.sqrt(density_kg_m3 / (pressure_kPa * 1000.0))
+
+
+def rate_for_inertial_number(inertial, diameter_m, density_kg_m3, pressure_kPa):
+    """Shear rate (1/s) at which the inertial number equals the given value."""
+    return inertial / (diameter_m * np.sqrt(density_kg_m3 / (pressure_kPa * 1000.0)))
+
+
 def inertial_number(speed_m_s, width_m, diameter_m, density_kg_m3, pressure_kPa):
-    """Inertial number I = (v / b) d sqrt(rho / p) (p in kPa, converted to Pa)."""
-    return (speed_m_s / width_m) * diameter_m * np.sqrt(density_kg_m3 / (pressure_kPa * 1000.0))
+    """Inertial number of a wall run, I = (v / b) d sqrt(rho / p) (p in kPa)."""
+    return inertial_number_of_rate(speed_m_s / width_m, diameter_m, density_kg_m3, pressure_kPa)
 
 
 def speed_for_inertial_number(inertial, width_m, diameter_m, density_kg_m3, pressure_kPa):
     """Wall speed (m/s) at which the inertial number equals the given value."""
+    # Written out rather than as rate x b: the same rounding as the runs built before the refactor.
     return inertial * width_m / (diameter_m * np.sqrt(density_kg_m3 / (pressure_kPa * 1000.0)))
 
 
