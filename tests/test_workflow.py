@@ -10,27 +10,12 @@ import pandas as pd
 import pytest
 import yaml
 
+from narrowbackfill import figures
+
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-FIGURES = (
-    "fig02",
-    "fig03",
-    "fig04",
-    "fig05",
-    "fig05b",
-    "fig06",
-    "fig06b",
-    "fig07",
-    "fig08",
-    "fig09",
-    "fig10",
-    "fig11",
-    "fig12",
-    "fig13",
-    "fig14",
-    "figS1",
-    "figS2",
-)
+# The report's figures, from the registry (tests/test_figures.py checks the registry itself).
+FIGURES = tuple(figures.report_figures(yaml.safe_load((ROOT / "config/config.yaml").read_text())["analytic"]["cases"]))
 PROJECT_FILES = ("Snakefile", "config", "workflow", "profiles", "notebooks", "report", "src", "environment.lock")
 
 pytestmark = pytest.mark.workflow

@@ -1,7 +1,7 @@
 # Helpers shared by the rules: config validation, the figure registry, input functions.
 from pathlib import Path
 
-from narrowbackfill import calibration, fidelity_study, scenes
+from narrowbackfill import calibration, fidelity_study, figures, scenes
 from narrowbackfill.config import ConfigError, validate_config
 
 try:
@@ -74,36 +74,13 @@ CALIBRATION_ENGINE_SOURCES = sorted(
 CALIBRATION = canonical(config["calibration"])
 DEM_STOPS = sorted(DEM["loading"]["stops"])
 SLIP = canonical(config["slip"])
-SWEEP_FIGURES = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
-CASE_FIGURES = {f"fig{case['figure']:02d}": name for name, case in ANALYTIC["cases"].items()}
-# Figures 5 and 6 at the paper's stop, and again (b) at the plateau stop.
-FIELD_FIGURES = {
-    "fig05": ("width_scenes", "paper"),
-    "fig05b": ("width_scenes", "plateau"),
-    "fig06": ("phi_scenes", "paper"),
-    "fig06b": ("phi_scenes", "plateau"),
-}
-# Figures 7 and 8: the free-body diagrams, drawn for the study case.
-SCHEMATIC_FIGURES = {"fig07": "notebooks/fig_arching_element.ipynb", "fig08": "notebooks/fig_trapezoid.ipynb"}
-FIGURES = sorted(
-    [
-        *CASE_FIGURES,
-        *SWEEP_FIGURES,
-        *FIELD_FIGURES,
-        *SCHEMATIC_FIGURES,
-        "fig02",
-        "fig03",
-        "fig04",
-        "fig14",
-        "figS1",
-        "figS2",
-    ]
-)
-
+# The figures (the registry, narrowbackfill.figures): the report's and the study's.
+FIGURE_REGISTRY = figures.registry(ANALYTIC["cases"])
+FIGURES = figures.report_figures(ANALYTIC["cases"])
 
 wildcard_constraints:
     case="|".join(ANALYTIC["cases"]),
-    sweep="|".join(SWEEP_FIGURES.values()),
+    sweep="|".join(figures.SWEEPS.values()),
     parameter="phi|delta",
     figure="fig[0-9][0-9]b?|figS[0-9]+|figStudy",
     fidelity="|".join(FIDELITIES),
@@ -133,124 +110,52 @@ def measured_points(case):
     return [str(path)] if path.exists() else []
 
 
+def figure_input(what, figure):
+    """The path (or list of paths) of one input of a registry entry (narrowbackfill.figures)."""
+    if isinstance(what, figures.File):
+        return what.template.format(fidelity=FIDELITY)
+    if isinstance(what, figures.SceneFile):
+        return f"{first_run(DEM['figures'][what.scene_key], what.stop)}/{what.name}"
+    if isinstance(what, figures.GroupFiles):
+        return [f"{first_run(scene, what.stop)}/{what.name}" for scene in DEM["figures"][what.group_key]]
+    if isinstance(what, figures.EveryRunFiles):
+        return [f"{first_run(scene, stop)}/{what.name}" for scene in DEM["scenes"] for stop in DEM_STOPS]
+    if isinstance(what, figures.BiaxialFiles):
+        return [f"results/calibration/biaxial/{FIDELITY}/{test}/{what.name}" for test in biaxial_tests()]
+    if isinstance(what, figures.Measured):
+        return measured_points(figure.measured)
+    raise TypeError(f"figure input {what!r} is not a kind the workflow resolves")
+
+
+def figure_parameter(what):
+    """The value of one parameter of a registry entry."""
+    if isinstance(what, figures.Config):
+        return figures.look_up(config, what.path)
+    if isinstance(what, figures.GroupScenes):
+        return " ".join(DEM["figures"][what.group_key])
+    if isinstance(what, figures.EveryRunLabels):
+        return " ".join(f"{scene}/{scene_seeds(scene)[0]}/{stop}" for scene in DEM["scenes"] for stop in DEM_STOPS)
+    return what
+
+
 def figure_inputs(wildcards):
-    figure = wildcards.figure
-    if figure in CASE_FIGURES:
-        case = CASE_FIGURES[figure]
-        return {
-            "notebook": "notebooks/fig_case.ipynb",
-            "profiles": f"results/analytic/cases/{case}_profiles.csv",
-            "resultants": f"results/analytic/cases/{case}_resultants.csv",
-            "measured": measured_points(case),
-        }
-    if figure in SWEEP_FIGURES:
-        return {
-            "notebook": "notebooks/fig_sweep.ipynb",
-            "sweep": f"results/analytic/sweeps/{SWEEP_FIGURES[figure]}.csv",
-        }
-    if figure in SCHEMATIC_FIGURES:
-        return {"notebook": SCHEMATIC_FIGURES[figure], "schematic": "results/analytic/schematic.json"}
-    if figure == "fig14":
-        return {
-            "notebook": "notebooks/fig_location.ipynb",
-            "phi": "results/analytic/location/phi.csv",
-            "delta": "results/analytic/location/delta.csv",
-            "paper": "config/paper.yaml",
-        }
-    if figure == "fig02":
-        run = first_run(DEM["figures"]["model_scene"], "paper")
-        return {"notebook": "notebooks/fig_dem_model.ipynb", "field": f"{run}/field.npz", "meta": f"{run}/meta.json"}
-    if figure == "fig04":
-        scene = DEM["figures"]["profile_scene"]
-        return {
-            "notebook": "notebooks/fig_dem_profile.ipynb",
-            "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
-            "ensemble_profiles": f"results/dem/{FIDELITY}/ensemble_profiles.csv",
-            "meta": f"{first_run(scene, 'paper')}/meta.json",
-            "measured": measured_points("fig04"),
-        }
-    if figure == "fig03":
-        folders = [f"results/calibration/biaxial/{FIDELITY}/{test}" for test in biaxial_tests()]
-        return {
-            "notebook": "notebooks/fig_calibration.ipynb",
-            "curves": [f"{folder}/curve.csv" for folder in folders],
-            "metas": [f"{folder}/meta.json" for folder in folders],
-            "table": f"results/calibration/{FIDELITY}/phi_of_mu.csv",
-            "paper": "config/paper.yaml",
-        }
-    if figure in FIELD_FIGURES:
-        group, stop = FIELD_FIGURES[figure]
-        folders = [first_run(scene, stop) for scene in DEM["figures"][group]]
-        return {
-            "notebook": "notebooks/fig_dem_fields.ipynb",
-            "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
-            "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
-            "fields": [f"{folder}/field.npz" for folder in folders],
-            "metas": [f"{folder}/meta.json" for folder in folders],
-            "slips": [f"{folder}/slip.json" for folder in folders],
-        }
-    if figure == "figS2":
-        return {
-            "notebook": "notebooks/fig_dem_theory.ipynb",
-            "angles": f"results/dem/{FIDELITY}/scene_angles.csv",
-            "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
-            "ensemble_profiles": f"results/dem/{FIDELITY}/ensemble_profiles.csv",
-        }
-    if figure == "figStudy":
-        return {
-            "notebook": "notebooks/fig_study.ipynb",
-            "table": "results/study/table.csv",
-            "points": "results/study/points.csv",
-        }
-    if figure == "figS1":
-        return {
-            "notebook": "notebooks/fig_dem_history.ipynb",
-            "summary": f"results/dem/{FIDELITY}/summary.csv",
-            "histories": [f"{first_run(scene, stop)}/history.csv" for scene in DEM["scenes"] for stop in DEM_STOPS],
-        }
-    raise ValueError(f"figure = {figure!r} is not one of {', '.join(FIGURES)}")
+    if wildcards.figure not in FIGURE_REGISTRY:
+        raise ValueError(f"figure = {wildcards.figure!r} is not one of {', '.join(FIGURE_REGISTRY)}")
+    figure = FIGURE_REGISTRY[wildcards.figure]
+    return {"notebook": figure.notebook_path, **{name: figure_input(what, figure) for name, what in figure.inputs.items()}}
 
 
 def figure_parameters(wildcards, input, output):
-    """Papermill parameters of a figure notebook (strings, numbers and booleans)."""
+    """Papermill parameters of a figure notebook (strings, numbers and booleans): its inputs'
+    paths (lists space-separated; measured points "" when none), its parameters, its outputs."""
     parameters = {
         name: " ".join(map(str, path)) if isinstance(path, list) else str(path)
         for name, path in input.items()
         if name != "notebook"
     }
+    figure = FIGURE_REGISTRY[wildcards.figure]
+    parameters.update({name: figure_parameter(what) for name, what in figure.parameters.items()})
     parameters.update(figure=wildcards.figure, png=output.png, pdf=output.pdf, csv=output.csv)
-    if "measured" in input.keys():
-        parameters["measured"] = str(input.measured) if input.measured else ""
-    if wildcards.figure in FIELD_FIGURES:
-        group, stop = FIELD_FIGURES[wildcards.figure]
-        scenes_shown = DEM["figures"][group]
-        for name in ("fields", "metas", "slips"):
-            parameters.pop(name)
-        parameters.update(
-            runs=" ".join(first_run(scene, stop) for scene in scenes_shown),
-            labels=" ".join(scenes_shown),
-            stop=stop,
-            summary="phi" if group == "phi_scenes" else "b",
-        )
-    if wildcards.figure == "figS2":
-        parameters.update(scenes=" ".join(DEM["figures"]["width_scenes"]))
-    if wildcards.figure == "fig04":
-        parameters.update(scene=DEM["figures"]["profile_scene"])
-    if wildcards.figure == "figS1":
-        parameters.update(
-            history_runs=" ".join(
-                f"{scene}/{scene_seeds(scene)[0]}/{stop}" for scene in DEM["scenes"] for stop in DEM_STOPS
-            )
-        )
-    if wildcards.figure == "fig03":
-        for name in ("curves", "metas"):
-            parameters[name] = " ".join(str(path) for path in input[name])
-        parameters.update(check_mu_s=CALIBRATION["check_mu_s"])
-    if wildcards.figure == "fig04":
-        parameters.update(phi=DEM["figures"]["profile_phi"], delta=DEM["figures"]["profile_delta"])
-    if wildcards.figure in CASE_FIGURES:
-        case = CASE_FIGURES[wildcards.figure]
-        parameters.update(case=case, source=ANALYTIC["cases"][case]["source"])
     return canonical(parameters)
 
 
@@ -303,7 +208,7 @@ def benchmark_files():
     """The benchmark TSV of every job upstream of the report (run time and memory per rule)."""
     return [
         *expand("results/benchmarks/analytic_case/{case}.tsv", case=ANALYTIC["cases"]),
-        *expand("results/benchmarks/analytic_sweep/{sweep}.tsv", sweep=SWEEP_FIGURES.values()),
+        *expand("results/benchmarks/analytic_sweep/{sweep}.tsv", sweep=figures.SWEEPS.values()),
         *expand("results/benchmarks/analytic_location/{parameter}.tsv", parameter=["phi", "delta"]),
         "results/benchmarks/analytic_table2.tsv",
         "results/benchmarks/analytic_schematic.tsv",

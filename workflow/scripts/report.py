@@ -11,6 +11,7 @@ import yaml
 
 from narrowbackfill import report
 from narrowbackfill.dem_cost import cost_rows
+from narrowbackfill.figures import registry as figure_registry
 from narrowbackfill.io import write_text
 
 config = snakemake.params.config
@@ -22,17 +23,15 @@ with open(snakemake.input.captions) as stream:
 from narrowbackfill.scenes import wall_seeds
 
 seeds = wall_seeds(config["dem"], config["dem"]["fidelities"][config["fidelity"]])
-cases_by_figure = {f"fig{case['figure']:02d}": (name, case) for name, case in config["analytic"]["cases"].items()}
-# Figures drawn against measurements, by the name of their file in config/measured/.
-measured_keys = {figure: name for figure, (name, _) in cases_by_figure.items()}
-measured_keys["fig04"] = "fig04"
+registry = figure_registry(config["analytic"]["cases"])
 figures = []
 for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
     name = Path(png).stem
-    case = cases_by_figure.get(name, (None, {}))[1]
+    entry = registry[name]
+    case = config["analytic"]["cases"].get(entry.parameters.get("case"), {})
     measured_note = ""
-    if name in measured_keys:
-        measured = Path("config/measured") / f"{measured_keys[name]}.csv"
+    if entry.measured:
+        measured = Path("config/measured") / f"{entry.measured}.csv"
         measured_note = (
             f"Measured points: {measured} (user supplied)."
             if measured.is_file()
@@ -46,12 +45,11 @@ for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
         "measured_note": measured_note,
         "seeds": seeds,
     }
-    entry = captions[name]
     figures.append(
         {
             "name": name,
-            "title": entry["title"],
-            "caption": jinja2.Template(entry["caption"]).render(**variables),
+            "title": captions[name]["title"],
+            "caption": jinja2.Template(captions[name]["caption"]).render(**variables),
             "image": report.data_uri(png, "image/png"),
             "csv": report.data_uri(csv, "text/csv"),
             "csv_name": Path(csv).name,
