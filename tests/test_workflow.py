@@ -298,7 +298,9 @@ def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
         jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(seeds)
         and jobs["calibration_table"] == 1
     )
-    assert jobs["dem_translate"] == 1 and jobs["dem_deposit"] == 1
+    # with deposit_cut the b = 3 m fill is cut from the seed's widest deposit, which runs first
+    cut = config["dem"]["fidelities"]["smoke"].get("deposit_cut", False)
+    assert jobs["dem_translate"] == 1 and jobs["dem_deposit"] == (2 if cut else 1)
     assert "results/calibration/smoke/phi_of_mu.csv" in output
 
 

@@ -8,20 +8,10 @@ scripts validate again. Units: m, m/s, N/m, kN/m3; friction as coefficients.
 from __future__ import annotations
 
 from . import biaxial
+from .contracts import deposit_name
 from .dem import analysis
 
 CHECKPOINT_EVERY_S = 60.0
-
-
-def deposit_name(b_m: float, seed: int) -> str:
-    """Name of the deposit of a (configured, unscaled) width and seed, e.g. 'b2.5_seed1'."""
-    return f"b{b_m:g}_seed{seed}"
-
-
-def parse_deposit_name(name: str) -> tuple[float, int]:
-    """(b_m, seed) of a deposit name made by deposit_name."""
-    width, seed = name[1:].split("_seed")
-    return float(width), int(seed)
 
 
 #: Keys of a deposit spec in which a cut fill may differ from its source (workflow/yade/cut.py).
@@ -148,16 +138,6 @@ def calibration_seeds(calibration: dict, fidelity: dict) -> list[int]:
     """The seeds of the biaxial tests at a fidelity: its biaxial.seeds, else calibration.seeds
     (the number of seeds is a numerical choice: the smoke level runs one)."""
     return list(fidelity["biaxial"].get("seeds") or calibration["seeds"])
-
-
-def biaxial_name(mu_s: float, pressure_kPa: float, seed: int) -> str:
-    """Name of one biaxial test, e.g. 'mu1.5_p20_seed1'."""
-    return f"mu{mu_s:g}_p{pressure_kPa:g}_seed{seed}"
-
-
-def biaxial_sample_name(pressure_kPa: float, seed: int) -> str:
-    """Name of one compressed biaxial sample, shared by the tests of every mu_s: 'p20_seed1'."""
-    return f"p{pressure_kPa:g}_seed{seed}"
 
 
 def biaxial_sample_spec(dem: dict, fidelity: dict, pressure_kPa: float, seed: int) -> dict:

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import yaml
 
-from narrowbackfill import biaxial, scenes
+from narrowbackfill import biaxial, contracts, scenes
 from narrowbackfill.dem_jobs import yade_environment
 
 REPO = Path(__file__).resolve().parents[2]
@@ -135,7 +135,7 @@ def main():
     def sample_of(key):
         p, seed = key
         spec = scenes.biaxial_sample_spec(dem, fidelity, p, seed)
-        return key, ensure_sample(spec, out / "samples" / scenes.biaxial_sample_name(p, seed), args.yade_python)
+        return key, ensure_sample(spec, out / "samples" / contracts.biaxial_sample_name(p, seed), args.yade_python)
 
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         samples = dict(pool.map(sample_of, sample_jobs))
@@ -152,7 +152,7 @@ def main():
     def one(case):
         mu, p, inertial, seed = case
         spec = {**scenes.biaxial_spec(dem, fidelity, mu, p, seed), "inertial_number": inertial, **overrides}
-        name = f"{scenes.biaxial_name(mu, p, seed)}_I{inertial:g}"
+        name = f"{contracts.biaxial_name(mu, p, seed)}_I{inertial:g}"
         row = run_test(spec, samples[(p, seed)], out / "tests" / name, args.yade_python)
         print(
             f"  done {name}: {row.get('peak_phi_deg', row.get('failed'))} ({row['wall_s']:.0f} s)",

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import yaml
 
-from narrowbackfill import scenes
+from narrowbackfill import contracts, scenes
 from narrowbackfill.dem_cost import cost_rows
 
 REPO = Path(__file__).resolve().parents[2]
@@ -46,26 +46,20 @@ def main():
     samples = [json.loads(path.read_text()) for path in sorted((dem_dir / "deposits").glob("*/sample.json"))]
     walls = [json.loads(path.read_text()) for path in sorted((dem_dir / "scenes").glob("*/seed*/*/meta.json"))]
     seeds = scenes.calibration_seeds(calibration, level)
+
+    # args.results stands for the project's results/ folder of the contracts' templates.
+    def result(template, **names):
+        return args.results / template.format(fidelity=args.fidelity, **names).removeprefix("results/")
+
     tests = [
-        json.loads(
-            (
-                args.results / "calibration" / "biaxial" / args.fidelity / scenes.biaxial_name(mu, p, s) / "meta.json"
-            ).read_text()
-        )
+        json.loads((result(contracts.BIAXIAL_TEST, test=contracts.biaxial_name(mu, p, s)) / "meta.json").read_text())
         for mu in calibration["mu_s"]
         for p in calibration["pressures"]
         for s in seeds
     ]
     compressed = [
         json.loads(
-            (
-                args.results
-                / "calibration"
-                / "samples"
-                / args.fidelity
-                / scenes.biaxial_sample_name(p, s)
-                / "sample.json"
-            ).read_text()
+            (result(contracts.BIAXIAL_SAMPLE, sample=contracts.biaxial_sample_name(p, s)) / "sample.json").read_text()
         )
         for p in calibration["pressures"]
         for s in seeds

@@ -38,7 +38,7 @@ import cluster  # noqa: E402
 from dem_helpers import yade_available  # noqa: E402
 from test_workflow import copy_project  # noqa: E402
 
-from narrowbackfill import resources, scenes  # noqa: E402
+from narrowbackfill import contracts, resources, scenes  # noqa: E402
 
 REASON = cluster.unavailable_reason() or (None if yade_available() else "YADE (Debian package) not installed")
 pytestmark = [
@@ -300,7 +300,7 @@ def test_results_equal_a_local_run(slurm_build, local_build):
     assert len(exact) >= 10 + 1 + 2 + 1 + 4 + 1
     for relative in exact:
         assert (on_slurm / relative).read_bytes() == (local / relative).read_bytes(), relative
-    deposit = Path("dem/smoke/deposits") / scenes.deposit_name(1.0, 1)
+    deposit = Path("dem/smoke/deposits") / contracts.deposit_name(1.0, 1)
     assert (
         read_json(on_slurm / deposit / "sample.json")["state_digest"]
         == read_json(local / deposit / "sample.json")["state_digest"]

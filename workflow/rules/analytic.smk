@@ -10,7 +10,7 @@ rule analytic_case:
     log:
         "logs/analytic/case_{case}.log",
     benchmark:
-        "results/benchmarks/analytic_case/{case}.tsv"
+        contracts.BENCHMARKS["analytic_case"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:
@@ -28,7 +28,7 @@ rule analytic_sweep:
     log:
         "logs/analytic/sweep_{sweep}.log",
     benchmark:
-        "results/benchmarks/analytic_sweep/{sweep}.tsv"
+        contracts.BENCHMARKS["analytic_sweep"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:
@@ -47,7 +47,7 @@ rule analytic_location:
     log:
         "logs/analytic/location_{parameter}.log",
     benchmark:
-        "results/benchmarks/analytic_location/{parameter}.tsv"
+        contracts.BENCHMARKS["analytic_location"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:
@@ -65,7 +65,7 @@ rule analytic_table2:
     log:
         "logs/analytic/table2.log",
     benchmark:
-        "results/benchmarks/analytic_table2.tsv"
+        contracts.BENCHMARKS["analytic_table2"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:
@@ -85,7 +85,7 @@ rule analytic_schematic:
     log:
         "logs/analytic/schematic.log",
     benchmark:
-        "results/benchmarks/analytic_schematic.tsv"
+        contracts.BENCHMARKS["analytic_schematic"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:

@@ -13,7 +13,7 @@ rule calibration_sample:
     log:
         "logs/calibration/{fidelity}/sample_{sample}.log",
     benchmark:
-        "results/benchmarks/calibration_sample/{fidelity}_{sample}.tsv"
+        contracts.BENCHMARKS["calibration_sample"]
     conda:
         "../envs/narrowbackfill.yaml"
     threads: 1
@@ -37,7 +37,7 @@ rule calibration_biaxial:
     log:
         "logs/calibration/{fidelity}/biaxial_{test}.log",
     benchmark:
-        "results/benchmarks/calibration_biaxial/{fidelity}_{test}.tsv"
+        contracts.BENCHMARKS["calibration_biaxial"]
     conda:
         "../envs/narrowbackfill.yaml"
     threads: 1
@@ -60,7 +60,7 @@ rule calibration_table:
     log:
         "logs/calibration/{fidelity}/table.log",
     benchmark:
-        "results/benchmarks/calibration_table/{fidelity}.tsv"
+        contracts.BENCHMARKS["calibration_table"]
     conda:
         "../envs/narrowbackfill.yaml"
     script:
@@ -77,7 +77,7 @@ rule scene_angles:
     log:
         "logs/dem/{fidelity}/scene_angles.log",
     benchmark:
-        "results/benchmarks/scene_angles/{fidelity}.tsv"
+        contracts.BENCHMARKS["scene_angles"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:

@@ -13,7 +13,7 @@ rule checks:
     log:
         "logs/checks.log",
     benchmark:
-        "results/benchmarks/checks.tsv"
+        contracts.BENCHMARKS["checks"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:

@@ -1,7 +1,7 @@
 # Helpers shared by the rules: config validation, the figure registry, input functions.
 from pathlib import Path
 
-from narrowbackfill import calibration, fidelity_study, figures, scenes
+from narrowbackfill import calibration, contracts, fidelity_study, figures, scenes
 from narrowbackfill.config import ConfigError, validate_config
 
 try:
@@ -13,7 +13,7 @@ except ConfigError as error:
 def refuse_scenes_beyond_the_built_calibration():
     """A scene's declared phi beyond the reachable range of an already built calibration table of
     this very grid fails while the DAG is built (a dry run too), not after the calibration."""
-    path = Path(f"results/calibration/{config['fidelity']}/phi_of_mu.csv")
+    path = Path(contracts.CALIBRATION_TABLE.format(fidelity=config["fidelity"]))
     if not path.exists():
         return
     table = calibration.read_table(path)
@@ -78,6 +78,7 @@ SLIP = canonical(config["slip"])
 FIGURE_REGISTRY = figures.registry(ANALYTIC["cases"])
 FIGURES = figures.report_figures(ANALYTIC["cases"])
 
+
 wildcard_constraints:
     case="|".join(ANALYTIC["cases"]),
     sweep="|".join(figures.SWEEPS.values()),
@@ -121,7 +122,7 @@ def figure_input(what, figure):
     if isinstance(what, figures.EveryRunFiles):
         return [f"{first_run(scene, stop)}/{what.name}" for scene in DEM["scenes"] for stop in DEM_STOPS]
     if isinstance(what, figures.BiaxialFiles):
-        return [f"results/calibration/biaxial/{FIDELITY}/{test}/{what.name}" for test in biaxial_tests()]
+        return [f"{biaxial_test_folder(FIDELITY, test)}/{what.name}" for test in biaxial_tests()]
     if isinstance(what, figures.Measured):
         return measured_points(figure.measured)
     raise TypeError(f"figure input {what!r} is not a kind the workflow resolves")
@@ -142,7 +143,10 @@ def figure_inputs(wildcards):
     if wildcards.figure not in FIGURE_REGISTRY:
         raise ValueError(f"figure = {wildcards.figure!r} is not one of {', '.join(FIGURE_REGISTRY)}")
     figure = FIGURE_REGISTRY[wildcards.figure]
-    return {"notebook": figure.notebook_path, **{name: figure_input(what, figure) for name, what in figure.inputs.items()}}
+    return {
+        "notebook": figure.notebook_path,
+        **{name: figure_input(what, figure) for name, what in figure.inputs.items()},
+    }
 
 
 def figure_parameters(wildcards, input, output):
@@ -166,17 +170,15 @@ def report_inputs(wildcards):
         "table2": "results/analytic/table2.csv",
         "checks": "results/checks.csv",
         "resultants": expand("results/analytic/cases/{case}_resultants.csv", case=ANALYTIC["cases"]),
-        "dem_summary": f"results/dem/{FIDELITY}/summary.csv",
-        "scene_angles": f"results/dem/{FIDELITY}/scene_angles.csv",
-        "calibration_table": f"results/calibration/{FIDELITY}/phi_of_mu.csv",
+        "dem_summary": contracts.SUMMARY.format(fidelity=FIDELITY),
+        "scene_angles": contracts.SCENE_ANGLES.format(fidelity=FIDELITY),
+        "calibration_table": contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY),
         # What the methods section and the DEM cost in the provenance are computed from.
-        "samples": [f"results/dem/{FIDELITY}/deposits/{deposit}/sample.json" for deposit in main_deposits()],
+        "samples": [f"{deposit_folder(FIDELITY, deposit)}/sample.json" for deposit in main_deposits()],
         "wall_metas": [f"{scene_run(*run)}/meta.json" for run in dem_runs()],
-        "ensemble": f"results/dem/{FIDELITY}/ensemble.csv",
-        "biaxial_metas": [f"results/calibration/biaxial/{FIDELITY}/{test}/meta.json" for test in biaxial_tests()],
-        "biaxial_samples": [
-            f"results/calibration/samples/{FIDELITY}/{sample}/sample.json" for sample in biaxial_samples()
-        ],
+        "ensemble": contracts.ENSEMBLE.format(fidelity=FIDELITY),
+        "biaxial_metas": [f"{biaxial_test_folder(FIDELITY, test)}/meta.json" for test in biaxial_tests()],
+        "biaxial_samples": [f"{biaxial_sample_folder(FIDELITY, sample)}/sample.json" for sample in biaxial_samples()],
         "benchmarks": benchmark_files(),
         "paper": "config/paper.yaml",
         "captions": "report/captions.yaml",
@@ -205,28 +207,42 @@ def study_report_inputs():
 
 
 def benchmark_files():
-    """The benchmark TSV of every job upstream of the report (run time and memory per rule)."""
+    """The benchmark TSV of every job upstream of the report (run time and memory per rule), from
+    the rules' own templates (contracts.BENCHMARKS) over the jobs of the default target."""
+    bench = contracts.benchmark
     return [
-        *expand("results/benchmarks/analytic_case/{case}.tsv", case=ANALYTIC["cases"]),
-        *expand("results/benchmarks/analytic_sweep/{sweep}.tsv", sweep=figures.SWEEPS.values()),
-        *expand("results/benchmarks/analytic_location/{parameter}.tsv", parameter=["phi", "delta"]),
-        "results/benchmarks/analytic_table2.tsv",
-        "results/benchmarks/analytic_schematic.tsv",
-        *expand("results/benchmarks/figure/{figure}.tsv", figure=FIGURES),
-        "results/benchmarks/checks.tsv",
-        *expand("results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv", fidelity=FIDELITY, deposit=main_deposits()),
+        *[bench("analytic_case", case=case) for case in ANALYTIC["cases"]],
+        *[bench("analytic_sweep", sweep=sweep) for sweep in figures.SWEEPS.values()],
+        *[bench("analytic_location", parameter=parameter) for parameter in ("phi", "delta")],
+        bench("analytic_table2"),
+        bench("analytic_schematic"),
+        *[bench("figure", figure=figure) for figure in FIGURES],
+        bench("checks"),
+        *[bench("dem_deposit", fidelity=FIDELITY, deposit=deposit) for deposit in main_deposits()],
         *[
-            f"results/benchmarks/dem_translate/{FIDELITY}_{scene}_seed{seed}_{stop}.tsv"
+            bench("dem_translate", fidelity=FIDELITY, scene=scene, seed=seed, stop=stop)
             for scene, seed, stop in dem_runs()
         ],
-        f"results/benchmarks/dem_summary/{FIDELITY}.tsv",
-        f"results/benchmarks/dem_ensemble/{FIDELITY}.tsv",
-        *[f"results/benchmarks/slip/{FIDELITY}_{scene}_seed{seed}_{stop}.tsv" for scene, seed, stop in dem_runs()],
-        *[f"results/benchmarks/calibration_sample/{FIDELITY}_{sample}.tsv" for sample in biaxial_samples()],
-        *[f"results/benchmarks/calibration_biaxial/{FIDELITY}_{test}.tsv" for test in biaxial_tests()],
-        f"results/benchmarks/calibration_table/{FIDELITY}.tsv",
-        f"results/benchmarks/scene_angles/{FIDELITY}.tsv",
+        bench("dem_summary", fidelity=FIDELITY),
+        bench("dem_ensemble", fidelity=FIDELITY),
+        *[bench("slip", fidelity=FIDELITY, scene=scene, seed=seed, stop=stop) for scene, seed, stop in dem_runs()],
+        *[bench("calibration_sample", fidelity=FIDELITY, sample=sample) for sample in biaxial_samples()],
+        *[bench("calibration_biaxial", fidelity=FIDELITY, test=test) for test in biaxial_tests()],
+        bench("calibration_table", fidelity=FIDELITY),
+        bench("scene_angles", fidelity=FIDELITY),
     ]
+
+
+def deposit_folder(fidelity, deposit):
+    return contracts.DEPOSIT.format(fidelity=fidelity, deposit=deposit)
+
+
+def biaxial_test_folder(fidelity, test):
+    return contracts.BIAXIAL_TEST.format(fidelity=fidelity, test=test)
+
+
+def biaxial_sample_folder(fidelity, sample):
+    return contracts.BIAXIAL_SAMPLE.format(fidelity=fidelity, sample=sample)
 
 
 def scene_seeds(scene, fidelity=FIDELITY):
@@ -238,7 +254,7 @@ def scene_seeds(scene, fidelity=FIDELITY):
 
 def scene_run(scene, seed, stop, fidelity=FIDELITY):
     """Folder of one wall run."""
-    return f"results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}"
+    return contracts.run_folder(fidelity, scene, seed, stop)
 
 
 def first_run(scene, stop):
@@ -257,7 +273,7 @@ def scene_deposit_spec(fidelity, scene, seed):
 
 
 def deposit_of(scene, seed):
-    return scenes.deposit_name(SCENES[scene]["b"], seed)
+    return contracts.deposit_name(SCENES[scene]["b"], seed)
 
 
 def deposit_fidelity(fidelity, scene, seed):
@@ -276,7 +292,7 @@ def deposit_fidelity(fidelity, scene, seed):
 
 def deposit_spec_of(wildcards):
     """The deposit spec of a deposit name b{b}_seed{seed} at a fidelity."""
-    width, seed = scenes.parse_deposit_name(wildcards.deposit)
+    width, seed = contracts.parse_deposit_name(wildcards.deposit)
     return scenes.deposit_spec(DEM, FIDELITIES[wildcards.fidelity], width, seed)
 
 
@@ -285,7 +301,7 @@ def deposit_source(fidelity, deposit):
     per seed, at the widest b of the scenes that run at that seed, serves every width of the same
     particles), or None: deposited on its own."""
     level = FIDELITIES[fidelity]
-    width, seed = scenes.parse_deposit_name(deposit)
+    width, seed = contracts.parse_deposit_name(deposit)
     widths = {SCENES[scene]["b"] for scene in SCENES if seed in scene_seeds(scene, fidelity)}
     return scenes.cut_source(DEM, level, width, seed, widths)
 
@@ -294,7 +310,7 @@ def deposit_inputs(wildcards):
     source = deposit_source(wildcards.fidelity, wildcards.deposit)
     if source is None:
         return {"engine": DEM_ENGINE_SOURCES}
-    folder = f"results/dem/{wildcards.fidelity}/deposits/{source}"
+    folder = deposit_folder(wildcards.fidelity, source)
     # layers.npz is written before sample.json, the completion marker: the source is complete with it.
     return {
         "engine": DEM_ENGINE_SOURCES,
@@ -309,9 +325,8 @@ def deposit_source_of(wildcards):
 
 def translate_inputs(wildcards):
     seed = int(wildcards.seed)
-    deposit = (
-        f"results/dem/{deposit_fidelity(wildcards.fidelity, wildcards.scene, seed)}/deposits/"
-        f"{deposit_of(wildcards.scene, seed)}"
+    deposit = deposit_folder(
+        deposit_fidelity(wildcards.fidelity, wildcards.scene, seed), deposit_of(wildcards.scene, seed)
     )
     inputs = {
         "engine": DEM_ENGINE_SOURCES,
@@ -320,7 +335,7 @@ def translate_inputs(wildcards):
         "sample": f"{deposit}/sample.json",
     }
     if "phi" in SCENES[wildcards.scene]:
-        inputs["calibration"] = f"results/calibration/{wildcards.fidelity}/phi_of_mu.csv"
+        inputs["calibration"] = contracts.CALIBRATION_TABLE.format(fidelity=wildcards.fidelity)
     return inputs
 
 
@@ -334,7 +349,7 @@ def dem_scene_outputs(fidelity=FIDELITY):
         f"{scene_run(scene, seed, stop, fidelity)}/{name}.json"
         for scene, seed, stop in dem_runs()
         for name in ("meta", "slip")
-    ] + [f"results/dem/{fidelity}/ensemble.csv"]
+    ] + [contracts.ENSEMBLE.format(fidelity=fidelity)]
 
 
 def dem_runs(wildcards=None):
@@ -351,7 +366,7 @@ def dem_summary_inputs(wildcards):
 def dem_ensemble_inputs(wildcards):
     runs = dem_runs()
     return {
-        "summary": f"results/dem/{wildcards.fidelity}/summary.csv",
+        "summary": contracts.SUMMARY.format(fidelity=wildcards.fidelity),
         "slips": [f"{scene_run(*run, wildcards.fidelity)}/slip.json" for run in runs],
         "profiles": [f"{scene_run(*run, wildcards.fidelity)}/profile.csv" for run in runs],
         "code": "src/narrowbackfill/ensemble.py",
@@ -390,10 +405,13 @@ def study_table_runs(wildcards=None):
                 "stop": stop,
                 "fidelity": fidelity,
                 "folder": folder,
-                "sample": f"results/dem/{deposit_fidelity(fidelity, scene, seed)}/deposits/{deposit_of(scene, seed)}/sample.json",
-                "deposit_benchmark": f"results/benchmarks/dem_deposit/{deposit_fidelity(fidelity, scene, seed)}_"
-                f"{deposit_of(scene, seed)}.tsv",
-                "translate_benchmark": f"results/benchmarks/dem_translate/{fidelity}_{scene}_seed{seed}_{stop}.tsv",
+                "sample": f"{deposit_folder(deposit_fidelity(fidelity, scene, seed), deposit_of(scene, seed))}/sample.json",
+                "deposit_benchmark": contracts.benchmark(
+                    "dem_deposit", fidelity=deposit_fidelity(fidelity, scene, seed), deposit=deposit_of(scene, seed)
+                ),
+                "translate_benchmark": contracts.benchmark(
+                    "dem_translate", fidelity=fidelity, scene=scene, seed=seed, stop=stop
+                ),
             }
         )
     return records
@@ -409,7 +427,9 @@ def study_table_inputs(wildcards):
         "benchmarks": [run[key] for run in runs for key in ("deposit_benchmark", "translate_benchmark")],
         "code": "src/narrowbackfill/fidelity_study.py",
         **(
-            {"calibration": f"results/calibration/{FIDELITY}/phi_of_mu.csv"} if STUDY.get("rankine_phi") is None else {}
+            {"calibration": contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY)}
+            if STUDY.get("rankine_phi") is None
+            else {}
         ),
     }
 
@@ -419,7 +439,7 @@ CALIBRATION_SEEDS = scenes.calibration_seeds(CALIBRATION, FIDELITIES[FIDELITY])
 
 def biaxial_tests():
     return [
-        scenes.biaxial_name(mu, pressure, seed)
+        contracts.biaxial_name(mu, pressure, seed)
         for mu in CALIBRATION["mu_s"]
         for pressure in CALIBRATION["pressures"]
         for seed in CALIBRATION_SEEDS
@@ -428,31 +448,24 @@ def biaxial_tests():
 
 def biaxial_samples():
     return [
-        scenes.biaxial_sample_name(pressure, seed)
+        contracts.biaxial_sample_name(pressure, seed)
         for pressure in CALIBRATION["pressures"]
         for seed in CALIBRATION_SEEDS
     ]
 
 
-def biaxial_test_grid(test):
-    """(mu_s, pressure kPa, seed) of a test name mu<mu>_p<pressure>_seed<seed>."""
-    mu, rest = test[2:].split("_p")
-    pressure, seed = rest.split("_seed")
-    return float(mu), float(pressure), int(seed)
-
-
 def biaxial_spec_of(wildcards):
-    return scenes.biaxial_spec(DEM, FIDELITIES[wildcards.fidelity], *biaxial_test_grid(wildcards.test))
+    return scenes.biaxial_spec(DEM, FIDELITIES[wildcards.fidelity], *contracts.parse_biaxial_name(wildcards.test))
 
 
 def biaxial_sample_spec_of(wildcards):
-    pressure, seed = wildcards.sample[1:].split("_seed")
-    return scenes.biaxial_sample_spec(DEM, FIDELITIES[wildcards.fidelity], float(pressure), int(seed))
+    pressure, seed = contracts.parse_biaxial_sample_name(wildcards.sample)
+    return scenes.biaxial_sample_spec(DEM, FIDELITIES[wildcards.fidelity], pressure, seed)
 
 
 def biaxial_inputs(wildcards):
-    _, pressure, seed = biaxial_test_grid(wildcards.test)
-    folder = f"results/calibration/samples/{wildcards.fidelity}/{scenes.biaxial_sample_name(pressure, seed)}"
+    _, pressure, seed = contracts.parse_biaxial_name(wildcards.test)
+    folder = biaxial_sample_folder(wildcards.fidelity, contracts.biaxial_sample_name(pressure, seed))
     return {
         "engine": CALIBRATION_ENGINE_SOURCES,
         "sample": f"{folder}/sample.json",
@@ -461,7 +474,7 @@ def biaxial_inputs(wildcards):
 
 
 def calibration_inputs(wildcards):
-    folders = [f"results/calibration/biaxial/{wildcards.fidelity}/{test}" for test in biaxial_tests()]
+    folders = [biaxial_test_folder(wildcards.fidelity, test) for test in biaxial_tests()]
     return {
         "metas": [f"{folder}/meta.json" for folder in folders],
         "curves": [f"{folder}/curve.csv" for folder in folders],

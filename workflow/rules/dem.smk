@@ -12,7 +12,7 @@ rule dem_deposit:
     log:
         "logs/dem/{fidelity}/deposit_{deposit}.log",
     benchmark:
-        "results/benchmarks/dem_deposit/{fidelity}_{deposit}.tsv"
+        contracts.BENCHMARKS["dem_deposit"]
     # The deposits first: they are the longest jobs, and each one gates its scenes' wall runs.
     priority: 10
     conda:
@@ -41,7 +41,7 @@ rule dem_translate:
     log:
         "logs/dem/{fidelity}/translate_{scene}_seed{seed}_{stop}.log",
     benchmark:
-        "results/benchmarks/dem_translate/{fidelity}_{scene}_seed{seed}_{stop}.tsv"
+        contracts.BENCHMARKS["dem_translate"]
     conda:
         "../envs/narrowbackfill.yaml"
     threads: 1
@@ -64,7 +64,7 @@ rule dem_summary:
     log:
         "logs/dem/{fidelity}/summary.log",
     benchmark:
-        "results/benchmarks/dem_summary/{fidelity}.tsv"
+        contracts.BENCHMARKS["dem_summary"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:
@@ -84,7 +84,7 @@ rule dem_ensemble:
     log:
         "logs/dem/{fidelity}/ensemble.log",
     benchmark:
-        "results/benchmarks/dem_ensemble/{fidelity}.tsv"
+        contracts.BENCHMARKS["dem_ensemble"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:
@@ -104,7 +104,7 @@ rule slip:
     log:
         "logs/dem/{fidelity}/slip_{scene}_seed{seed}_{stop}.log",
     benchmark:
-        "results/benchmarks/slip/{fidelity}_{scene}_seed{seed}_{stop}.tsv"
+        contracts.BENCHMARKS["slip"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:

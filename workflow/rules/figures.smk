@@ -12,7 +12,7 @@ rule figure:
     log:
         "logs/figures/{figure}.log",
     benchmark:
-        "results/benchmarks/figure/{figure}.tsv"
+        contracts.BENCHMARKS["figure"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:

@@ -9,7 +9,7 @@ rule report:
     log:
         "logs/report.log",
     benchmark:
-        "results/benchmarks/report.tsv"
+        contracts.BENCHMARKS["report"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:

@@ -14,7 +14,7 @@ rule study_table:
     log:
         "logs/study/table.log",
     benchmark:
-        "results/benchmarks/study_table.tsv"
+        contracts.BENCHMARKS["study_table"]
     conda:
         "../envs/narrowbackfill.yaml"
     params:
