@@ -99,7 +99,7 @@ fig05:
   caption: >-
     Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.paper * 100 }} % of H and relaxed. Lines:
-    the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
+    the slip surface fitted by narrowbackfill.runs.slip (threshold {{ config.slip.threshold }} of the wall displacement);
     dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
     {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean over the seeds with a surface or a band, one standard error of that mean; the label k/n: how many of the n = {{ seeds | length }} seeds showed one), against b, with 45 + phi/2 at the scenes' calibrated phi.
 
@@ -108,7 +108,7 @@ fig05b:
   caption: >-
     Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.plateau * 100 }} % of H and relaxed. Lines:
-    the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
+    the slip surface fitted by narrowbackfill.runs.slip (threshold {{ config.slip.threshold }} of the wall displacement);
     dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
     {% for name in config.dem.figures.width_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean over the seeds with a surface or a band, one standard error of that mean; the label k/n: how many of the n = {{ seeds | length }} seeds showed one), against b, with 45 + phi/2 at the scenes' calibrated phi.
 
@@ -117,7 +117,7 @@ fig06:
   caption: >-
     Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.paper * 100 }} % of H and relaxed. Lines:
-    the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
+    the slip surface fitted by narrowbackfill.runs.slip (threshold {{ config.slip.threshold }} of the wall displacement);
     dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
     {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean over the seeds with a surface or a band, one standard error of that mean; the label k/n: how many of the n = {{ seeds | length }} seeds showed one), against the calibrated phi, with 45 + phi/2.
 
@@ -126,7 +126,7 @@ fig06b:
   caption: >-
     Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed cushion), fidelity
     "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.plateau * 100 }} % of H and relaxed. Lines:
-    the slip surface fitted by narrowbackfill.slip (threshold {{ config.slip.threshold }} of the wall displacement);
+    the slip surface fitted by narrowbackfill.runs.slip (threshold {{ config.slip.threshold }} of the wall displacement);
     dashed: the centre line of a diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within half the fill width); where the field shows neither the panel says so and no line is drawn. Scenes:
     {% for name in config.dem.figures.phi_scenes %}{{ name }} (b = {{ config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{ config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean over the seeds with a surface or a band, one standard error of that mean; the label k/n: how many of the n = {{ seeds | length }} seeds showed one), against the calibrated phi, with 45 + phi/2.
 

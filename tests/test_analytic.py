@@ -4,7 +4,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from narrowbackfill import analytic, classic
+from narrowbackfill.theory import analytic, classic
 
 STUDY = dict(H=8.5, b=3.0, gamma=18.0, phi=30.0, delta=20.0)
 

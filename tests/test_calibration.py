@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from narrowbackfill import biaxial
-from narrowbackfill import calibration as cal
+from narrowbackfill.dem import biaxial
 from narrowbackfill.dem.spec import SpecError
+from narrowbackfill.runs import calibration as cal
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -355,7 +355,7 @@ def test_spec_needs_a_rate():
 @pytest.mark.skipif(not Path("/usr/bin/python3").exists(), reason="no Debian python")
 def test_biaxial_spec_imports_in_debian_python_without_scipy():
     code = (
-        f"import sys; sys.path.insert(0, {str(REPO / 'src')!r}); import narrowbackfill.biaxial as b; "
+        f"import sys; sys.path.insert(0, {str(REPO / 'src')!r}); import narrowbackfill.dem.biaxial as b; "
         f"print(b.validate_biaxial({json.dumps(SMOKE)})['mu_s'])"
     )
     out = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, timeout=60)

@@ -3,7 +3,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from narrowbackfill.checks import failed_strict, reproduce, run_checks
+from narrowbackfill.reporting.checks import failed_strict, reproduce, run_checks
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
@@ -65,7 +65,7 @@ def test_minimum_widths_of_section_3():
 def test_a_dem_slip_check_without_any_surface_reports_no_number():
     import pandas as pd
 
-    from narrowbackfill.checks import slip_checks
+    from narrowbackfill.reporting.checks import slip_checks
 
     row = {
         "scene": "b6",

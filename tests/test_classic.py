@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from narrowbackfill import analytic, classic
-from narrowbackfill.methods import METHODS, get_method
+from narrowbackfill.theory import analytic, classic
+from narrowbackfill.theory.methods import METHODS, get_method
 
 STUDY = dict(H=8.5, b=3.0, gamma=18.0, phi=30.0, delta=20.0)
 

@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from narrowbackfill.config import ConfigError, validate_config
+from narrowbackfill.workflow.config import ConfigError, validate_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"

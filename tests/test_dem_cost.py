@@ -2,7 +2,7 @@
 
 import pytest
 
-from narrowbackfill import dem_cost
+from narrowbackfill.runs import dem_cost
 
 SAMPLE = {
     "n_cushion": 10,

@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from narrowbackfill import checks, ensemble
+from narrowbackfill.reporting import checks
+from narrowbackfill.runs import ensemble
 
 
 def test_seed_statistics_give_mean_scatter_standard_error_and_t_interval():

@@ -1,4 +1,4 @@
-"""The fidelity study's pure functions (narrowbackfill.fidelity_study) on synthetic data."""
+"""The fidelity study's pure functions (narrowbackfill.study.fidelity_study) on synthetic data."""
 
 import copy
 import json
@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from narrowbackfill import fidelity_study as fs
+from narrowbackfill.study import fidelity_study as fs
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = yaml.safe_load((ROOT / "config/config.yaml").read_text())

@@ -1,4 +1,4 @@
-"""The figure registry (narrowbackfill.figures) against the notebooks, captions and config."""
+"""The figure registry (narrowbackfill.workflow.figures) against the notebooks, captions and config."""
 
 import json
 from pathlib import Path
@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from narrowbackfill import figures
+from narrowbackfill.workflow import figures
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())

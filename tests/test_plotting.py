@@ -1,10 +1,10 @@
-"""The figures' layout check (narrowbackfill.plotting.layout_problems): every notebook's
+"""The figures' layout check (narrowbackfill.reporting.plotting.layout_problems): every notebook's
 save_figure refuses a figure whose labels cannot be read at the size the report shows it."""
 
 import matplotlib.pyplot as plt
 import pytest
 
-from narrowbackfill import plotting
+from narrowbackfill.reporting import plotting
 
 
 def test_a_clean_figure_has_no_layout_problem():

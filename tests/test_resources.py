@@ -1,4 +1,4 @@
-"""Scheduler resources of the DEM jobs (narrowbackfill.resources, issue 8): particle counts,
+"""Scheduler resources of the DEM jobs (narrowbackfill.workflow.resources, issue 8): particle counts,
 steps, run time and memory from the specs the workflow builds, and their wiring into the
 rules."""
 
@@ -14,7 +14,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from test_workflow import copy_project
 
-from narrowbackfill import resources, scenes
+from narrowbackfill.workflow import resources, scenes
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from narrowbackfill import analytic, schematics
+from narrowbackfill.theory import analytic, schematics
 
 STUDY = {"H": 8.5, "b": 3.0, "gamma": 18.0, "phi": 30.0, "delta": 20.0, "q": 0.0}
 

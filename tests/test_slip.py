@@ -1,4 +1,4 @@
-"""Tests of narrowbackfill.slip on synthetic displacement fields.
+"""Tests of narrowbackfill.runs.slip on synthetic displacement fields.
 
 Every field is generated here: disc centres uniformly at random in the box (a Poisson
 point set, radius 0.03-0.05 m, about 0.85 solid fraction worth of discs), H = 8.5 m over a
@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from narrowbackfill import slip
+from narrowbackfill.runs import slip
 
 H = 8.5
 CUSHION = 0.5

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from narrowbackfill import figures
+from narrowbackfill.workflow import figures
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]

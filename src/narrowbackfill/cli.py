@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 
-from .methods import METHODS, get_method
+from narrowbackfill.theory.methods import METHODS, get_method
 
 _KEYS = ("K", "theta_deg", "b0", "h", "E_h", "M", "h0", "h0_over_H")
 _UNITS = {"K": "-", "theta_deg": "deg", "b0": "-", "h": "m", "E_h": "kN/m", "M": "kN m/m", "h0": "m", "h0_over_H": "-"}

@@ -1,5 +1,5 @@
 """Benchmark (prints, asserts nothing): closed form against quadrature of equations 15-16,
-and the vectorised throughput of narrowbackfill.analytic.solve.
+and the vectorised throughput of narrowbackfill.theory.analytic.solve.
 
     .venv/bin/python tests/benchmarks/bench_analytic.py
 """
@@ -9,7 +9,7 @@ import time
 import numpy as np
 from scipy.integrate import quad
 
-from narrowbackfill import analytic
+from narrowbackfill.theory import analytic
 
 CASES = {
     "Table 2, b = 3 m": (8.5, 3.0, 18.0, 30.0, 20.0),

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import yaml
 
-from narrowbackfill import contracts, scenes
-from narrowbackfill.dem_cost import cost_rows
+from narrowbackfill.runs.dem_cost import cost_rows
+from narrowbackfill.workflow import contracts, scenes
 
 REPO = Path(__file__).resolve().parents[2]
 ONE_SEED_BUILD = {

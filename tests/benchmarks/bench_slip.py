@@ -1,4 +1,4 @@
-"""Benchmark (prints, asserts nothing): narrowbackfill.slip.extract_slip_surface on
+"""Benchmark (prints, asserts nothing): narrowbackfill.runs.slip.extract_slip_surface on
 synthetic block fields of 1,500 to 48,000 particles, with and without the uncertainty
 (bootstrap and threshold refits).
 
@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from narrowbackfill import slip
+from narrowbackfill.runs import slip
 
 H, CUSHION, WALL = 8.5, 0.5, 0.0085
 

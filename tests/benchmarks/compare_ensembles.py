@@ -7,11 +7,11 @@ the seed scatter of the route it would replace?
 
 REFERENCE and OTHER are results/dem/{fidelity}/ensemble.csv files (per scene and stop: means,
 standard deviations, n), or results/dem/{fidelity} folders whose ensembles are computed here from
-the wall runs found under scenes/ (with narrowbackfill.ensemble, as the dem_ensemble rule does),
+the wall runs found under scenes/ (with narrowbackfill.runs.ensemble, as the dem_ensemble rule does),
 so that a lever can be measured on a few scenes without building the whole default target.
 For relaxed E_h, h0/H, theta, the mobilised wall friction and the porosity it
 prints the difference of the means, the noise floor (Welch's standard error of that difference,
-narrowbackfill.fidelity_study.noise_floor) and the difference in floors; a scene agrees when every
+narrowbackfill.study.fidelity_study.noise_floor) and the difference in floors; a scene agrees when every
 difference is within NOISE_K floors and below what the figures resolve (FIGURES_FRAC of E_h,
 FIGURES_H0 of h0/H, FIGURES_THETA_DEG of theta), the study's rule for the figures.
 """
@@ -25,9 +25,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from narrowbackfill.dem_summary import COLUMNS, summary_row
-from narrowbackfill.ensemble import scene_ensemble
-from narrowbackfill.fidelity_study import FIGURES_FRAC, FIGURES_H0, FIGURES_THETA_DEG, NOISE_K, noise_floor
+from narrowbackfill.runs.dem_summary import COLUMNS, summary_row
+from narrowbackfill.runs.ensemble import scene_ensemble
+from narrowbackfill.study.fidelity_study import FIGURES_FRAC, FIGURES_H0, FIGURES_THETA_DEG, NOISE_K, noise_floor
 
 QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute, or a fraction of the reference)
     "E_relaxed_kN_per_m": ("E_h (kN/m)", ("fraction", FIGURES_FRAC)),

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 from dem_helpers import run_script, yade_available
 
-from narrowbackfill import biaxial
+from narrowbackfill.dem import biaxial
 
 pytestmark = pytest.mark.dem
 

@@ -79,7 +79,6 @@ rule analytic_table2:
 rule analytic_schematic:
     input:
         solver=SOLVER_SOURCES,
-        code="src/narrowbackfill/schematics.py",
     output:
         "results/analytic/schematic.json",
     log:

@@ -71,7 +71,7 @@ rule calibration_table:
 rule scene_angles:
     input:
         table="results/calibration/{fidelity}/phi_of_mu.csv",
-        code="src/narrowbackfill/calibration.py",
+        code="src/narrowbackfill/runs/calibration.py",
     output:
         "results/dem/{fidelity}/scene_angles.csv",
     log:

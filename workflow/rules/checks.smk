@@ -5,9 +5,10 @@ rule checks:
     input:
         paper="config/paper.yaml",
         solver=SOLVER_SOURCES,
-        ensemble=f"results/dem/{FIDELITY}/ensemble.csv",
-        angles=f"results/dem/{FIDELITY}/scene_angles.csv",
-        calibration=f"results/calibration/{FIDELITY}/phi_of_mu.csv",
+        code=["src/narrowbackfill/reporting/checks.py", "src/narrowbackfill/runs/ensemble.py"],
+        ensemble=contracts.ENSEMBLE.format(fidelity=FIDELITY),
+        angles=contracts.SCENE_ANGLES.format(fidelity=FIDELITY),
+        calibration=contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY),
     output:
         "results/checks.csv",
     log:

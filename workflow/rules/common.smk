@@ -1,8 +1,10 @@
 # Helpers shared by the rules: config validation, the figure registry, input functions.
 from pathlib import Path
 
-from narrowbackfill import calibration, contracts, fidelity_study, figures, scenes
-from narrowbackfill.config import ConfigError, validate_config
+from narrowbackfill.runs import calibration
+from narrowbackfill.workflow import contracts, figures, scenes
+from narrowbackfill.study import fidelity_study
+from narrowbackfill.workflow.config import ConfigError, validate_config
 
 try:
     validate_config(config, workflow.source_path("../schemas/config.schema.yaml"))
@@ -46,11 +48,8 @@ def canonical(value):
 
 
 ANALYTIC = canonical(config["analytic"])
-# Source files of the solver: a change to them reruns the analytical jobs.
-SOLVER_SOURCES = [
-    f"src/narrowbackfill/{name}.py"
-    for name in ("_special", "analytic", "classic", "checks", "methods", "parameters", "studies")
-]
+# Source files of the solver (the theory subpackage): a change to them reruns the analytical jobs.
+SOLVER_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/theory").glob("*.py"))
 # DEM: the interpreter that has YADE (Debian's python3), and the engine's sources (a change
 # reruns the DEM jobs).
 YADE_PYTHON = config["yade_python"]
@@ -64,17 +63,20 @@ FIDELITIES = {**DEM["fidelities"], **(fidelity_study.study_fidelities(DEM, STUDY
 SCENES = {**DEM["scenes"], **(fidelity_study.study_scenes(STUDY) if STUDY else {})}
 
 
-DEM_PACKAGE_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/dem").glob("*.py"))
+# The dem subpackage but its biaxial spec, which only the calibration runs (as workflow/yade).
+DEM_PACKAGE_SOURCES = sorted(
+    str(path) for path in Path("src/narrowbackfill/dem").glob("*.py") if path.name != "biaxial.py"
+)
 DEM_ENGINE_SOURCES = sorted(
     [str(path) for path in Path("workflow/yade").glob("*.py") if path.name != "biaxial.py"] + DEM_PACKAGE_SOURCES
 )
 CALIBRATION_ENGINE_SOURCES = sorted(
-    ["workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/biaxial.py"] + DEM_PACKAGE_SOURCES
+    ["workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/dem/biaxial.py"] + DEM_PACKAGE_SOURCES
 )
 CALIBRATION = canonical(config["calibration"])
 DEM_STOPS = sorted(DEM["loading"]["stops"])
 SLIP = canonical(config["slip"])
-# The figures (the registry, narrowbackfill.figures): the report's and the study's.
+# The figures (the registry, narrowbackfill.workflow.figures): the report's and the study's.
 FIGURE_REGISTRY = figures.registry(ANALYTIC["cases"])
 FIGURES = figures.report_figures(ANALYTIC["cases"])
 
@@ -112,7 +114,7 @@ def measured_points(case):
 
 
 def figure_input(what, figure):
-    """The path (or list of paths) of one input of a registry entry (narrowbackfill.figures)."""
+    """The path (or list of paths) of one input of a registry entry (narrowbackfill.workflow.figures)."""
     if isinstance(what, figures.File):
         return what.template.format(fidelity=FIDELITY)
     if isinstance(what, figures.SceneFile):
@@ -369,7 +371,7 @@ def dem_ensemble_inputs(wildcards):
         "summary": contracts.SUMMARY.format(fidelity=wildcards.fidelity),
         "slips": [f"{scene_run(*run, wildcards.fidelity)}/slip.json" for run in runs],
         "profiles": [f"{scene_run(*run, wildcards.fidelity)}/profile.csv" for run in runs],
-        "code": "src/narrowbackfill/ensemble.py",
+        "code": "src/narrowbackfill/runs/ensemble.py",
     }
 
 
@@ -425,7 +427,7 @@ def study_table_inputs(wildcards):
         "slips": [f"{run['folder']}/slip.json" for run in runs],
         "samples": [run["sample"] for run in runs],
         "benchmarks": [run[key] for run in runs for key in ("deposit_benchmark", "translate_benchmark")],
-        "code": "src/narrowbackfill/fidelity_study.py",
+        "code": "src/narrowbackfill/study/fidelity_study.py",
         **(
             {"calibration": contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY)}
             if STUDY.get("rankine_phi") is None
@@ -478,16 +480,16 @@ def calibration_inputs(wildcards):
     return {
         "metas": [f"{folder}/meta.json" for folder in folders],
         "curves": [f"{folder}/curve.csv" for folder in folders],
-        "code": ["src/narrowbackfill/calibration.py", "src/narrowbackfill/biaxial.py"],
+        "code": ["src/narrowbackfill/runs/calibration.py", "src/narrowbackfill/dem/biaxial.py"],
     }
 
 
 # Scheduler resources (issue 8)
 # Run time (minutes) and memory (MB) of each DEM job, for a cluster scheduler
-# (workflow/profiles/slurm): estimated from the job's spec by narrowbackfill.resources, so
+# (workflow/profiles/slurm): estimated from the job's spec by narrowbackfill.workflow.resources, so
 # they follow the scene's particle count and the fidelity. A local run sets no --resources
 # limit on them: there they are hints that change no scheduling.
-from narrowbackfill import resources as scheduler_resources
+from narrowbackfill.workflow import resources as scheduler_resources
 
 
 def deposit_job_resources(wildcards):

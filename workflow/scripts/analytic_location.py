@@ -3,7 +3,7 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")
 
 from narrowbackfill.io import write_csv
-from narrowbackfill.studies import location_rows
+from narrowbackfill.theory.studies import location_rows
 
 span = snakemake.params.span
 rows = location_rows(snakemake.params.study, snakemake.wildcards.parameter, span["from"], span["to"], span["points"])

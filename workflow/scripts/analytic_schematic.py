@@ -5,9 +5,9 @@ sys.stderr = open(snakemake.log[0], "w")
 
 import numpy as np
 
-from narrowbackfill import analytic
 from narrowbackfill.io import write_text
-from narrowbackfill.schematics import schematic
+from narrowbackfill.theory import analytic
+from narrowbackfill.theory.schematics import schematic
 
 case = snakemake.params.case
 drawn = schematic(case)

@@ -6,8 +6,8 @@ import json
 
 import pandas as pd
 
-from narrowbackfill.calibration import phi_by_pressure, phi_of_mu_table, record_of_test
 from narrowbackfill.io import write_csv
+from narrowbackfill.runs.calibration import phi_by_pressure, phi_of_mu_table, record_of_test
 
 records = []
 for meta_path, curve_path in zip(snakemake.input.metas, snakemake.input.curves):

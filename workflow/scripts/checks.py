@@ -5,8 +5,8 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 import yaml
 
-from narrowbackfill.checks import COLUMNS, calibration_check, method_checks, run_checks, slip_checks
 from narrowbackfill.io import write_csv
+from narrowbackfill.reporting.checks import COLUMNS, calibration_check, method_checks, run_checks, slip_checks
 
 with open(snakemake.input.paper) as stream:
     paper = yaml.safe_load(stream)

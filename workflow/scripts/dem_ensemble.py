@@ -6,8 +6,8 @@ import json
 
 import pandas as pd
 
-from narrowbackfill.ensemble import profile_ensemble, scene_ensemble
 from narrowbackfill.io import write_csv
+from narrowbackfill.runs.ensemble import profile_ensemble, scene_ensemble
 
 summary = pd.read_csv(snakemake.input.summary)
 slips, profiles = {}, []

@@ -6,8 +6,8 @@ import json
 
 import pandas as pd
 
-from narrowbackfill.dem_summary import COLUMNS, summary_row
 from narrowbackfill.io import write_csv
+from narrowbackfill.runs.dem_summary import COLUMNS, summary_row
 
 rows = []
 for path, (scene, seed, stop) in zip(snakemake.input.metas, snakemake.params.runs):

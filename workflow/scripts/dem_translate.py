@@ -5,10 +5,10 @@ sys.stderr = open(snakemake.log[0], "w")
 import json
 from pathlib import Path
 
-from narrowbackfill import scenes
 from narrowbackfill.dem.runtime import json_text
-from narrowbackfill.dem_jobs import run_yade_stage
 from narrowbackfill.io import write_text
+from narrowbackfill.workflow import scenes
+from narrowbackfill.workflow.dem_jobs import run_yade_stage
 
 with open(snakemake.input.deposit_spec) as stream:
     deposit = json.load(stream)
@@ -18,7 +18,7 @@ mu_s = None
 if snakemake.params.settings["phi"] is not None:
     import pandas as pd
 
-    from narrowbackfill.calibration import mu_for_phi
+    from narrowbackfill.runs.calibration import mu_for_phi
 
     mu_s = mu_for_phi(
         pd.read_csv(snakemake.input.calibration), snakemake.params.settings["phi"], snakemake.params.calibration_basis

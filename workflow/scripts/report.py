@@ -9,10 +9,10 @@ import jinja2
 import pandas as pd
 import yaml
 
-from narrowbackfill import report
-from narrowbackfill.dem_cost import cost_rows
-from narrowbackfill.figures import registry as figure_registry
 from narrowbackfill.io import write_text
+from narrowbackfill.reporting import report
+from narrowbackfill.runs.dem_cost import cost_rows
+from narrowbackfill.workflow.figures import registry as figure_registry
 
 config = snakemake.params.config
 with open(snakemake.input.paper) as stream:
@@ -20,7 +20,7 @@ with open(snakemake.input.paper) as stream:
 with open(snakemake.input.captions) as stream:
     captions = yaml.safe_load(stream)
 
-from narrowbackfill.scenes import wall_seeds
+from narrowbackfill.workflow.scenes import wall_seeds
 
 seeds = wall_seeds(config["dem"], config["dem"]["fidelities"][config["fidelity"]])
 registry = figure_registry(config["analytic"]["cases"])
@@ -98,7 +98,7 @@ study = None
 if "study_points" in snakemake.input.keys():  # fidelity_study.include_in_report
     import json
 
-    from narrowbackfill import fidelity_study
+    from narrowbackfill.study import fidelity_study
 
     study_points = pd.read_csv(snakemake.input.study_points, keep_default_na=False, na_values=[""])
     study_points["named_level"] = study_points["named_level"].fillna("")

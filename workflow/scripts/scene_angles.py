@@ -4,8 +4,8 @@ sys.stderr = open(snakemake.log[0], "w")
 
 import pandas as pd
 
-from narrowbackfill.calibration import SCENE_ANGLE_COLUMNS, scene_angle_rows
 from narrowbackfill.io import write_csv
+from narrowbackfill.runs.calibration import SCENE_ANGLE_COLUMNS, scene_angle_rows
 
 table = pd.read_csv(snakemake.input.table)
 rows = scene_angle_rows(snakemake.params.scenes, table, snakemake.params.basis)

@@ -6,8 +6,9 @@ import json
 
 import pandas as pd
 
-from narrowbackfill import calibration, fidelity_study
 from narrowbackfill.io import write_csv, write_text
+from narrowbackfill.runs import calibration
+from narrowbackfill.study import fidelity_study
 
 records = [
     {

@@ -27,8 +27,7 @@ from pathlib import Path
 import _scene
 from _scene import RunError, log
 
-from narrowbackfill import biaxial
-from narrowbackfill.dem import analysis, runtime
+from narrowbackfill.dem import analysis, biaxial, runtime
 from narrowbackfill.dem import spec as specmod
 
 PARTICLES = "particles"

@@ -29,7 +29,6 @@ from _scene import STABLE, RunError, log
 
 from narrowbackfill.dem import analysis, runtime
 from narrowbackfill.dem import spec as specmod
-from narrowbackfill.scenes import CUT_KEYS  # the width, and the checkpoint interval (no effect)
 
 
 def parse(argv):
@@ -47,7 +46,7 @@ def load_source(directory, spec):
         raise specmod.SpecError(f"source deposit {directory}: no complete sample.json")
     sample = json.loads(path.read_text())
     for key, value in spec.items():
-        if key not in CUT_KEYS and sample["spec"].get(key) != value:
+        if key not in specmod.CUT_KEYS and sample["spec"].get(key) != value:
             raise specmod.SpecError(
                 f"source deposit {directory} differs from the cut in key '{key}' "
                 f"({sample['spec'].get(key)!r} against {value!r}); allowed: a deposit of the "

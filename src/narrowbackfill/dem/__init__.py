@@ -8,4 +8,6 @@ library and numpy. Units: m, kPa, kN/m and degrees at the interface, radians ins
 - analysis: zone binning of wall forces, plateau detection, inertial number, porosity and
             unit weight of a disc packing.
 - runtime:  progress/ETA formatting and atomic file writing.
+- biaxial:  the biaxial test's spec, its curve summary (peak, residual) and the sigma_3 record;
+            a change reruns the calibration, not the wall scenes (workflow/rules/common.smk).
 """

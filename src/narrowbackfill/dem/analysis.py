@@ -216,7 +216,7 @@ INERTIAL_NUMBER_DEFINITION = (
 
 
 # The one home of the inertial number I = gamma_dot d sqrt(rho / p) and its inverses: the wall run's
-# shear rate is v / b, the biaxial test's its axial strain rate (narrowbackfill.biaxial).
+# shear rate is v / b, the biaxial test's its axial strain rate (narrowbackfill.dem.biaxial).
 def inertial_number_of_rate(rate_1_s, diameter_m, density_kg_m3, pressure_kPa):
     """Inertial number I = gamma_dot d sqrt(rho / p) of a shear rate (1/s); p in kPa, converted to Pa."""
     return rate_1_s * diameter_m * np.sqrt(density_kg_m3 / (pressure_kPa * 1000.0))

@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from ..io import atomic_path
+from narrowbackfill.io import atomic_path
 
 # --- progress -------------------------------------------------------------------------
 

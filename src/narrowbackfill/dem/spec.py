@@ -14,6 +14,10 @@ from typing import NamedTuple
 
 REQUIRED = object()
 
+#: Keys of a deposit spec in which a fill cut from a wider deposit may differ from its source
+#: (workflow/yade/cut.py): the width, and the checkpoint interval, which changes no result.
+CUT_KEYS = ("b_m", "checkpoint_every_s")
+
 
 class SpecError(ValueError):
     """A spec value the DEM stage refuses; the message is one line."""

@@ -13,7 +13,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from .parameters import check_parameters
+from narrowbackfill.theory.parameters import check_parameters
 
 
 class ConfigError(ValueError):
@@ -97,8 +97,8 @@ def _parameter_sets(config: dict):
 
 def _check_dem(config: dict, schema: dict) -> None:
     """Every DEM job's spec, at the selected fidelity, as the YADE scripts will check it."""
-    from . import scenes
-    from .dem import spec
+    from narrowbackfill.dem import spec
+    from narrowbackfill.workflow import scenes
 
     dem, fidelity_name = config["dem"], config["fidelity"]
     levels = {**dem["fidelities"], **_study_levels(config, schema)}
@@ -142,7 +142,7 @@ def _check_dem(config: dict, schema: dict) -> None:
             f"calibration.check_mu_s = {calibration['check_mu_s']!r}: must be one of "
             f"calibration.mu_s {calibration['mu_s']}"
         )
-    from .calibration import DISC_PHI_LIMIT_DEG
+    from narrowbackfill.runs.calibration import DISC_PHI_LIMIT_DEG
 
     for name, scene in dem["scenes"].items():
         if scene.get("phi") is not None and scene["phi"] > DISC_PHI_LIMIT_DEG:
@@ -185,7 +185,7 @@ MIN_DIAMETERS_ACROSS = 5.0
 def estimated_particles(deposit: dict) -> float:
     """Disc count of a deposit spec, as the job resources estimate it (resources.deposit_particles:
     the fill and cushion area at the deposits' measured solid fraction over the mean disc area)."""
-    from . import resources
+    from narrowbackfill.workflow import resources
 
     return float(resources.deposit_particles(deposit))
 
@@ -196,8 +196,8 @@ def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float) ->
     (resources.fill_density) and p = gamma H / 2."""
     if level.get("inertial_number") is not None:
         return float(level["inertial_number"])
-    from . import resources
-    from .dem import analysis
+    from narrowbackfill.dem import analysis
+    from narrowbackfill.workflow import resources
 
     density = resources.fill_density(gamma_kN_m3)
     return float(
@@ -212,7 +212,7 @@ def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float) ->
 
 
 def _check_scale(deposit: dict, level: dict, dem: dict) -> None:
-    from .dem.spec import SpecError
+    from narrowbackfill.dem.spec import SpecError
 
     across = deposit["b_m"] / (deposit["radius_min_m"] + deposit["radius_max_m"])
     if across < MIN_DIAMETERS_ACROSS:
@@ -244,7 +244,7 @@ def _study_levels(config: dict, schema: dict) -> dict:
     study = config.get("fidelity_study")
     if not study:
         return {}
-    from . import fidelity_study
+    from narrowbackfill.study import fidelity_study
 
     dem = config["dem"]
     for point, entry in study["points"].items():
@@ -269,7 +269,7 @@ def _study_levels(config: dict, schema: dict) -> dict:
 
 
 def _study_level_seeds(study: dict):
-    from . import fidelity_study
+    from narrowbackfill.study import fidelity_study
 
     for point in sorted(study["points"]):
         yield fidelity_study.fidelity_name(point), fidelity_study.point_seeds(study, point)

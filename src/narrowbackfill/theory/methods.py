@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import NamedTuple
 
-from . import analytic, classic
+from narrowbackfill.theory import analytic, classic
 
 
 class Method(NamedTuple):

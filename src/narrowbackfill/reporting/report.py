@@ -307,7 +307,7 @@ def fill_friction_row(
     """The friction angle of the fill: what the scenes declare, the mu_s the calibration gives them
     and the angle that mu_s has, and how far the calibration can be trusted (its rate against the
     rate measured to be converged, what the lateral servo held)."""
-    from .biaxial import CONVERGED_INERTIAL_NUMBER
+    from narrowbackfill.dem.biaxial import CONVERGED_INERTIAL_NUMBER
 
     here = []
     declared = angles[angles["phi_declared_deg"].notna()] if "phi_declared_deg" in angles else angles.iloc[0:0]
@@ -358,7 +358,7 @@ def fill_friction_row(
 def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
     """The wall scenes: width, what they declare, the mu_s they run at, the friction angle
     that mu_s has by the calibration (with its standard error) and the figures that show them."""
-    from . import scenes
+    from narrowbackfill.workflow import scenes
 
     figures = config["dem"]["figures"]
     fidelity = config["dem"]["fidelities"][config["fidelity"]]
@@ -403,7 +403,7 @@ def _verdict_counts(rows: pd.DataFrame) -> str:
 def claim_sentences(checks: pd.DataFrame, width_scenes, phi_scenes) -> list[dict]:
     """Per claim of the paper the DEM ensemble tests, one sentence with numbers, from the checks'
     intervals (checks.CLAIMS; the checks table's claim, scene and stop columns)."""
-    from .checks import CLAIMS
+    from narrowbackfill.reporting.checks import CLAIMS
 
     out = []
     checks = checks.fillna({"claim": "", "scene": "", "stop": ""})

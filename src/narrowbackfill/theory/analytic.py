@@ -19,8 +19,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._special import one_minus_power_over_exponent, phi_functions
-from .parameters import check_parameters
+from narrowbackfill.theory._special import one_minus_power_over_exponent, phi_functions
+from narrowbackfill.theory.parameters import check_parameters
 
 
 class EarthPressure(NamedTuple):

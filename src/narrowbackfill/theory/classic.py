@@ -1,8 +1,8 @@
-"""Classic earth-pressure theories with the interface of narrowbackfill.analytic.
+"""Classic earth-pressure theories with the interface of narrowbackfill.theory.analytic.
 
 Each method has a solver returning an EarthPressure and a lateral_stress(z, ...) profile,
 with the same arguments (H, b, gamma, phi, delta, q) even where a theory ignores some of
-them: Rankine ignores b and delta, Coulomb ignores b. Units as in narrowbackfill.analytic.
+them: Rankine ignores b and delta, Coulomb ignores b. Units as in narrowbackfill.theory.analytic.
 Fields a theory does not define (b0, and theta for arching) are NaN.
 """
 
@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import analytic
-from .analytic import EarthPressure
-from .parameters import check_parameters
+from narrowbackfill.theory import analytic
+from narrowbackfill.theory.analytic import EarthPressure
+from narrowbackfill.theory.parameters import check_parameters
 
 
 def _linear_pressure(coefficient, theta_deg, H, gamma, q) -> EarthPressure:

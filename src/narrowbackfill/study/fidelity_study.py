@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import classic
-from .dem_cost import deposit_particle_steps, run_particle_steps
+from narrowbackfill.runs.dem_cost import deposit_particle_steps, run_particle_steps
+from narrowbackfill.theory import classic
 
 PREFIX = "study-"
 SCENE_PREFIX = "study-seed"

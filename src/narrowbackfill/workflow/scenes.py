@@ -7,15 +7,11 @@ scripts validate again. Units: m, m/s, N/m, kN/m3; friction as coefficients.
 
 from __future__ import annotations
 
-from . import biaxial
-from .contracts import deposit_name
-from .dem import analysis
+from narrowbackfill.dem import analysis, biaxial
+from narrowbackfill.dem.spec import CUT_KEYS
+from narrowbackfill.workflow.contracts import deposit_name
 
 CHECKPOINT_EVERY_S = 60.0
-
-
-#: Keys of a deposit spec in which a cut fill may differ from its source (workflow/yade/cut.py).
-CUT_KEYS = ("b_m", "checkpoint_every_s")
 
 
 def cut_source(dem: dict, fidelity: dict, b_m: float, seed: int, widths) -> str | None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .methods import METHODS, get_method
+from narrowbackfill.theory.methods import METHODS, get_method
 
 PARAMETER_NAMES = ("H", "b", "gamma", "phi", "delta", "q")
 # The config names the width sweep "width"; the solvers call it b.

@@ -52,8 +52,7 @@ from __future__ import annotations
 
 import math
 
-from . import biaxial
-from .dem import analysis
+from narrowbackfill.dem import analysis, biaxial
 
 DEPOSIT_SOLID_FRACTION = 0.758
 BIAXIAL_FILL_FRACTION = 0.82

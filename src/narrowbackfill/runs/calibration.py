@@ -3,7 +3,7 @@ the mu_s of a scene that declares phi.
 
 Runs in the project's venv (scipy and pandas are imported inside the functions that need
 them). The biaxial spec and the curve summary the YADE script uses are in
-narrowbackfill.biaxial.
+narrowbackfill.dem.biaxial.
 
 The friction angle of a set of (p, q) states is the least-squares slope through the origin
 of q against p (the paper's "inclination of the q-p' line", Eq. 2), phi = asin(slope).
@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from narrowbackfill.biaxial import curve_summary
+from narrowbackfill.dem.biaxial import curve_summary
 
 #: The largest peak friction angle of the dense (frictionless-prepared) disc assemblies of
 #: this model at any grain friction: 39.9 +- 0.5 deg (three seeds, 40.9 the largest) at

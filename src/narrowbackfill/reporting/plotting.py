@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .io import atomic_path  # noqa: E402
+from narrowbackfill.io import atomic_path  # noqa: E402
 
 MM = 1.0 / 25.4  # inches per millimetre
 SINGLE_COLUMN = 85 * MM

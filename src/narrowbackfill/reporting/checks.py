@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import analytic, classic
-from .ensemble import interval_verdict, t_quantile
-from .methods import get_method
+from narrowbackfill.runs.ensemble import interval_verdict, t_quantile
+from narrowbackfill.theory import analytic, classic
+from narrowbackfill.theory.methods import get_method
 
 COLUMNS = (
     "check",
@@ -233,7 +233,7 @@ def method_checks(
     (as the ratio DEM / method, claim 1) and h0/H (claim: the method's value), the method at the
     DEM's measured unit weight (seed mean), the calibrated phi and the mobilised wall friction
     (seed mean, at most phi)."""
-    from .analytic import solve
+    from narrowbackfill.theory.analytic import solve
 
     rows = []
     source = "Sections 5-6: the presented approach close to the DEM (tolerances: config/paper.yaml)"

@@ -3,7 +3,7 @@
 Importable in Debian's /usr/bin/python3 next to YADE (numpy only): workflow/yade/biaxial.py
 validates its spec with ``BIAXIAL`` / ``validate_biaxial`` and summarises its curve with
 ``peak_state``, ``residual_state`` and ``curve_summary``. The table and the interpolation
-of phi(mu_s) are in narrowbackfill.calibration, so that editing them reruns no biaxial test.
+of phi(mu_s) are in narrowbackfill.runs.calibration, so that editing them reruns no biaxial test.
 
 Conventions (see workflow/yade/BIAXIAL.md): compression positive; sigma_1 is the axial
 (vertical, strain-controlled) stress and sigma_3 the lateral (servo-controlled) one, both

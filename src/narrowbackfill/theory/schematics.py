@@ -16,8 +16,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import analytic
-from .parameters import check_parameters
+from narrowbackfill.theory import analytic
+from narrowbackfill.theory.parameters import check_parameters
 
 
 class MohrCircle(NamedTuple):
