@@ -59,6 +59,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -657,40 +658,43 @@ def _as_float(value):
 # --- top level ------------------------------------------------------------------------
 
 
+@dataclass(frozen=True)
+class SlipSettings:
+    """The tunables of the extraction (see extract_slip_surface). Lengths left None default to
+    multiples of the mean particle diameter d: surface band 5 d, trim 4 d, contrast half-width
+    4 d, smallest logistic transition width d / 64."""
+
+    threshold: float = DEFAULT_THRESHOLD
+    component: str = "magnitude"
+    surface_band_m: float | None = None
+    median_neighbours: int = MEDIAN_NEIGHBOURS
+    rattler_tolerance: float = RATTLER_TOLERANCE
+    min_contacts: int = 2
+    min_transition_width_m: float | None = None
+    contrast_halfwidth_m: float | None = None
+    trim_m: float | None = None
+    threshold_sensitivity: tuple = THRESHOLD_SENSITIVITY
+    n_bootstrap: int = 100
+    seed: int = 0
+    min_particles: int = MIN_PARTICLES
+    min_class_fraction: float = MIN_CLASS_FRACTION
+    min_class_count: int = MIN_CLASS_COUNT
+    min_accuracy: float = MIN_ACCURACY
+    min_contrast: float = MIN_CONTRAST
+    theta_range_deg: tuple = THETA_RANGE_DEG
+    wall_displacement_m: float | None = None
+
+
 def extract_slip_surface(
-    field: Mapping,
-    b_m: float,
-    H_m: float,
-    cushion_m: float,
-    threshold: float = DEFAULT_THRESHOLD,
-    *,
-    component: str = "magnitude",
-    surface_band_m: float | None = None,
-    median_neighbours: int = MEDIAN_NEIGHBOURS,
-    rattler_tolerance: float = RATTLER_TOLERANCE,
-    min_contacts: int = 2,
-    min_transition_width_m: float | None = None,
-    contrast_halfwidth_m: float | None = None,
-    trim_m: float | None = None,
-    threshold_sensitivity=THRESHOLD_SENSITIVITY,
-    n_bootstrap: int = 100,
-    seed: int = 0,
-    min_particles: int = MIN_PARTICLES,
-    min_class_fraction: float = MIN_CLASS_FRACTION,
-    min_class_count: int = MIN_CLASS_COUNT,
-    min_accuracy: float = MIN_ACCURACY,
-    min_contrast: float = MIN_CONTRAST,
-    theta_range_deg=THETA_RANGE_DEG,
-    wall_displacement_m: float | None = None,
+    field: Mapping, b_m: float, H_m: float, cushion_m: float, threshold: float = DEFAULT_THRESHOLD, **settings
 ) -> dict:
     """Slip surface of one DEM field as a JSON-serialisable dict.
 
     ``field``: mapping with ``position0`` (N, 2) m, ``displacement`` (N, 2) m, ``radius``
     (N,) m, ``fixed`` (N,) bool, ``wall_displacement`` m (overridden by
     ``wall_displacement_m``) and optionally ``contacts`` (N,) int. ``b_m``, ``H_m``,
-    ``cushion_m``: fill width, fill height and cushion height (m, from meta.json).
-    Lengths left None default to multiples of the mean particle diameter d: surface band
-    5 d, trim 4 d, contrast half-width 4 d, smallest logistic transition width d / 64.
+    ``cushion_m``: fill width, fill height and cushion height (m, from meta.json). The other
+    keyword arguments are the fields of SlipSettings.
 
     Keys: ``found`` (bool), ``reason`` ("ok" or why not), ``theta_deg``,
     ``theta_uncertainty_deg`` (bootstrap and threshold spread in quadrature; details in
@@ -704,34 +708,88 @@ def extract_slip_surface(
     25 % to 75 % of its jump within DIFFUSE_MAX_WIDTH_FRACTION b: ``diffuse_band`` then holds
     its band_width_m, jump, contrast and the centre line's theta, uncertainty and ends,
     computed as for a surface) or "none"."""
-    threshold = float(threshold)
+    config = SlipSettings(threshold=float(threshold), **settings)
     sel = select_particles(
         field,
         b_m,
         H_m,
         cushion_m,
-        surface_band_m,
-        min_contacts,
-        component,
-        median_neighbours,
-        rattler_tolerance,
-        wall_displacement_m,
+        config.surface_band_m,
+        config.min_contacts,
+        config.component,
+        config.median_neighbours,
+        config.rattler_tolerance,
+        config.wall_displacement_m,
     )
-    diameter = sel["diameter_m"]
-    widths = transition_widths_m(diameter, min_transition_width_m) if math.isfinite(diameter) else []
-    halfwidth = (
-        float(contrast_halfwidth_m) if contrast_halfwidth_m is not None else CONTRAST_HALFWIDTH_DIAMETERS * diameter
-    )
-    trim = float(trim_m) if trim_m is not None else TRIM_DIAMETERS * diameter
+    lengths = _derived_lengths(sel["diameter_m"], config)
     x, z, s, s_f = sel["x_m"], sel["z_m"], sel["s"], sel["s_filtered"]
-    moving = s_f >= threshold
+    moving = s_f >= config.threshold
     counts = dict(sel["counts"])
     counts["moving"] = int(moving.sum())
     counts["stationary"] = int((~moving).sum())
     counts["excluded"] = int(counts["total"] - counts["used"])
     counts["trimmed"] = None
+    result = _empty_result(sel, counts, lengths, config, b_m, H_m, cushion_m)
 
-    result = {
+    refusal, need = _class_size_refusal(counts, config)
+    if refusal:
+        result["reason"] = refusal
+        return result
+
+    rng = np.random.default_rng(config.seed)
+    raw = s >= config.threshold
+    theta, p, width, converged, keep = _robust_fit(x, z, moving, raw, lengths["widths"], lengths["trim"], rng)
+    counts["trimmed"] = int(np.count_nonzero(~keep))
+    line = _line_result(theta, p, converged)
+    line["transition_width_m"] = float(width)
+    theta_deg = line["theta_deg"]
+    scores = boundary_scores(x, z, s, s_f, config.threshold, theta_deg, p, lengths["halfwidth"])
+    scores["transition_width_m"] = float(width)
+    result["fit"] = line
+    result["quality"] = scores
+
+    failures = _criterion_failures(theta_deg, converged, scores, lengths["halfwidth"], config)
+    result["checks"] = {
+        name: all(name != failed for failed, _ in failures)
+        for name in ("converged", "theta_range", "accuracy", "contrast")
+    }
+    result["classification"] = "surface" if not failures else "none"
+    diffuse = None
+    if failures:
+        result["reason"] = "; ".join(message for _, message in failures)
+        if [name for name, _ in failures] != ["contrast"] or scores["contrast"] is None:
+            return result
+        diffuse, no_band = _diffuse_band(x, z, s, theta_deg, p, sel["diameter_m"], scores, b_m)
+        if diffuse is None:
+            result["reason"] += no_band
+            return result
+
+    sample = (x, z, s, s_f, raw, keep)
+    surface = _surface_with_uncertainty(sample, line, width, theta, p, need, lengths, config, rng, b_m, H_m)
+    if diffuse is not None:
+        # Not a slip surface (found stays False); the centre line of the band, measured the same way.
+        result["classification"] = "diffuse band"
+        result["diffuse_band"] = {**diffuse, **surface}
+        return result
+    result.update({"found": True, "reason": "ok", **surface})
+    return result
+
+
+def _derived_lengths(diameter: float, config: SlipSettings) -> dict:
+    """The fit's transition widths, the contrast half-width and the trim (m) of a mean diameter."""
+    widths = transition_widths_m(diameter, config.min_transition_width_m) if math.isfinite(diameter) else []
+    halfwidth = (
+        float(config.contrast_halfwidth_m)
+        if config.contrast_halfwidth_m is not None
+        else CONTRAST_HALFWIDTH_DIAMETERS * diameter
+    )
+    trim = float(config.trim_m) if config.trim_m is not None else TRIM_DIAMETERS * diameter
+    return {"widths": widths, "halfwidth": halfwidth, "trim": trim}
+
+
+def _empty_result(sel, counts, lengths, config: SlipSettings, b_m, H_m, cushion_m) -> dict:
+    """The result of a field without a surface, with every parameter the extraction used."""
+    return {
         "found": False,
         "reason": None,
         "theta_deg": None,
@@ -747,8 +805,8 @@ def extract_slip_surface(
         "classification": "none",
         "diffuse_band": None,
         "counts": counts,
-        "threshold": threshold,
-        "component": component,
+        "threshold": config.threshold,
+        "component": config.component,
         "fit": None,
         "method": METHOD,
         "criterion": NO_SURFACE_CRITERION,
@@ -757,56 +815,48 @@ def extract_slip_surface(
             "H_m": float(H_m),
             "cushion_m": float(cushion_m),
             "wall_displacement_m": _as_float(sel["wall_displacement_m"]),
-            "mean_diameter_m": _as_float(diameter),
+            "mean_diameter_m": _as_float(sel["diameter_m"]),
             "surface_band_m": _as_float(sel["surface_band_m"]),
-            "median_neighbours": int(median_neighbours),
-            "rattler_tolerance": float(rattler_tolerance),
-            "min_contacts": int(min_contacts),
-            "transition_widths_m": [float(w) for w in widths],
-            "contrast_halfwidth_m": _as_float(halfwidth),
-            "trim_m": _as_float(trim),
-            "threshold_sensitivity": [float(t) for t in threshold_sensitivity],
-            "n_bootstrap": int(n_bootstrap),
-            "seed": int(seed),
-            "min_particles": int(min_particles),
-            "min_class_fraction": float(min_class_fraction),
-            "min_class_count": int(min_class_count),
-            "min_accuracy": float(min_accuracy),
-            "min_contrast": float(min_contrast),
-            "theta_range_deg": [float(theta_range_deg[0]), float(theta_range_deg[1])],
+            "median_neighbours": int(config.median_neighbours),
+            "rattler_tolerance": float(config.rattler_tolerance),
+            "min_contacts": int(config.min_contacts),
+            "transition_widths_m": [float(w) for w in lengths["widths"]],
+            "contrast_halfwidth_m": _as_float(lengths["halfwidth"]),
+            "trim_m": _as_float(lengths["trim"]),
+            "threshold_sensitivity": [float(t) for t in config.threshold_sensitivity],
+            "n_bootstrap": int(config.n_bootstrap),
+            "seed": int(config.seed),
+            "min_particles": int(config.min_particles),
+            "min_class_fraction": float(config.min_class_fraction),
+            "min_class_count": int(config.min_class_count),
+            "min_accuracy": float(config.min_accuracy),
+            "min_contrast": float(config.min_contrast),
+            "theta_range_deg": [float(config.theta_range_deg[0]), float(config.theta_range_deg[1])],
         },
     }
 
-    n_used = counts["used"]
-    if n_used < min_particles:
-        result["reason"] = f"too few particles: {n_used} used, at least {min_particles} needed"
-        return result
-    need = max(int(min_class_count), math.ceil(min_class_fraction * n_used))
+
+def _class_size_refusal(counts: dict, config: SlipSettings) -> tuple[str | None, int]:
+    """(why no boundary can be fitted, or None; the smallest class size a fit needs)."""
+    n_used, threshold = counts["used"], config.threshold
+    need = max(int(config.min_class_count), math.ceil(config.min_class_fraction * n_used))
+    if n_used < config.min_particles:
+        return f"too few particles: {n_used} used, at least {config.min_particles} needed", need
     if counts["moving"] < need:
-        result["reason"] = (
+        return (
             f"nothing moving: {counts['moving']} of {n_used} particles at s >= {threshold:g}, at least {need} needed"
-        )
-        return result
+        ), need
     if counts["stationary"] < need:
-        result["reason"] = (
+        return (
             f"everything moving: {counts['stationary']} of {n_used} "
             f"particles at s < {threshold:g}, at least {need} needed"
-        )
-        return result
+        ), need
+    return None, need
 
-    rng = np.random.default_rng(seed)
-    raw = s >= threshold
-    theta, p, width, converged, keep = _robust_fit(x, z, moving, raw, widths, trim, rng)
-    counts["trimmed"] = int(np.count_nonzero(~keep))
-    line = _line_result(theta, p, converged)
-    line["transition_width_m"] = float(width)
-    theta_deg = line["theta_deg"]
-    scores = boundary_scores(x, z, s, s_f, threshold, theta_deg, p, halfwidth)
-    scores["transition_width_m"] = float(width)
-    result["fit"] = line
-    result["quality"] = scores
 
-    lo, hi = theta_range_deg
+def _criterion_failures(theta_deg, converged, scores, halfwidth, config: SlipSettings) -> list[tuple[str, str]]:
+    """(criterion, message) of each criterion of a slip surface the fitted boundary fails."""
+    lo, hi = config.theta_range_deg
     failures = []
     if not converged:
         failures.append(("converged", "the boundary fit did not converge"))
@@ -817,9 +867,12 @@ def extract_slip_surface(
                 f"fitted boundary inclination {theta_deg:.2f} deg outside the admissible range [{lo:g}, {hi:g}] deg",
             )
         )
-    if scores["accuracy"] < min_accuracy:
+    if scores["accuracy"] < config.min_accuracy:
         failures.append(
-            ("accuracy", f"classification accuracy {scores['accuracy']:.3f} of the fitted line below {min_accuracy:g}")
+            (
+                "accuracy",
+                f"classification accuracy {scores['accuracy']:.3f} of the fitted line below {config.min_accuracy:g}",
+            )
         )
     if scores["contrast"] is None:
         failures.append(
@@ -830,48 +883,47 @@ def extract_slip_surface(
                 f"line on one side",
             )
         )
-    elif scores["contrast"] < min_contrast:
+    elif scores["contrast"] < config.min_contrast:
         failures.append(
             (
                 "contrast",
                 f"near-boundary contrast {scores['contrast']:.3f} below "
-                f"{min_contrast:g}: no localised jump in displacement "
+                f"{config.min_contrast:g}: no localised jump in displacement "
                 f"(smooth gradient)",
             )
         )
-    result["checks"] = {
-        name: all(name != failed for failed, _ in failures)
-        for name in ("converged", "theta_range", "accuracy", "contrast")
-    }
-    result["classification"] = "surface" if not failures else "none"
-    diffuse = None
-    if failures:
-        result["reason"] = "; ".join(message for _, message in failures)
-        if [name for name, _ in failures] != ["contrast"] or scores["contrast"] is None:
-            return result
-        distance = _signed_distance(x, z, math.radians(theta_deg), p)
-        width_m, jump = band_width_m(distance, s, diameter, reach_m=b_m)
-        if width_m is None or width_m > DIFFUSE_MAX_WIDTH_FRACTION * b_m:
-            result["reason"] += (
-                f"; no band either: the displacement rises by {jump if jump is not None else 0:.2f}"
-                f" u_wall over {'an unmeasurable width' if width_m is None else f'{width_m:.2f} m'}"
-                f" (a band needs at most {DIFFUSE_MAX_WIDTH_FRACTION:g} b = "
-                f"{DIFFUSE_MAX_WIDTH_FRACTION * b_m:.2f} m)"
-            )
-            return result
-        diffuse = {"band_width_m": width_m, "jump": jump, "contrast": scores["contrast"]}
+    return failures
 
-    # uncertainty: bootstrap over particles, spread over thresholds
+
+def _diffuse_band(x, z, s, theta_deg, p, diameter, scores, b_m) -> tuple[dict | None, str]:
+    """A boundary that fails only the contrast: ({band_width_m, jump, contrast}, "") when the
+    displacement rises within DIFFUSE_MAX_WIDTH_FRACTION b of it, else (None, why not)."""
+    distance = _signed_distance(x, z, math.radians(theta_deg), p)
+    width_m, jump = band_width_m(distance, s, diameter, reach_m=b_m)
+    if width_m is None or width_m > DIFFUSE_MAX_WIDTH_FRACTION * b_m:
+        return None, (
+            f"; no band either: the displacement rises by {jump if jump is not None else 0:.2f}"
+            f" u_wall over {'an unmeasurable width' if width_m is None else f'{width_m:.2f} m'}"
+            f" (a band needs at most {DIFFUSE_MAX_WIDTH_FRACTION:g} b = "
+            f"{DIFFUSE_MAX_WIDTH_FRACTION * b_m:.2f} m)"
+        )
+    return {"band_width_m": width_m, "jump": jump, "contrast": scores["contrast"]}, ""
+
+
+def _surface_with_uncertainty(sample, line, width, theta, p, need, lengths, config: SlipSettings, rng, b_m, H_m):
+    """The fitted line's angle and ends with their uncertainty: a bootstrap over particles and the
+    spread over the thresholds of threshold_sensitivity (in quadrature)."""
+    x, z, s, s_f, raw, keep = sample
     sign = np.where(raw, 1.0, -1.0)
-    boot = _bootstrap(x[keep], z[keep], sign[keep], width, theta, p, int(n_bootstrap), rng, trim)
+    boot = _bootstrap(x[keep], z[keep], sign[keep], width, theta, p, int(config.n_bootstrap), rng, lengths["trim"])
     by_threshold = {}
-    for t in threshold_sensitivity:
+    for t in config.threshold_sensitivity:
         t = float(t)
         m_t = s_f >= t
         if m_t.sum() < need or (~m_t).sum() < need:
             by_threshold[f"{t:g}"] = None
             continue
-        th_t, p_t, _, ok, _ = _robust_fit(x, z, m_t, s >= t, widths, trim, rng)
+        th_t, p_t, _, ok, _ = _robust_fit(x, z, m_t, s >= t, lengths["widths"], lengths["trim"], rng)
         by_threshold[f"{t:g}"] = _line_result(th_t, p_t, ok) if ok else None
     thetas_t = [v["theta_deg"] for v in by_threshold.values() if v is not None]
     starts_t = [v["start_height_m"] for v in by_threshold.values() if v is not None and v["start_height_m"] is not None]
@@ -879,7 +931,7 @@ def extract_slip_surface(
     boot_start_std = float(np.nanstd(boot[:, 1], ddof=1)) if len(boot) > 1 else 0.0
     spread = 0.5 * (max(thetas_t) - min(thetas_t)) if thetas_t else 0.0
     start_spread = 0.5 * (max(starts_t) - min(starts_t)) if starts_t else 0.0
-    start = line["start_height_m"]
+    theta_deg, start = line["theta_deg"], line["start_height_m"]
     geometry = line_geometry(theta_deg, start, b_m, H_m)
     # end uncertainty: the bootstrap and threshold lines taken through the geometry
     ends_b = [line_geometry(t_b, c_b, b_m, H_m) for t_b, c_b in boot if math.isfinite(c_b)]
@@ -895,7 +947,7 @@ def extract_slip_surface(
         half = 0.5 * (max(values) - min(values)) if values else 0.0
         return math.hypot(std, half)
 
-    surface = {
+    return {
         "theta_deg": theta_deg,
         "theta_uncertainty_deg": math.hypot(boot_std, spread),
         "start_height_m": start,
@@ -913,10 +965,3 @@ def extract_slip_surface(
             "by_threshold": by_threshold,
         },
     }
-    if diffuse is not None:
-        # Not a slip surface (found stays False); the centre line of the band, measured the same way.
-        result["classification"] = "diffuse band"
-        result["diffuse_band"] = {**diffuse, **surface}
-        return result
-    result.update({"found": True, "reason": "ok", **surface})
-    return result
