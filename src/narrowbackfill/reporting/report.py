@@ -186,6 +186,18 @@ def differences_from_paper(
     """What this reproduction does differently from the paper's DEM (paper.yaml dem_model), each
     with the paper's choice, the configured one and the reason; generated from the config, the
     scene angles and the DEM summary, so that a changed config changes the list."""
+    fidelity = config["dem"]["fidelities"][config["fidelity"]]
+    return [
+        *_model_differences(config, published),
+        *_loading_differences(config, published, dem_runs),
+        *_preparation_differences(config, published),
+        *_figure_differences(config, published),
+        fill_friction_row(fidelity, published, angles, calibration_table),
+    ]
+
+
+def _model_differences(config: dict, published: dict) -> list[dict]:
+    """The software, the disc radii, the deposition and the geometry."""
     dem, fidelity_name = config["dem"], config["fidelity"]
     fidelity = dem["fidelities"][fidelity_name]
     material = dem["material"]
@@ -227,6 +239,14 @@ def differences_from_paper(
                 "why": "a smoke test of the machinery, not the physics",
             }
         )
+    return rows
+
+
+def _loading_differences(config: dict, published: dict, dem_runs: pd.DataFrame) -> list[dict]:
+    """The wall speed and where the wall stops."""
+    dem = config["dem"]
+    fidelity = dem["fidelities"][config["fidelity"]]
+    rows = []
     speed = (
         f"{fidelity['wall_speed']:g} m/s"
         if "wall_speed" in fidelity and fidelity["wall_speed"] is not None
@@ -252,6 +272,14 @@ def differences_from_paper(
             "(the DEM table's plateau column); the second stop shows the active state",
         }
     )
+    return rows
+
+
+def _preparation_differences(config: dict, published: dict) -> list[dict]:
+    """The calibration's sample and the grain friction while the layers settle."""
+    fidelity = config["dem"]["fidelities"][config["fidelity"]]
+    material = config["dem"]["material"]
+    rows = []
     biaxial = fidelity["biaxial"]
     rows.append(
         {
@@ -274,6 +302,13 @@ def differences_from_paper(
             "the preparation's, not a soil's at-rest coefficient",
         }
     )
+    return rows
+
+
+def _figure_differences(config: dict, published: dict) -> list[dict]:
+    """The widths of Figure 5 and the friction angles of Figure 6, where they differ."""
+    dem = config["dem"]
+    rows = []
     figures, scenes = dem["figures"], dem["scenes"]
     widths = sorted({float(scenes[name]["b"]) for name in figures["width_scenes"]})
     missing = [b for b in published["figure5_widths"] if b not in widths]
@@ -297,7 +332,6 @@ def differences_from_paper(
                 "why": "as configured in dem.figures.phi_scenes",
             }
         )
-    rows.append(fill_friction_row(fidelity, published, angles, calibration_table))
     return rows
 
 
