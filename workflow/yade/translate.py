@@ -144,48 +144,72 @@ def relax(spec, guard, checkpointer, state, label, on_chunk, elapsed):
             checkpointer.save(state)
 
 
-def main(argv):
-    args = parse(argv)
-    sample = load_sample(args.deposit)
-    raw = specmod.load_json(args.spec)
-    spec = specmod.validate_translate(raw, b_m=sample["b_m"])
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    for name in ("meta.json", "profile.csv", "history.csv", "field.npz"):
-        if (out / name).exists():
-            (out / name).unlink()
-    yade, O, W = _scene.import_yade()
-    import numpy as np
+class Run:
+    """One wall run: its inputs, its checkpointed state (self.state, saved and resumed whole) and
+    what its phases share. The phases run in order, each skipped when a resumed state is past it."""
 
-    run_start = time.time()
-    inputs_hash = specmod.spec_hash({"spec": spec, "deposit_spec_hash": sample["spec_hash"]})
-    checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], inputs_hash)
-    b, H, cushion = sample["b_m"], sample["H_m"], sample["cushion_m"]
-    r_min, r_max = sample["radius_min_m"], sample["radius_max_m"]
-    gamma, density = sample["gamma_kN_m3"], sample["density_kg_m3"]
-    recorder = Recorder(sample, spec["n_zones"])
-    layers = np.load(Path(args.deposit) / "layers.npz")
+    def __init__(self, args):
+        self.args = args
+        self.sample = load_sample(args.deposit)
+        self.spec = specmod.validate_translate(specmod.load_json(args.spec), b_m=self.sample["b_m"])
+        self.out = Path(args.out)
+        self.out.mkdir(parents=True, exist_ok=True)
+        for name in ("meta.json", "profile.csv", "history.csv", "field.npz"):
+            if (self.out / name).exists():
+                (self.out / name).unlink()
+        _scene.import_yade()
+        self.run_start = time.time()
+        self.inputs_hash = specmod.spec_hash({"spec": self.spec, "deposit_spec_hash": self.sample["spec_hash"]})
+        self.checkpointer = _scene.Checkpointer(self.out, self.spec["checkpoint_every_s"], self.inputs_hash)
+        self.recorder = Recorder(self.sample, self.spec["n_zones"])
+        import numpy as np
 
-    state = checkpointer.load()
-    if state is None:
-        O.load(str(Path(args.deposit) / "state.yade.gz"))
+        self.layers = np.load(Path(args.deposit) / "layers.npz")
+        self.state = self.checkpointer.load()
+        if self.state is None:
+            self.state = self.start_state()
+        else:
+            self.state["resumed"] += 1
+            log(
+                f"[translate] resumed in phase {self.state['phase']} "
+                "(resumed runs are not bit-identical to uninterrupted ones)"
+            )
+        self.clock_base = self.state["wall_clock_s"]
+        self.phase_start = time.time()
+        top = self.sample["cushion_m"] + self.sample["H_m"]
+        self.guard = _scene.Guard(
+            self.sample["b_m"],
+            self.sample["radius_max_m"],
+            top + 0.5 * self.sample["H_m"] + 4 * self.sample["radius_max_m"],
+            x_min_m=-self.spec["displacement_m"],
+        )
+        self.guard.reset_energy()
+        self.x0 = self.state["x0"]
+        self.n_particles = len(_scene.discs())
+
+    def start_state(self):
+        """Load the deposit, set the friction and the time stepper: the state of a run from rest."""
+        O, W = _scene.O, _scene.W
+        spec, sample = self.spec, self.sample
+        O.load(str(Path(self.args.deposit) / "state.yade.gz"))
         pmat, wmat = _scene.material_ids()
         changed = _scene.set_friction(pmat, wmat, spec["mu_s"], spec["mu_w"])
         if changed == 0:
-            raise RunError(f"deposit {args.deposit}: the saved state has no contacts")
+            raise RunError(f"deposit {self.args.deposit}: the saved state has no contacts")
         log(
             f"[translate] friction mu_s {spec['mu_s']:g}, mu_w {spec['mu_w']:g} set on "
             f"{changed} existing contacts and for new ones"
         )
-        engine_newton = _scene.engine(W.NewtonIntegrator)
-        engine_newton.damping = spec["damping"]
+        _scene.engine(W.NewtonIntegrator).damping = spec["damping"]
         stepper = _scene.engine(W.GlobalStiffnessTimeStepper)
-        cap = _scene.contact_dt_cap_s({**sample["spec"], "dt_safety": spec["dt_safety"]}, density, r_min)
+        cap = _scene.contact_dt_cap_s(
+            {**sample["spec"], "dt_safety": spec["dt_safety"]}, sample["density_kg_m3"], sample["radius_min_m"]
+        )
         stepper.timestepSafetyCoefficient = spec["dt_safety"]
         stepper.maxDt = cap
         stepper.defaultDt = 0.5 * cap
         stepper.dead = False
-        state = {
+        return {
             "phase": "at_rest",
             "stage_start_iter": O.iter,
             "stage_start_time": O.time,
@@ -199,32 +223,29 @@ def main(argv):
             "unbalanced": {},
             "contacts_at_load": changed,
         }
-    else:
-        state["resumed"] += 1
-        log(f"[translate] resumed in phase {state['phase']} (resumed runs are not bit-identical to uninterrupted ones)")
-    clock_base = state["wall_clock_s"]
-    phase_clock = {"start": time.time()}
 
-    def elapsed():
-        return clock_base + (time.time() - run_start)
+    def elapsed(self):
+        return self.clock_base + (time.time() - self.run_start)
 
-    top = cushion + H
-    guard = _scene.Guard(b, r_max, top + 0.5 * H + 4 * r_max, x_min_m=-spec["displacement_m"])
-    guard.reset_energy()
-    x0 = state["x0"]
-    n_particles = len(_scene.discs())
+    def add_row(self, phase):
+        state = self.state
+        state["rows"].append(self.recorder.row(phase, state["stage_start_iter"], state["stage_start_time"], self.x0))
 
-    def add_row(phase):
-        state["rows"].append(recorder.row(phase, state["stage_start_iter"], state["stage_start_time"], x0))
-
-    def phase_done(name, steps):
+    def phase_done(self, name, steps):
+        state = self.state
         state["steps"][name] = state["steps"].get(name, 0) + steps
-        wall = time.time() - phase_clock["start"]
+        wall = time.time() - self.phase_start
         state["wall_clock"][name] = state["wall_clock"].get(name, 0.0) + wall
-        phase_clock["start"] = time.time()
+        self.phase_start = time.time()
 
-    # --- at rest ---------------------------------------------------------------------
-    if state["phase"] == "at_rest":
+    def relax(self, label, on_chunk):
+        return relax(self.spec, self.guard, self.checkpointer, self.state, label, on_chunk, self.elapsed)
+
+    def at_rest(self):
+        """Equilibrium with friction, the at-rest state (K0), then the wall set moving at a
+        frozen time step: a whole number of steps to displacement_m."""
+        O, W = _scene.O, _scene.W
+        spec, state = self.spec, self.state
         progress = runtime.Progress("translate at_rest", log, max_silence_s=30.0)
 
         def at_rest_chunk(unbalanced):
@@ -232,11 +253,10 @@ def main(argv):
                 min(1.0, spec["tolerance"] / max(unbalanced, 1e-300)), f"step {O.iter} unbalanced {unbalanced:.3g}"
             )
 
-        steps, unbalanced = relax(spec, guard, checkpointer, state, "at_rest", at_rest_chunk, elapsed)
+        steps, unbalanced = self.relax("at_rest", at_rest_chunk)
         state["unbalanced"]["at_rest"] = unbalanced
-        add_row("at_rest")
-        state["at_rest"] = wall_summary(recorder.walls(), gamma, H)
-        # fixed time step for the loading: whole number of steps to displacement_m
+        self.add_row("at_rest")
+        state["at_rest"] = wall_summary(self.recorder.walls(), self.sample["gamma_kN_m3"], self.sample["H_m"])
         dt_stepper = O.dt
         n_move, dt = analysis.motion_steps(spec["displacement_m"], spec["wall_speed_m_s"], O.dt)
         _scene.engine(W.GlobalStiffnessTimeStepper).dead = True
@@ -253,7 +273,7 @@ def main(argv):
         for body in _scene.discs():
             body.state.refPos = body.state.pos
         O.bodies[RETAINING].state.vel = (-spec["wall_speed_m_s"], 0.0, 0.0)
-        phase_done("at_rest", steps)
+        self.phase_done("at_rest", steps)
         state["phase"] = "moving"
         log(
             f"[translate] at rest: E0 {state['at_rest']['retaining']['normal_force_kN_per_m']:.4g}"
@@ -261,175 +281,210 @@ def main(argv):
             f"dt {dt:.4g} s (stepper {dt_stepper:.4g} s)"
         )
 
-    # --- moving ----------------------------------------------------------------------
-    if state["phase"] == "moving":
+    def moving(self):
+        """The wall translates to its stop, a history row every steps_per_row steps."""
+        O = _scene.O
+        spec, state = self.spec, self.state
         progress = runtime.Progress("translate moving", log, max_silence_s=30.0)
         n_move, per_row = state["n_move"], state["steps_per_row"]
         while O.iter - state["move_start_iter"] < n_move:
             done = O.iter - state["move_start_iter"]
             _scene.run_steps(min(per_row, n_move - done))
-            guard.check("moving")
-            add_row("moving")
+            self.guard.check("moving")
+            self.add_row("moving")
             done = O.iter - state["move_start_iter"]
             progress.update(
-                done / n_move, f"step {O.iter} wall displacement {x0 - O.bodies[RETAINING].state.pos[0]:.4g} m"
+                done / n_move, f"step {O.iter} wall displacement {self.x0 - O.bodies[RETAINING].state.pos[0]:.4g} m"
             )
             if O.iter - state["stage_start_iter"] >= spec["max_steps"]:
                 raise RunError(f"moving: reached max_steps = {spec['max_steps']}")
-            if checkpointer.due() and done < n_move:
-                state["wall_clock_s"] = elapsed()
-                checkpointer.save(state)
+            if self.checkpointer.due() and done < n_move:
+                state["wall_clock_s"] = self.elapsed()
+                self.checkpointer.save(state)
         O.bodies[RETAINING].state.vel = (0.0, 0.0, 0.0)
-        state["end_of_motion"] = wall_summary(recorder.walls(), gamma, H)
+        state["end_of_motion"] = wall_summary(self.recorder.walls(), self.sample["gamma_kN_m3"], self.sample["H_m"])
         state["unbalanced"]["end_of_motion"] = _scene.U.unbalancedForce()
-        phase_done("moving", n_move)
+        self.phase_done("moving", n_move)
         state["phase"] = "relaxing"
 
-    # --- relaxing --------------------------------------------------------------------
-    if state["phase"] == "relaxing":
+    def relaxing(self):
+        """The wall held at its stop until the fill is in equilibrium again."""
+        O = _scene.O
+        spec, state = self.spec, self.state
         progress = runtime.Progress("translate relaxing", log, max_silence_s=30.0)
-        every = spec["check_every_steps"]
-        rows_every = max(1, int(round(state["steps_per_row"] / every)))
+        rows_every = max(1, int(round(state["steps_per_row"] / spec["check_every_steps"])))
         counter = {"n": 0}
 
         def relax_chunk(unbalanced):
             counter["n"] += 1
             if counter["n"] % rows_every == 0:
-                add_row("relaxing")
+                self.add_row("relaxing")
             progress.update(
                 min(1.0, spec["tolerance"] / max(unbalanced, 1e-300)), f"step {O.iter} unbalanced {unbalanced:.3g}"
             )
 
-        steps, unbalanced = relax(spec, guard, checkpointer, state, "relaxing", relax_chunk, elapsed)
+        steps, unbalanced = self.relax("relaxing", relax_chunk)
         state["unbalanced"]["relaxed"] = unbalanced
-        add_row("relaxing")
-        phase_done("relaxing", steps)
+        self.add_row("relaxing")
+        self.phase_done("relaxing", steps)
         state["phase"] = "done"
 
-    # --- outputs ---------------------------------------------------------------------
-    walls = recorder.walls()
-    relaxed = wall_summary(walls, gamma, H)
-    edges = analysis.zone_edges_depth_m(H, spec["n_zones"])
-    profile_rows = []
-    for name, _ in WALLS:
-        zones = walls[name]
-        for z in range(spec["n_zones"]):
-            profile_rows.append(
-                [
-                    name,
-                    z,
-                    float(edges[z]),
-                    float(edges[z + 1]),
-                    0.5 * float(edges[z] + edges[z + 1]),
-                    float(zones["sigma_kPa"][z]),
-                    float(zones["tau_kPa"][z]),
-                    int(zones["contacts"][z]),
-                ]
-            )
-    bodies = _scene.discs()
-    ids = np.array([body.id for body in bodies], dtype=np.int64)
-    position0 = np.array([[body.state.refPos[0], body.state.refPos[1]] for body in bodies])
-    displacement = np.array(
-        [[body.state.pos[0] - body.state.refPos[0], body.state.pos[1] - body.state.refPos[1]] for body in bodies]
-    )
-    layer_by_id = dict(zip(layers["id"].tolist(), layers["layer"].tolist()))
-    wall_disp = x0 - O.bodies[RETAINING].state.pos[0]
+    def write_outputs(self):
+        """profile.csv, history.csv, field.npz and, last, meta.json (the completion marker)."""
+        walls = self.recorder.walls()
+        relaxed = wall_summary(walls, self.sample["gamma_kN_m3"], self.sample["H_m"])
+        wall_displacement = self.x0 - _scene.O.bodies[RETAINING].state.pos[0]
+        runtime.atomic_write_text(self.out / "profile.csv", runtime.csv_text(PROFILE_COLUMNS, self.profile_rows(walls)))
+        runtime.atomic_write_text(self.out / "history.csv", runtime.csv_text(self.recorder.header, self.state["rows"]))
+        runtime.atomic_save_npz(self.out / "field.npz", **self.field_arrays(wall_displacement))
+        meta = self.meta(relaxed, wall_displacement)
+        runtime.atomic_write_json(self.out / "meta.json", meta)  # completion marker, last
+        self.checkpointer.remove()
+        log(
+            f"[translate] done: wall moved {wall_displacement:.4g} m; force at rest "
+            f"{self.state['at_rest']['retaining']['normal_force_kN_per_m']:.4g}, end of motion "
+            f"{meta['wall_force_end_of_motion_kN_per_m']:.4g}, relaxed "
+            f"{meta['wall_force_relaxed_kN_per_m']:.4g} kN/m; plateau "
+            f"{'reached' if meta['plateau']['reached'] else 'not reached'}; "
+            f"{runtime.format_duration(meta['timing']['wall_clock_s'])}"
+        )
 
-    rows = state["rows"]
-    moving = [row for row in rows if row[5] == "moving"]
-    plateau = analysis.detect_plateau(
-        [row[2] for row in moving],
-        [row[3] for row in moving],
-        spec["displacement_m"],
-        spec["plateau_window_fraction"],
-        spec["plateau_rel_change"],
-    )
-    d_mean = r_min + r_max
-    p_mid = gamma * H / 2.0
-    inertial = float(analysis.inertial_number(spec["wall_speed_m_s"], b, d_mean, density, p_mid))
-    wall_clock = elapsed()
-    timing = {"wall_clock_s": wall_clock, "resumed": state["resumed"], "phases": {}}
-    for name in ("at_rest", "moving", "relaxing"):
-        seconds = state["wall_clock"].get(name, 0.0)
-        steps = state["steps"].get(name, 0)
-        timing["phases"][name] = {
-            "wall_clock_s": seconds,
-            "particle_steps_per_s": n_particles * steps / seconds if seconds > 0 else None,
+    def profile_rows(self, walls):
+        edges = analysis.zone_edges_depth_m(self.sample["H_m"], self.spec["n_zones"])
+        rows = []
+        for name, _ in WALLS:
+            zones = walls[name]
+            for z in range(self.spec["n_zones"]):
+                rows.append(
+                    [
+                        name,
+                        z,
+                        float(edges[z]),
+                        float(edges[z + 1]),
+                        0.5 * float(edges[z] + edges[z + 1]),
+                        float(zones["sigma_kPa"][z]),
+                        float(zones["tau_kPa"][z]),
+                        int(zones["contacts"][z]),
+                    ]
+                )
+        return rows
+
+    def field_arrays(self, wall_displacement):
+        """Positions at the start of loading, displacements, radii, fixed flag and layer of every disc."""
+        import numpy as np
+
+        layers = self.layers
+        bodies = _scene.discs()
+        ids = np.array([body.id for body in bodies], dtype=np.int64)
+        layer_by_id = dict(zip(layers["id"].tolist(), layers["layer"].tolist()))
+        return {
+            "id": ids,
+            "position0": np.array([[body.state.refPos[0], body.state.refPos[1]] for body in bodies]),
+            "displacement": np.array(
+                [
+                    [body.state.pos[0] - body.state.refPos[0], body.state.pos[1] - body.state.refPos[1]]
+                    for body in bodies
+                ]
+            ),
+            "radius": np.array([body.shape.radius for body in bodies]),
+            "fixed": np.array([not body.dynamic for body in bodies]),
+            "layer": np.array([layer_by_id.get(int(i), -1) for i in ids], dtype=np.int64),
+            "wall_displacement": np.float64(wall_displacement),
         }
 
-    runtime.atomic_write_text(
-        out / "profile.csv",
-        runtime.csv_text(
-            ["wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa", "tau_kPa", "contacts"], profile_rows
-        ),
-    )
-    runtime.atomic_write_text(out / "history.csv", runtime.csv_text(recorder.header, rows))
-    runtime.atomic_save_npz(
-        out / "field.npz",
-        id=ids,
-        position0=position0,
-        displacement=displacement,
-        radius=np.array([body.shape.radius for body in bodies]),
-        fixed=np.array([not body.dynamic for body in bodies]),
-        layer=np.array([layer_by_id.get(int(i), -1) for i in ids], dtype=np.int64),
-        wall_displacement=np.float64(wall_disp),
-    )
-    meta = {
-        "complete": True,
-        "stage": "translate",
-        "spec": spec,
-        "inputs_hash": inputs_hash,
-        "deposit": {"dir": str(Path(args.deposit).resolve()), "spec": sample["spec"], "spec_hash": sample["spec_hash"]},
-        "seed": sample["seed"],
-        "yade_version": _scene.yade_version(),
-        "n_particles": n_particles,
-        "n_fixed": int(sum(1 for body in bodies if not body.dynamic)),
-        "gamma_kN_m3": gamma,
-        "porosity": sample["porosity"],
-        "density_kg_m3": density,
-        "b_m": b,
-        "H_m": H,
-        "cushion_m": cushion,
-        "contacts_at_load": state["contacts_at_load"],
-        "dt_s": state["dt_s"],
-        "dt_stepper_s": state["dt_stepper_s"],
-        "steps": {**state["steps"], "total": O.iter - state["stage_start_iter"]},
-        "steps_per_history_row": state["steps_per_row"],
-        "unbalanced_force": state["unbalanced"],
-        "wall_displacement_m": wall_disp,
-        "inertial_number": inertial,
-        "inertial_number_definition": analysis.INERTIAL_NUMBER_DEFINITION,
-        "inertial_number_inputs": {
-            "gamma_dot_1_s": spec["wall_speed_m_s"] / b,
-            "d_m": d_mean,
-            "rho_kg_m3": density,
-            "p_kPa": p_mid,
-        },
-        "speed_for_inertial_number_1e-3_m_s": float(
-            analysis.speed_for_inertial_number(1e-3, b, d_mean, density, p_mid)
-        ),
-        "plateau": plateau,
-        "at_rest": state["at_rest"],
-        "end_of_motion": state["end_of_motion"],
-        "relaxed": relaxed,
-        "K0": state["at_rest"]["retaining"]["K"],
-        "K0_definition": "E0 / (0.5 gamma H^2), E0 = at-rest normal force on the retaining "
-        "wall over the fill height (kN/m), gamma = measured unit weight",
-        "wall_force_end_of_motion_kN_per_m": state["end_of_motion"]["retaining"]["normal_force_kN_per_m"],
-        "wall_force_relaxed_kN_per_m": relaxed["retaining"]["normal_force_kN_per_m"],
-        "mobilised_wall_friction": {name: relaxed[name]["mobilised_friction"] for name, _ in WALLS},
-        "timing": timing,
-    }
-    runtime.atomic_write_json(out / "meta.json", meta)  # completion marker, last
-    checkpointer.remove()
-    log(
-        f"[translate] done: wall moved {wall_disp:.4g} m; force at rest "
-        f"{state['at_rest']['retaining']['normal_force_kN_per_m']:.4g}, end of motion "
-        f"{meta['wall_force_end_of_motion_kN_per_m']:.4g}, relaxed "
-        f"{meta['wall_force_relaxed_kN_per_m']:.4g} kN/m; plateau "
-        f"{'reached' if plateau['reached'] else 'not reached'}; "
-        f"{runtime.format_duration(wall_clock)}"
-    )
+    def plateau(self):
+        """The plateau test on the moving phase's history (columns by name)."""
+        column = {name: index for index, name in enumerate(self.recorder.header)}
+        moving = [row for row in self.state["rows"] if row[column["phase"]] == "moving"]
+        return analysis.detect_plateau(
+            [row[column["wall_displacement_m"]] for row in moving],
+            [row[column["wall_force_kN_per_m"]] for row in moving],
+            self.spec["displacement_m"],
+            self.spec["plateau_window_fraction"],
+            self.spec["plateau_rel_change"],
+        )
+
+    def timing(self):
+        timing = {"wall_clock_s": self.elapsed(), "resumed": self.state["resumed"], "phases": {}}
+        for name in ("at_rest", "moving", "relaxing"):
+            seconds = self.state["wall_clock"].get(name, 0.0)
+            steps = self.state["steps"].get(name, 0)
+            timing["phases"][name] = {
+                "wall_clock_s": seconds,
+                "particle_steps_per_s": self.n_particles * steps / seconds if seconds > 0 else None,
+            }
+        return timing
+
+    def meta(self, relaxed, wall_displacement):
+        spec, sample, state = self.spec, self.sample, self.state
+        b, H = sample["b_m"], sample["H_m"]
+        gamma, density = sample["gamma_kN_m3"], sample["density_kg_m3"]
+        d_mean = sample["radius_min_m"] + sample["radius_max_m"]
+        p_mid = gamma * H / 2.0
+        inertial = float(analysis.inertial_number(spec["wall_speed_m_s"], b, d_mean, density, p_mid))
+        plateau = self.plateau()
+        bodies = _scene.discs()
+        return {
+            "complete": True,
+            "stage": "translate",
+            "spec": spec,
+            "inputs_hash": self.inputs_hash,
+            "deposit": {
+                "dir": str(Path(self.args.deposit).resolve()),
+                "spec": sample["spec"],
+                "spec_hash": sample["spec_hash"],
+            },
+            "seed": sample["seed"],
+            "yade_version": _scene.yade_version(),
+            "n_particles": self.n_particles,
+            "n_fixed": int(sum(1 for body in bodies if not body.dynamic)),
+            "gamma_kN_m3": gamma,
+            "porosity": sample["porosity"],
+            "density_kg_m3": density,
+            "b_m": b,
+            "H_m": H,
+            "cushion_m": sample["cushion_m"],
+            "contacts_at_load": state["contacts_at_load"],
+            "dt_s": state["dt_s"],
+            "dt_stepper_s": state["dt_stepper_s"],
+            "steps": {**state["steps"], "total": _scene.O.iter - state["stage_start_iter"]},
+            "steps_per_history_row": state["steps_per_row"],
+            "unbalanced_force": state["unbalanced"],
+            "wall_displacement_m": wall_displacement,
+            "inertial_number": inertial,
+            "inertial_number_definition": analysis.INERTIAL_NUMBER_DEFINITION,
+            "inertial_number_inputs": {
+                "gamma_dot_1_s": spec["wall_speed_m_s"] / b,
+                "d_m": d_mean,
+                "rho_kg_m3": density,
+                "p_kPa": p_mid,
+            },
+            "speed_for_inertial_number_1e-3_m_s": float(
+                analysis.speed_for_inertial_number(1e-3, b, d_mean, density, p_mid)
+            ),
+            "plateau": plateau,
+            "at_rest": state["at_rest"],
+            "end_of_motion": state["end_of_motion"],
+            "relaxed": relaxed,
+            "K0": state["at_rest"]["retaining"]["K"],
+            "K0_definition": "E0 / (0.5 gamma H^2), E0 = at-rest normal force on the retaining "
+            "wall over the fill height (kN/m), gamma = measured unit weight",
+            "wall_force_end_of_motion_kN_per_m": state["end_of_motion"]["retaining"]["normal_force_kN_per_m"],
+            "wall_force_relaxed_kN_per_m": relaxed["retaining"]["normal_force_kN_per_m"],
+            "mobilised_wall_friction": {name: relaxed[name]["mobilised_friction"] for name, _ in WALLS},
+            "timing": self.timing(),
+        }
+
+
+PROFILE_COLUMNS = ["wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa", "tau_kPa", "contacts"]
+
+
+def main(argv):
+    run = Run(parse(argv))
+    for phase in ("at_rest", "moving", "relaxing"):
+        if run.state["phase"] == phase:
+            getattr(run, phase)()
+    run.write_outputs()
 
 
 if __name__ == "__main__":
