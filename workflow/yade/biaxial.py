@@ -452,47 +452,77 @@ def row_targets(spec, rate, dt):
     return [max(1, int(round(-math.log(1.0 - e_max * k / n_out) / (rate * dt)))) for k in range(1, n_out + 1)]
 
 
-def main(argv):
-    args = parse(argv)
-    raw = specmod.load_json(args.spec)
-    spec = biaxial.validate_biaxial_sample(raw) if args.compress_only else biaxial.validate_biaxial(raw)
-    sample = load_sample(args.sample, spec) if args.sample else None
-    phases_run = PHASES[:1] if args.compress_only else PHASES
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    markers = ("sample.json", "state.yade.gz") if args.compress_only else ("meta.json", "curve.csv")
-    for name in markers:
-        if (out / name).exists():
-            (out / name).unlink()  # an old completion marker must not survive a rerun
-    yade, O, W = _scene.import_yade()
-    import numpy as np
+COLUMN = {name: index for index, name in enumerate(CURVE_COLUMNS)}
 
-    wall_start = time.time()
-    spec_hash = specmod.spec_hash(spec)
-    run_hash = specmod.spec_hash({"spec": spec, "sample_spec_hash": sample["spec_hash"]}) if sample else spec_hash
-    checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], run_hash)
-    p = spec["confining_kPa"]
-    rate = None if args.compress_only else biaxial.strain_rate_of(spec)
 
-    state = checkpointer.load()
-    if state is None and sample is not None:
-        O.load(str(Path(args.sample) / "state.yade.gz"))
+class Test:
+    """One biaxial job: a compression to a sample (--compress-only), or a test from a sample or a
+    cloud. self.state is the checkpointed state; each phase of PHASES runs once, in order."""
+
+    def __init__(self, args):
+        self.args = args
+        raw = specmod.load_json(args.spec)
+        self.spec = biaxial.validate_biaxial_sample(raw) if args.compress_only else biaxial.validate_biaxial(raw)
+        self.sample = load_sample(args.sample, self.spec) if args.sample else None
+        self.phases_run = PHASES[:1] if args.compress_only else PHASES
+        self.out = Path(args.out)
+        self.out.mkdir(parents=True, exist_ok=True)
+        markers = ("sample.json", "state.yade.gz") if args.compress_only else ("meta.json", "curve.csv")
+        for name in markers:
+            if (self.out / name).exists():
+                (self.out / name).unlink()  # an old completion marker must not survive a rerun
+        _scene.import_yade()
+        self.wall_start = time.time()
+        self.spec_hash = specmod.spec_hash(self.spec)
+        run_hash = (
+            specmod.spec_hash({"spec": self.spec, "sample_spec_hash": self.sample["spec_hash"]})
+            if self.sample
+            else self.spec_hash
+        )
+        self.checkpointer = _scene.Checkpointer(self.out, self.spec["checkpoint_every_s"], run_hash)
+        self.p = self.spec["confining_kPa"]
+        self.rate = None if args.compress_only else biaxial.strain_rate_of(self.spec)
+        self.state = self.checkpointer.load()
+        if self.state is None and self.sample is not None:
+            self.state = self.start_from_sample()
+        elif self.state is None:
+            self.state = self.start_from_cloud()
+        else:
+            self.state["resumed"] += 1
+            self.state.setdefault("first_iter", 0)
+        self.run_start, self.clock_base = time.time(), self.state["wall_clock_s"]
+        self.guard = Guard(self.p)
+
+    def start_from_sample(self):
+        O = _scene.O
+        O.load(str(Path(self.args.sample) / "state.yade.gz"))
         state = {
             "phase": 1,
             "phase_info": {},
-            "phases": {"compression": sample["compression"]},
+            "phases": {"compression": self.sample["compression"]},
             "rows": [],
             "resumed": 0,
             "wall_clock_s": 0.0,
             "first_iter": O.iter,
-            "n_particles": sample["n_particles"],
-            "disc_area_m2": sample["disc_area_m2"],
+            "n_particles": self.sample["n_particles"],
+            "disc_area_m2": self.sample["disc_area_m2"],
         }
-        log(f"[biaxial] started from the compressed sample {args.sample} ({state['n_particles']} discs, step {O.iter})")
-    elif state is None:
-        n = build(spec)
-        _scene.fix_tags(spec_hash[:16])
-        state = {
+        log(
+            f"[biaxial] started from the compressed sample {self.args.sample} "
+            f"({state['n_particles']} discs, step {O.iter})"
+        )
+        return state
+
+    def start_from_cloud(self):
+        O = _scene.O
+        n = build(self.spec)
+        _scene.fix_tags(self.spec_hash[:16])
+        log(
+            f"[biaxial] {n} discs in a periodic cell {O.cell.size[0]:.4g} x "
+            f"{O.cell.size[1]:.4g} x 1 m (loose cloud, solid fraction "
+            f"{self.spec['cloud_solid_fraction']:g})"
+        )
+        return {
             "phase": 0,
             "phase_info": {},
             "phases": {},
@@ -503,241 +533,279 @@ def main(argv):
             "n_particles": n,
             "disc_area_m2": disc_area(),
         }
-        log(
-            f"[biaxial] {n} discs in a periodic cell {O.cell.size[0]:.4g} x "
-            f"{O.cell.size[1]:.4g} x 1 m (loose cloud, solid fraction "
-            f"{spec['cloud_solid_fraction']:g})"
+
+    def elapsed(self):
+        return self.clock_base + (time.time() - self.run_start)
+
+    def run_phases(self):
+        state = self.state
+        while state["phase"] < len(self.phases_run):
+            phase = PHASES[state["phase"]]
+            info = state["phase_info"]
+            progress = runtime.Progress(phase, log, step_fraction=0.05, max_silence_s=30.0)
+            if not info:
+                self.begin(phase, info)
+            else:  # resumed inside this phase
+                self.guard.size0, self.guard.energy_cap = tuple(info["guard_size0"]), info["guard_cap"]
+            if phase in ("compression", "friction"):
+                record = self.equilibrium(phase, info, progress)
+            else:
+                record = self.loading(info, progress)
+            clock = self.elapsed() - info["start_clock"]
+            record["wall_clock_s"] = clock
+            record["particle_steps_per_s"] = state["n_particles"] * record["steps"] / max(clock, 1e-9)
+            state["phases"][phase] = record
+            log(f"[biaxial] {phase} done: {record['steps']} steps, {runtime.format_duration(clock)}")
+            state["phase"] += 1
+            state["phase_info"] = {}
+
+    def begin(self, phase, info):
+        """What a phase does once, before its steps: the friction change, or the loading servo."""
+        info.update({"start_iter": _scene.O.iter, "start_clock": self.elapsed()})
+        self.guard.reset()
+        info["guard_size0"], info["guard_cap"] = list(self.guard.size0), self.guard.energy_cap
+        if phase == "friction":
+            self.begin_friction(info)
+        elif phase == "loading":
+            self.begin_loading(info)
+
+    def begin_friction(self, info):
+        spec = self.spec
+        changed = set_friction(spec["mu_s"])
+        if changed == 0:
+            raise RunError("friction: no contact after compression")
+        # the dynamic cell (as in compression) relaxes the new contact forces
+        info["contacts_updated"] = changed
+        info["contact_stiffness_N_m"] = contact_stiffness_range()
+        log(f"[biaxial] friction {spec['mu_deposit']:g} -> {spec['mu_s']:g} on the material and {changed} contacts")
+
+    def begin_loading(self, info):
+        O, spec, state, rate = _scene.O, self.spec, self.state, self.rate
+        tri = triax()
+        tri.dynCell = False  # static-cell servo: the dynamic cell oscillates at mu_s
+        step = stepper()
+        step.dead = True  # dt frozen: rows fall on exact step counts
+        dt = O.dt
+        state["ref"] = {"width_m": O.cell.size[0], "height_m": O.cell.size[1], "volume_m3": O.cell.volume}
+        strain_y0 = math.log(O.cell.trsf[1, 1])
+        tri.stressMask = 0b001
+        tri.goal = (
+            -self.p * 1000.0,
+            strain_y0 + math.log(1.0 - spec["axial_strain_max"]) - 0.05,
+            0.0,
+        )  # beyond the end: constant rate; stop by steps
+        tri.maxStrainRate = (max(LATERAL_RATE_FACTOR * rate, LATERAL_RATE_MIN), rate, 0.0)
+        tri.growDamping = spec["lateral_servo_damping"]
+        tri.globUpdate = spec["lateral_servo_update_steps"]
+        info.update(
+            {
+                "dt_s": dt,
+                "targets": row_targets(spec, rate, dt),
+                "next": 0,
+                "start_time": O.time,
+                "sigma_3": Sigma3Record.empty(),
+            }
         )
-    else:
-        state["resumed"] += 1
-        state.setdefault("first_iter", 0)
-    run_start, clock_base = time.time(), state["wall_clock_s"]
+        state["rows"] = [curve_row(state, O.iter, O.time)]
+        log(
+            f"[biaxial] loading: axial true strain rate {rate:.4g} 1/s, dt {dt:.4g} s "
+            f"(frozen), {info['targets'][-1]} steps to axial strain "
+            f"{spec['axial_strain_max']:g}"
+        )
 
-    def elapsed():
-        return clock_base + (time.time() - run_start)
-
-    guard = Guard(p)
-    while state["phase"] < len(phases_run):
-        phase = PHASES[state["phase"]]
-        info = state["phase_info"]
-        progress = runtime.Progress(phase, log, step_fraction=0.05, max_silence_s=30.0)
-        if not info:
-            info.update({"start_iter": O.iter, "start_clock": elapsed()})
-            guard.reset()
-            info["guard_size0"], info["guard_cap"] = list(guard.size0), guard.energy_cap
-            if phase == "friction":
-                changed = set_friction(spec["mu_s"])
-                if changed == 0:
-                    raise RunError("friction: no contact after compression")
-                # the dynamic cell (as in compression) relaxes the new contact forces
-                info["contacts_updated"] = changed
-                info["contact_stiffness_N_m"] = contact_stiffness_range()
-                log(
-                    f"[biaxial] friction {spec['mu_deposit']:g} -> {spec['mu_s']:g} on the "
-                    f"material and {changed} contacts"
-                )
-            elif phase == "loading":
-                tri = triax()
-                tri.dynCell = False  # static-cell servo: the dynamic cell oscillates at mu_s
-                step = stepper()
-                step.dead = True  # dt frozen: rows fall on exact step counts
-                dt = O.dt
-                ref = {"width_m": O.cell.size[0], "height_m": O.cell.size[1], "volume_m3": O.cell.volume}
-                state["ref"] = ref
-                strain_y0 = math.log(O.cell.trsf[1, 1])
-                tri.stressMask = 0b001
-                tri.goal = (
-                    -p * 1000.0,
-                    strain_y0 + math.log(1.0 - spec["axial_strain_max"]) - 0.05,
-                    0.0,
-                )  # beyond the end: constant rate; stop by steps
-                tri.maxStrainRate = (max(LATERAL_RATE_FACTOR * rate, LATERAL_RATE_MIN), rate, 0.0)
-                tri.growDamping = spec["lateral_servo_damping"]
-                tri.globUpdate = spec["lateral_servo_update_steps"]
-                info.update(
-                    {
-                        "dt_s": dt,
-                        "targets": row_targets(spec, rate, dt),
-                        "next": 0,
-                        "start_time": O.time,
-                        "sigma_3": Sigma3Record.empty(),
-                    }
-                )
-                state["rows"] = [curve_row(state, O.iter, O.time)]
-                log(
-                    f"[biaxial] loading: axial true strain rate {rate:.4g} 1/s, dt {dt:.4g} s "
-                    f"(frozen), {info['targets'][-1]} steps to axial strain "
-                    f"{spec['axial_strain_max']:g}"
-                )
-        else:  # resumed inside this phase
-            guard.size0, guard.energy_cap = tuple(info["guard_size0"]), info["guard_cap"]
-
-        if phase in ("compression", "friction"):
-            steps, unbalanced, error = equilibrate(spec, state, guard, checkpointer, progress, phase, elapsed)
-            record = {
-                "steps": steps,
-                "dt_s": O.dt,
-                "unbalanced_force": unbalanced,
-                "stress_error": error,
-                "porosity": 1.0 - state["disc_area_m2"] / (O.cell.size[0] * O.cell.size[1]),
-                "coordination_number": coordination(),
-                "cell_m": [O.cell.size[0], O.cell.size[1]],
-                "max_mean_stress_kPa": info["max_mean_stress_kPa"],
-            }
-            if phase == "friction":
-                record["contacts_updated"] = info["contacts_updated"]
-                record["contact_stiffness_N_m"] = info["contact_stiffness_N_m"]
-        else:
-            targets, every = info["targets"], spec["check_every_steps"]
-            start = info["start_iter"]
-            last_check = O.iter
-            sample_every = spec["sigma_3_sample_steps"]
-            sigma_3 = Sigma3Record(info["sigma_3"], p, spec["sigma_3_tolerance"])
-            while info["next"] < len(targets):
-                done = O.iter - start
-                chunk = min(
-                    every - (O.iter - last_check), targets[info["next"]] - done, sample_every - done % sample_every
-                )
-                step_n(max(chunk, 0), phase)
-                if (O.iter - start) % sample_every == 0:
-                    sigma_3.sample(stresses_kPa()[0], lateral_rate_at_cap(), O.iter)
-                while info["next"] < len(targets) and O.iter - start >= targets[info["next"]]:
-                    state["rows"].append(curve_row(state, start, info["start_time"]))
-                    info["next"] += 1
-                if O.iter - last_check >= every or info["next"] == len(targets):
-                    last_check = O.iter
-                    guard.check(phase)
-                    if O.iter >= spec["max_steps"]:
-                        raise RunError(
-                            f"loading: reached max_steps = {spec['max_steps']} at "
-                            f"axial strain {1 - O.cell.size[1] / state['ref']['height_m']:.4g}"
-                        )
-                    row = state["rows"][-1]
-                    progress.update(
-                        (O.iter - start) / targets[-1],
-                        f"step {O.iter} axial strain {row[0]:.4f} q/p {row[6]:.3f} sigma_3 {row[3]:.4g} kPa",
-                    )
-                    if checkpointer.due():
-                        state["wall_clock_s"] = elapsed()
-                        checkpointer.save(state)
-            record = {
-                "steps": O.iter - start,
-                "dt_s": info["dt_s"],
-                "unbalanced_force": _scene.U.unbalancedForce(),
-                "sigma_3": sigma_3.summary(),
-            }
-        clock = elapsed() - info["start_clock"]
-        record["wall_clock_s"] = clock
-        record["particle_steps_per_s"] = state["n_particles"] * record["steps"] / max(clock, 1e-9)
-        state["phases"][phase] = record
-        log(f"[biaxial] {phase} done: {record['steps']} steps, {runtime.format_duration(clock)}")
-        state["phase"] += 1
-        state["phase_info"] = {}
-
-    if args.compress_only:
-        write_sample(out, spec, spec_hash, state, elapsed(), time.time() - wall_start)
-        checkpointer.remove()
-        return
-    # --- outputs ------------------------------------------------------------------------
-    rows = state["rows"]
-    columns = {name: np.array([r[i] for r in rows], dtype=float) for i, name in enumerate(CURVE_COLUMNS)}
-    summary = biaxial.curve_summary(columns, spec["axial_strain_max"], spec["residual_from_fraction"])
-    sigma3 = columns["sigma_3_kPa"][1:]
-    wall_clock = elapsed()
-    steps_total = O.iter
-    phases = state["phases"]
-    d = spec["radius_min_m"] + spec["radius_max_m"]
-    meta = {
-        "complete": True,
-        "stage": "biaxial",
-        "spec": spec,
-        "spec_hash": spec_hash,
-        "seed": spec["seed"],
-        "mu_s": spec["mu_s"],
-        "confining_kPa": p,
-        "yade_version": _scene.yade_version(),
-        "method": "periodic cell (PeriTriaxController, z size 1 m): dynamic cell for the "
-        "isotropic compression and the relaxation after the friction change, "
-        "static-cell servo on the lateral stress during loading (stress from the "
-        "contacts every lateral_servo_update_steps, growDamping lateral_servo_damping; "
-        "what it held: sigma_3_held)",
-        "n_particles": state["n_particles"],
-        "disc_area_m2": state["disc_area_m2"],
-        "cell_after_compression_m": phases["compression"]["cell_m"],
-        "cell_at_loading_start_m": [state["ref"]["width_m"], state["ref"]["height_m"]],
-        "porosity_after_compression": phases["compression"]["porosity"],
-        "porosity_at_loading_start": phases["friction"]["porosity"],
-        "porosity_final": float(columns["porosity"][-1]),
-        "coordination_number_at_loading_start": phases["friction"]["coordination_number"],
-        "contacts_updated_at_friction_change": phases["friction"]["contacts_updated"],
-        "contact_law": "Law2_ScGeom_FrictPhys_CundallStrack, one FrictMat per disc (E = kn / 2R, "
-        "poisson = ks / kn: Table 1 in series)",
-        "contact_stiffness_N_m": phases["friction"]["contact_stiffness_N_m"],
-        "density_kg_m3": spec["density_kg_m3"],
-        "dt_s": phases["loading"]["dt_s"],
-        "strain_rate_1_s": rate,
-        "inertial_number": biaxial.inertial_number(rate, d, spec["density_kg_m3"], p),
-        "inertial_number_definition": biaxial.INERTIAL_NUMBER_DEFINITION,
-        "steps": {
-            **{k: phases[k]["steps"] for k in PHASES},
-            "total": steps_total,
-            "this_job": steps_total - state["first_iter"],
-        },
-        "phases": phases,
-        "sample": (
-            {"dir": str(Path(args.sample).resolve()), "spec_hash": sample["spec_hash"], "steps": sample["steps"]}
-            if sample
-            else None
-        ),
-        "sigma_3_during_loading_kPa": {
-            "mean": float(np.mean(sigma3)),
-            "min": float(np.min(sigma3)),
-            "max": float(np.max(sigma3)),
-            "max_rel_deviation": float(np.max(np.abs(sigma3 / p - 1))),
-            "of": "the curve rows after the start row",
-        },
-        "sigma_3_held": phases["loading"]["sigma_3"],
-        "peak": summary["peak"],
-        "residual": summary["residual"],
-        "final": {
-            "axial_strain": float(columns["axial_strain"][-1]),
-            "volumetric_strain": float(columns["volumetric_strain"][-1]),
-            "q_over_p": float(columns["q_over_p"][-1]),
-        },
-        "conventions": "compression positive; sigma_1 axial (y, strain-controlled), sigma_3 "
-        "lateral (x, servo); stresses = Love-formula stress of the periodic "
-        "cell with volume = cell area x 1 m, kPa; q = (s1 - s3)/2, p = "
-        "(s1 + s3)/2; axial_strain = 1 - Ly/Ly0, volumetric_strain = 1 - V/V0 "
-        "(dilation negative), from the start of loading",
-        "curve_columns": CURVE_COLUMNS,
-        "timing": {
-            "wall_clock_s": wall_clock,
-            "particle_steps_per_s": state["n_particles"] * (steps_total - state["first_iter"]) / max(wall_clock, 1e-9),
-            "resumed": state["resumed"],
-            "phases": {
-                k: {
-                    "wall_clock_s": phases[k]["wall_clock_s"],
-                    "particle_steps_per_s": phases[k]["particle_steps_per_s"],
-                }
-                for k in PHASES
-            },
-            "total_wall_clock_s_this_run": time.time() - wall_start,
-        },
-    }
-    for k in PHASES:  # timing lives only under "timing" (the rest is deterministic)
-        meta["phases"][k] = {
-            key: v for key, v in phases[k].items() if key not in ("wall_clock_s", "particle_steps_per_s")
+    def equilibrium(self, phase, info, progress):
+        """Compression or friction change: steps to equilibrium, and the state reached."""
+        O, state = _scene.O, self.state
+        steps, unbalanced, error = equilibrate(
+            self.spec, state, self.guard, self.checkpointer, progress, phase, self.elapsed
+        )
+        record = {
+            "steps": steps,
+            "dt_s": O.dt,
+            "unbalanced_force": unbalanced,
+            "stress_error": error,
+            "porosity": 1.0 - state["disc_area_m2"] / (O.cell.size[0] * O.cell.size[1]),
+            "coordination_number": coordination(),
+            "cell_m": [O.cell.size[0], O.cell.size[1]],
+            "max_mean_stress_kPa": info["max_mean_stress_kPa"],
         }
-    runtime.atomic_write_text(out / "curve.csv", runtime.csv_text(CURVE_COLUMNS, rows))
-    runtime.atomic_write_json(out / "meta.json", meta)  # completion marker, last
-    checkpointer.remove()
-    pk, rs = summary["peak"], summary["residual"]
-    log(
-        f"[biaxial] done: {state['n_particles']} discs, mu_s {spec['mu_s']:g}, p {p:g} kPa: "
-        f"peak q/p {pk['q_over_p']:.4f} (phi {pk['phi_deg']:.2f} deg at axial strain "
-        f"{pk['axial_strain']:.4f}), residual q/p {rs['q_over_p']:.4f} (phi "
-        f"{rs['phi_deg']:.2f} deg), {steps_total} steps, {runtime.format_duration(wall_clock)}"
-    )
+        if phase == "friction":
+            record["contacts_updated"] = info["contacts_updated"]
+            record["contact_stiffness_N_m"] = info["contact_stiffness_N_m"]
+        return record
+
+    def loading(self, info, progress):
+        """Axial compression at the frozen rate to axial_strain_max: a curve row at each target
+        step, sigma_3 sampled every sigma_3_sample_steps, checks every check_every_steps."""
+        O, spec, state = _scene.O, self.spec, self.state
+        targets, every = info["targets"], spec["check_every_steps"]
+        start = info["start_iter"]
+        last_check = O.iter
+        sample_every = spec["sigma_3_sample_steps"]
+        sigma_3 = Sigma3Record(info["sigma_3"], self.p, spec["sigma_3_tolerance"])
+        while info["next"] < len(targets):
+            done = O.iter - start
+            chunk = min(every - (O.iter - last_check), targets[info["next"]] - done, sample_every - done % sample_every)
+            step_n(max(chunk, 0), "loading")
+            if (O.iter - start) % sample_every == 0:
+                sigma_3.sample(stresses_kPa()[0], lateral_rate_at_cap(), O.iter)
+            while info["next"] < len(targets) and O.iter - start >= targets[info["next"]]:
+                state["rows"].append(curve_row(state, start, info["start_time"]))
+                info["next"] += 1
+            if O.iter - last_check >= every or info["next"] == len(targets):
+                last_check = O.iter
+                self.guard.check("loading")
+                if O.iter >= spec["max_steps"]:
+                    raise RunError(
+                        f"loading: reached max_steps = {spec['max_steps']} at "
+                        f"axial strain {1 - O.cell.size[1] / state['ref']['height_m']:.4g}"
+                    )
+                row = state["rows"][-1]
+                progress.update(
+                    (O.iter - start) / targets[-1],
+                    f"step {O.iter} axial strain {row[COLUMN['axial_strain']]:.4f} "
+                    f"q/p {row[COLUMN['q_over_p']]:.3f} sigma_3 {row[COLUMN['sigma_3_kPa']]:.4g} kPa",
+                )
+                if self.checkpointer.due():
+                    state["wall_clock_s"] = self.elapsed()
+                    self.checkpointer.save(state)
+        return {
+            "steps": O.iter - start,
+            "dt_s": info["dt_s"],
+            "unbalanced_force": _scene.U.unbalancedForce(),
+            "sigma_3": sigma_3.summary(),
+        }
+
+    def write_sample(self):
+        write_sample(self.out, self.spec, self.spec_hash, self.state, self.elapsed(), time.time() - self.wall_start)
+        self.checkpointer.remove()
+
+    def write_test(self):
+        """curve.csv and, last, meta.json (the completion marker)."""
+        import numpy as np
+
+        rows = self.state["rows"]
+        columns = {name: np.array([r[i] for r in rows], dtype=float) for i, name in enumerate(CURVE_COLUMNS)}
+        summary = biaxial.curve_summary(columns, self.spec["axial_strain_max"], self.spec["residual_from_fraction"])
+        meta = self.meta(columns, summary)
+        runtime.atomic_write_text(self.out / "curve.csv", runtime.csv_text(CURVE_COLUMNS, rows))
+        runtime.atomic_write_json(self.out / "meta.json", meta)  # completion marker, last
+        self.checkpointer.remove()
+        pk, rs = summary["peak"], summary["residual"]
+        log(
+            f"[biaxial] done: {self.state['n_particles']} discs, mu_s {self.spec['mu_s']:g}, p {self.p:g} kPa: "
+            f"peak q/p {pk['q_over_p']:.4f} (phi {pk['phi_deg']:.2f} deg at axial strain "
+            f"{pk['axial_strain']:.4f}), residual q/p {rs['q_over_p']:.4f} (phi "
+            f"{rs['phi_deg']:.2f} deg), {meta['steps']['total']} steps, "
+            f"{runtime.format_duration(meta['timing']['wall_clock_s'])}"
+        )
+
+    def meta(self, columns, summary):
+        import numpy as np
+
+        spec, state, sample, p, rate = self.spec, self.state, self.sample, self.p, self.rate
+        sigma3 = columns["sigma_3_kPa"][1:]
+        wall_clock = self.elapsed()
+        steps_total = _scene.O.iter
+        phases = state["phases"]
+        d = spec["radius_min_m"] + spec["radius_max_m"]
+        meta = {
+            "complete": True,
+            "stage": "biaxial",
+            "spec": spec,
+            "spec_hash": self.spec_hash,
+            "seed": spec["seed"],
+            "mu_s": spec["mu_s"],
+            "confining_kPa": p,
+            "yade_version": _scene.yade_version(),
+            "method": "periodic cell (PeriTriaxController, z size 1 m): dynamic cell for the "
+            "isotropic compression and the relaxation after the friction change, "
+            "static-cell servo on the lateral stress during loading (stress from the "
+            "contacts every lateral_servo_update_steps, growDamping lateral_servo_damping; "
+            "what it held: sigma_3_held)",
+            "n_particles": state["n_particles"],
+            "disc_area_m2": state["disc_area_m2"],
+            "cell_after_compression_m": phases["compression"]["cell_m"],
+            "cell_at_loading_start_m": [state["ref"]["width_m"], state["ref"]["height_m"]],
+            "porosity_after_compression": phases["compression"]["porosity"],
+            "porosity_at_loading_start": phases["friction"]["porosity"],
+            "porosity_final": float(columns["porosity"][-1]),
+            "coordination_number_at_loading_start": phases["friction"]["coordination_number"],
+            "contacts_updated_at_friction_change": phases["friction"]["contacts_updated"],
+            "contact_law": "Law2_ScGeom_FrictPhys_CundallStrack, one FrictMat per disc (E = kn / 2R, "
+            "poisson = ks / kn: Table 1 in series)",
+            "contact_stiffness_N_m": phases["friction"]["contact_stiffness_N_m"],
+            "density_kg_m3": spec["density_kg_m3"],
+            "dt_s": phases["loading"]["dt_s"],
+            "strain_rate_1_s": rate,
+            "inertial_number": biaxial.inertial_number(rate, d, spec["density_kg_m3"], p),
+            "inertial_number_definition": biaxial.INERTIAL_NUMBER_DEFINITION,
+            "steps": {
+                **{k: phases[k]["steps"] for k in PHASES},
+                "total": steps_total,
+                "this_job": steps_total - state["first_iter"],
+            },
+            "phases": phases,
+            "sample": (
+                {
+                    "dir": str(Path(self.args.sample).resolve()),
+                    "spec_hash": sample["spec_hash"],
+                    "steps": sample["steps"],
+                }
+                if sample
+                else None
+            ),
+            "sigma_3_during_loading_kPa": {
+                "mean": float(np.mean(sigma3)),
+                "min": float(np.min(sigma3)),
+                "max": float(np.max(sigma3)),
+                "max_rel_deviation": float(np.max(np.abs(sigma3 / p - 1))),
+                "of": "the curve rows after the start row",
+            },
+            "sigma_3_held": phases["loading"]["sigma_3"],
+            "peak": summary["peak"],
+            "residual": summary["residual"],
+            "final": {
+                "axial_strain": float(columns["axial_strain"][-1]),
+                "volumetric_strain": float(columns["volumetric_strain"][-1]),
+                "q_over_p": float(columns["q_over_p"][-1]),
+            },
+            "conventions": "compression positive; sigma_1 axial (y, strain-controlled), sigma_3 "
+            "lateral (x, servo); stresses = Love-formula stress of the periodic "
+            "cell with volume = cell area x 1 m, kPa; q = (s1 - s3)/2, p = "
+            "(s1 + s3)/2; axial_strain = 1 - Ly/Ly0, volumetric_strain = 1 - V/V0 "
+            "(dilation negative), from the start of loading",
+            "curve_columns": CURVE_COLUMNS,
+            "timing": {
+                "wall_clock_s": wall_clock,
+                "particle_steps_per_s": state["n_particles"]
+                * (steps_total - state["first_iter"])
+                / max(wall_clock, 1e-9),
+                "resumed": state["resumed"],
+                "phases": {
+                    k: {
+                        "wall_clock_s": phases[k]["wall_clock_s"],
+                        "particle_steps_per_s": phases[k]["particle_steps_per_s"],
+                    }
+                    for k in PHASES
+                },
+                "total_wall_clock_s_this_run": time.time() - self.wall_start,
+            },
+        }
+        for k in PHASES:  # timing lives only under "timing" (the rest is deterministic)
+            meta["phases"][k] = {
+                key: v for key, v in phases[k].items() if key not in ("wall_clock_s", "particle_steps_per_s")
+            }
+        return meta
+
+
+def main(argv):
+    test = Test(parse(argv))
+    test.run_phases()
+    if test.args.compress_only:
+        test.write_sample()
+    else:
+        test.write_test()
 
 
 if __name__ == "__main__":
