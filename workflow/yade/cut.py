@@ -60,6 +60,129 @@ def load_source(directory, spec):
     return sample
 
 
+def start_state(args, spec, spec_hash, source):
+    """The source deposit loaded, the discs beyond the new stable wall removed, the wall moved."""
+    O = _scene.O
+    b = spec["b_m"]
+    O.load(str(Path(args.source) / "state.yade.gz"))
+    _scene.fix_tags(spec_hash[:16])
+    doomed = [body.id for body in _scene.discs() if body.state.pos[0] + body.shape.radius > b]
+    for body_id in doomed:
+        O.bodies.erase(body_id)
+    O.bodies[STABLE].state.pos = (b, 0.0, 0.0)
+    log(
+        f"[cut] {source['b_m']:g} m -> {b:g} m: removed {len(doomed)} of {source['n_particles']} discs, "
+        f"stable wall moved to x = {b:g} m"
+    )
+    return {
+        "phase": "settle",
+        "first_iter": O.iter,
+        "phase_steps": [],
+        "layer_counts": source["layer_counts"],
+        "density_kg_m3": source["density_kg_m3"],
+        "wall_clock_s": 0.0,
+        "resumed": 0,
+        "removed": len(doomed),
+    }
+
+
+class Cut:
+    """What the phases of a cut share: the spec, the checkpointed state, the guard and the clock."""
+
+    def __init__(self, spec, state, checkpointer, layer_of, elapsed):
+        self.spec, self.state, self.checkpointer, self.layer_of, self.elapsed = (
+            spec,
+            state,
+            checkpointer,
+            layer_of,
+            elapsed,
+        )
+        r_max, top = spec["radius_max_m"], spec["cushion_m"] + spec["H_m"]
+        self.top = top
+        self.guard = _scene.Guard(spec["b_m"], r_max, 1.5 * top + 10 * r_max)
+        self.guard.reset_energy()
+        self.progress = runtime.Progress("cut", log, step_fraction=0.05, max_silence_s=30.0)
+
+    def settle(self, label, fraction, record_as):
+        steps, unbalanced = deposit.settle(
+            self.spec,
+            self.spec["tolerance"],
+            self.guard,
+            self.checkpointer,
+            self.progress,
+            self.state,
+            label,
+            fraction,
+            self.elapsed,
+        )
+        self.state["phase_steps"].append(
+            {"phase": record_as, "steps": steps, "dt_s": _scene.O.dt, "unbalanced_force": unbalanced}
+        )
+
+    def settle_against_the_new_wall(self):
+        """Settle; the fill slumps into the gap the removed discs left at the new wall (about a
+        radius over the whole height): a top-up layer, as the last layer of a deposition."""
+        spec, state, r_max = self.spec, self.state, self.spec["radius_max_m"]
+        self.settle("settle against the new wall", 0.0, "cut settle")
+        surface = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
+        state["slump_m"] = self.top - surface
+        porosity_est = deposit.measured_porosity(spec, 0.0, surface - 2 * r_max)
+        pmat, _ = _scene.material_ids()
+        added, cloud_top = deposit.generate_layer(
+            spec, spec["n_layers"], self.top + 2.0 * r_max, state["density_kg_m3"], pmat, porosity_est, self.layer_of
+        )
+        self.guard.y_max = max(self.guard.y_max, cloud_top + 4 * r_max)
+        state.update({"phase": "top-up", "added": added, "layer_counts": [*state["layer_counts"], added]})
+        self.guard.reset_energy()
+        log(
+            f"[cut] settled top at {surface:.4g} m ({state['slump_m']:.3g} m below the fill top): "
+            f"top-up layer of {added} discs"
+        )
+
+    def top_up(self):
+        """Settle the top-up layer, trim at the fill top, rescale the density to the target gamma."""
+        O, spec, state, top = _scene.O, self.spec, self.state, self.top
+        self.settle("top-up", 0.33, "top-up")
+        reached = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
+        if reached < top:
+            raise RunError(
+                f"the cut fill reaches {reached:.4g} m after its top-up, below its top cushion_m + H_m = {top:g} m"
+            )
+        doomed = [body.id for body in _scene.discs() if body.state.pos[1] > top]
+        for body_id in doomed:
+            O.bodies.erase(body_id)
+            self.layer_of.pop(body_id, None)
+        state["trimmed"] = len(doomed)
+        porosity = deposit.measured_porosity(spec, spec["cushion_m"], top)
+        density = analysis.density_for_unit_weight(spec["gamma_target_kN_m3"], porosity)
+        for body in _scene.discs():
+            _scene.set_disc_mass(body, density)
+        for material in O.materials:
+            material.density = density
+        state.update({"phase": "rescale", "density_kg_m3": density, "porosity_before_rescale": porosity})
+        self.guard.reset_energy()
+        log(f"[cut] porosity {porosity:.4f} -> density {density:.1f} kg/m3")
+
+    def rescale(self):
+        self.settle("rescale", 0.67, "rescale")
+        self.state["phase"] = "done"
+
+
+def cut_record(args, source, state):
+    """What sample.json says of the source a fill was cut from."""
+    return {
+        "dir": str(Path(args.source).resolve()),
+        "spec_hash": source["spec_hash"],
+        "b_m": source["b_m"],
+        "n_particles": source["n_particles"],
+        "removed_discs": state["removed"],
+        "slump_m": state["slump_m"],
+        "top_up_discs": state["added"],
+        "trimmed_discs": state["trimmed"],
+        "steps": source["steps"],
+    }
+
+
 def main(argv):
     args = parse(argv)
     spec = specmod.validate_deposit(specmod.load_json(args.spec))
@@ -69,123 +192,34 @@ def main(argv):
     for name in ("sample.json", "state.yade.gz", "layers.npz"):
         if (out / name).exists():
             (out / name).unlink()  # an old complete marker must not survive a rerun
-    yade, O, W = _scene.import_yade()
+    _scene.import_yade()
     import numpy as np
 
     wall_start = time.time()
     spec_hash = specmod.spec_hash({"spec": spec, "source_spec_hash": source["spec_hash"]})
-    b, H, cushion, r_max = spec["b_m"], spec["H_m"], spec["cushion_m"], spec["radius_max_m"]
     checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
     layers = np.load(Path(args.source) / "layers.npz")
     layer_of = dict(zip(layers["id"].tolist(), layers["layer"].tolist()))
     state = checkpointer.load()
     if state is None:
-        O.load(str(Path(args.source) / "state.yade.gz"))
-        _scene.fix_tags(spec_hash[:16])
-        doomed = [body.id for body in _scene.discs() if body.state.pos[0] + body.shape.radius > b]
-        for body_id in doomed:
-            O.bodies.erase(body_id)
-        O.bodies[STABLE].state.pos = (b, 0.0, 0.0)
-        log(
-            f"[cut] {source['b_m']:g} m -> {b:g} m: removed {len(doomed)} of {source['n_particles']} discs, "
-            f"stable wall moved to x = {b:g} m"
-        )
-        state = {
-            "phase": "settle",
-            "first_iter": O.iter,
-            "phase_steps": [],
-            "layer_counts": source["layer_counts"],
-            "density_kg_m3": source["density_kg_m3"],
-            "wall_clock_s": 0.0,
-            "resumed": 0,
-            "removed": len(doomed),
-        }
+        state = start_state(args, spec, spec_hash, source)
     else:
         state["resumed"] += 1
     layer_of = {key: value for key, value in layer_of.items() if key in {body.id for body in _scene.discs()}}
-    guard = _scene.Guard(b, r_max, 1.5 * (cushion + H) + 10 * r_max)
-    guard.reset_energy()
-    progress = runtime.Progress("cut", log, step_fraction=0.05, max_silence_s=30.0)
     run_start, clock_base = time.time(), state["wall_clock_s"]
 
     def elapsed():
         return clock_base + (time.time() - run_start)
 
-    top = cushion + H
+    cut = Cut(spec, state, checkpointer, layer_of, elapsed)
     if state["phase"] == "settle":
-        steps, unbalanced = deposit.settle(
-            spec, spec["tolerance"], guard, checkpointer, progress, state, "settle against the new wall", 0.0, elapsed
-        )
-        state["phase_steps"].append(
-            {"phase": "cut settle", "steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced}
-        )
-        # The fill slumps into the gap the removed discs left at the new wall (about a radius over
-        # the whole height): a top-up layer, as the last layer of a deposition, then the trim.
-        surface = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
-        state["slump_m"] = top - surface
-        porosity_est = deposit.measured_porosity(spec, 0.0, surface - 2 * r_max)
-        pmat, _ = _scene.material_ids()
-        added, cloud_top = deposit.generate_layer(
-            spec, spec["n_layers"], top + 2.0 * r_max, state["density_kg_m3"], pmat, porosity_est, layer_of
-        )
-        guard.y_max = max(guard.y_max, cloud_top + 4 * r_max)
-        state.update({"phase": "top-up", "added": added, "layer_counts": [*state["layer_counts"], added]})
-        guard.reset_energy()
-        log(
-            f"[cut] settled top at {surface:.4g} m ({state['slump_m']:.3g} m below the fill top): "
-            f"top-up layer of {added} discs"
-        )
+        cut.settle_against_the_new_wall()
     if state["phase"] == "top-up":
-        steps, unbalanced = deposit.settle(
-            spec, spec["tolerance"], guard, checkpointer, progress, state, "top-up", 0.33, elapsed
-        )
-        state["phase_steps"].append({"phase": "top-up", "steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced})
-        reached = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
-        if reached < top:
-            raise RunError(
-                f"the cut fill reaches {reached:.4g} m after its top-up, below its top cushion_m + H_m = {top:g} m"
-            )
-        doomed = [body.id for body in _scene.discs() if body.state.pos[1] > top]
-        for body_id in doomed:
-            O.bodies.erase(body_id)
-            layer_of.pop(body_id, None)
-        state["trimmed"] = len(doomed)
-        porosity = deposit.measured_porosity(spec, cushion, cushion + H)
-        density = analysis.density_for_unit_weight(spec["gamma_target_kN_m3"], porosity)
-        for body in _scene.discs():
-            _scene.set_disc_mass(body, density)
-        for material in O.materials:
-            material.density = density
-        state.update({"phase": "rescale", "density_kg_m3": density, "porosity_before_rescale": porosity})
-        guard.reset_energy()
-        log(f"[cut] porosity {porosity:.4f} -> density {density:.1f} kg/m3")
+        cut.top_up()
     if state["phase"] == "rescale":
-        steps, unbalanced = deposit.settle(
-            spec, spec["tolerance"], guard, checkpointer, progress, state, "rescale", 0.67, elapsed
-        )
-        state["phase_steps"].append({"phase": "rescale", "steps": steps, "dt_s": O.dt, "unbalanced_force": unbalanced})
-        state["phase"] = "done"
+        cut.rescale()
     deposit.save_deposit(
-        out,
-        spec,
-        spec_hash,
-        state,
-        layer_of,
-        wall_start,
-        elapsed,
-        extra={
-            "cut_from": {
-                "dir": str(Path(args.source).resolve()),
-                "spec_hash": source["spec_hash"],
-                "b_m": source["b_m"],
-                "n_particles": source["n_particles"],
-                "removed_discs": state["removed"],
-                "slump_m": state["slump_m"],
-                "top_up_discs": state["added"],
-                "trimmed_discs": state["trimmed"],
-                "steps": source["steps"],
-            }
-        },
+        out, spec, spec_hash, state, layer_of, wall_start, elapsed, extra={"cut_from": cut_record(args, source, state)}
     )
     checkpointer.remove()
 

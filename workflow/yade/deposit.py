@@ -123,6 +123,86 @@ def settle(spec, tolerance, guard, checkpointer, progress, state, label, phase_f
             checkpointer.save(state)
 
 
+def start_state(spec, spec_hash):
+    """An empty box with its walls, materials and engines: the state of a deposition from scratch."""
+    O = _scene.O
+    O.reset()
+    _scene.fix_tags(spec_hash[:16])
+    density = spec["density_nominal_kg_m3"]
+    pmat, wmat = _scene.add_materials(spec, density, spec["mu_deposit"], 0.0)
+    _scene.add_walls(spec["b_m"], wmat)
+    cap = _scene.contact_dt_cap_s(spec, density, spec["radius_min_m"])
+    _scene.build_engines(pmat, wmat, spec["mu_deposit"], 0.0, spec["damping"], spec["dt_safety"], cap)
+    O.dt = 0.5 * _scene.contact_dt_cap_s(spec, density, spec["radius_min_m"])
+    return {
+        "phase": 0,
+        "initialised": False,
+        "layer_of": {},
+        "porosity_est": spec["porosity_guess"],
+        "phase_steps": [],
+        "layer_counts": [],
+        "density_kg_m3": density,
+        "wall_clock_s": 0.0,
+        "resumed": 0,
+    }
+
+
+def begin_layer(spec, state, k, tops, pmat, layer_of, guard, label):
+    """Layer k's cloud, sized from the porosity measured so far."""
+    if k > 0:  # porosity measured so far sizes the next layer
+        ids, ys, rs = packing_arrays()
+        surface = min(max(y for y in ys), tops[k - 1])
+        state["porosity_est"] = measured_porosity(spec, 0.0, surface - 2 * spec["radius_max_m"])
+    count, cloud_top = generate_layer(spec, k, tops[k], state["density_kg_m3"], pmat, state["porosity_est"], layer_of)
+    state["layer_counts"].append(count)
+    guard.y_max = max(guard.y_max, cloud_top + 4 * spec["radius_max_m"])
+    log(
+        f"[deposit] {label}: {count} discs, cloud up to {cloud_top:.3f} m, "
+        f"porosity estimate {state['porosity_est']:.4f}"
+    )
+
+
+def begin_trim(spec, layer_of):
+    """The discs whose centres stand above the fill top removed."""
+    O = _scene.O
+    top = spec["cushion_m"] + spec["H_m"]
+    reached = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
+    if reached < top:  # layers sized from a packing that kept settling afterwards
+        raise RunError(
+            f"the settled fill reaches {reached:.4g} m, below its top "
+            f"cushion_m + H_m = {top:g} m: the layers were sized from a "
+            f"packing that was not settled; lower layer_tolerance "
+            f"(now {spec['layer_tolerance']})"
+        )
+    doomed = [body.id for body in _scene.discs() if body.state.pos[1] > top]
+    for body_id in doomed:
+        O.bodies.erase(body_id)
+        layer_of.pop(body_id, None)
+    log(f"[deposit] trim: removed {len(doomed)} discs with centres above {top:g} m")
+
+
+def begin_cushion(spec, state, pmat, wmat):
+    """The cushion fixed, the particle density rescaled to the target unit weight."""
+    O = _scene.O
+    cushion, H = spec["cushion_m"], spec["H_m"]
+    porosity = measured_porosity(spec, cushion, cushion + H)
+    density = analysis.density_for_unit_weight(spec["gamma_target_kN_m3"], porosity)
+    fixed = 0
+    for body in _scene.discs():
+        _scene.set_disc_mass(body, density)
+        if body.state.pos[1] < cushion:
+            body.state.vel = (0.0, 0.0, 0.0)
+            body.state.angVel = (0.0, 0.0, 0.0)
+            body.dynamic = False
+            fixed += 1
+    O.materials[pmat].density = density
+    O.materials[wmat].density = density
+    state["density_kg_m3"] = density
+    state["porosity_before_rescale"] = porosity
+    rescale = f"porosity {porosity:.4f} -> density {density:.1f} kg/m3"
+    log(f"[deposit] cushion: fixed {fixed} discs below {cushion:g} m; {rescale}")
+
+
 def main(argv):
     args = parse(argv)
     spec = specmod.validate_deposit(specmod.load_json(args.spec))
@@ -131,55 +211,24 @@ def main(argv):
     for name in ("sample.json", "state.yade.gz", "layers.npz"):
         if (out / name).exists():
             (out / name).unlink()  # an old complete marker must not survive a rerun
-    yade, O, W = _scene.import_yade()
+    _scene.import_yade()
+    O = _scene.O
 
     wall_start = time.time()
     spec_hash = specmod.spec_hash(spec)
     checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
-    r_min, r_max, b, H, cushion = (
-        spec["radius_min_m"],
-        spec["radius_max_m"],
-        spec["b_m"],
-        spec["H_m"],
-        spec["cushion_m"],
-    )
     tops = layer_targets(spec)
     programme = phases(spec)
-    y_cap = 3.0 * (H + cushion) + 10 * r_max  # clouds stand up to ~2.5 layer heights high
+    y_cap = 3.0 * (spec["H_m"] + spec["cushion_m"]) + 10 * spec["radius_max_m"]  # clouds stand ~2.5 layers high
 
     state = checkpointer.load()
     if state is None:
-        O.reset()
-        _scene.fix_tags(spec_hash[:16])
-        density = spec["density_nominal_kg_m3"]
-        pmat, wmat = _scene.add_materials(spec, density, spec["mu_deposit"], 0.0)
-        _scene.add_walls(b, wmat)
-        _scene.build_engines(
-            pmat,
-            wmat,
-            spec["mu_deposit"],
-            0.0,
-            spec["damping"],
-            spec["dt_safety"],
-            _scene.contact_dt_cap_s(spec, density, r_min),
-        )
-        O.dt = 0.5 * _scene.contact_dt_cap_s(spec, density, r_min)
-        state = {
-            "phase": 0,
-            "initialised": False,
-            "layer_of": {},
-            "porosity_est": spec["porosity_guess"],
-            "phase_steps": [],
-            "layer_counts": [],
-            "density_kg_m3": density,
-            "wall_clock_s": 0.0,
-            "resumed": 0,
-        }
+        state = start_state(spec, spec_hash)
     else:
         state["resumed"] += 1
     pmat, wmat = _scene.material_ids()
     layer_of = {int(k): v for k, v in state["layer_of"].items()}
-    guard = _scene.Guard(b, r_max, state.get("y_cap", y_cap))
+    guard = _scene.Guard(spec["b_m"], spec["radius_max_m"], state.get("y_cap", y_cap))
     guard.reset_energy()
     progress = runtime.Progress("deposit", log, step_fraction=0.05, max_silence_s=30.0)
     run_start, clock_base = time.time(), state["wall_clock_s"]
@@ -193,53 +242,11 @@ def main(argv):
         label = f"layer {k + 1}/{spec['n_layers']}" if kind == "layer" else kind
         if not state["initialised"]:
             if kind == "layer":
-                if k > 0:  # porosity measured so far sizes the next layer
-                    ids, ys, rs = packing_arrays()
-                    surface = min(max(y for y in ys), tops[k - 1])
-                    state["porosity_est"] = measured_porosity(spec, 0.0, surface - 2 * r_max)
-                count, cloud_top = generate_layer(
-                    spec, k, tops[k], state["density_kg_m3"], pmat, state["porosity_est"], layer_of
-                )
-                state["layer_counts"].append(count)
-                guard.y_max = max(guard.y_max, cloud_top + 4 * r_max)
-                log(
-                    f"[deposit] {label}: {count} discs, cloud up to {cloud_top:.3f} m, "
-                    f"porosity estimate {state['porosity_est']:.4f}"
-                )
+                begin_layer(spec, state, k, tops, pmat, layer_of, guard, label)
             elif kind == "trim":
-                top = cushion + H
-                reached = max(body.state.pos[1] + body.shape.radius for body in _scene.discs())
-                if reached < top:  # layers sized from a packing that kept settling afterwards
-                    raise RunError(
-                        f"the settled fill reaches {reached:.4g} m, below its top "
-                        f"cushion_m + H_m = {top:g} m: the layers were sized from a "
-                        f"packing that was not settled; lower layer_tolerance "
-                        f"(now {spec['layer_tolerance']})"
-                    )
-                doomed = [body.id for body in _scene.discs() if body.state.pos[1] > top]
-                for body_id in doomed:
-                    O.bodies.erase(body_id)
-                    layer_of.pop(body_id, None)
-                log(f"[deposit] trim: removed {len(doomed)} discs with centres above {top:g} m")
-            else:  # fix the cushion, rescale the density to the target unit weight
-                porosity = measured_porosity(spec, cushion, cushion + H)
-                density = analysis.density_for_unit_weight(spec["gamma_target_kN_m3"], porosity)
-                fixed = 0
-                for body in _scene.discs():
-                    _scene.set_disc_mass(body, density)
-                    if body.state.pos[1] < cushion:
-                        body.state.vel = (0.0, 0.0, 0.0)
-                        body.state.angVel = (0.0, 0.0, 0.0)
-                        body.dynamic = False
-                        fixed += 1
-                O.materials[pmat].density = density
-                O.materials[wmat].density = density
-                state["density_kg_m3"] = density
-                state["porosity_before_rescale"] = porosity
-                log(
-                    f"[deposit] cushion: fixed {fixed} discs below {cushion:g} m; porosity "
-                    f"{porosity:.4f} -> density {density:.1f} kg/m3"
-                )
+                begin_trim(spec, layer_of)
+            else:
+                begin_cushion(spec, state, pmat, wmat)
             state["initialised"] = True
             state["layer_of"] = {str(key): value for key, value in layer_of.items()}
             guard.reset_energy()
@@ -264,23 +271,8 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
     O = _scene.O
     import numpy as np
 
-    r_min, r_max, b, H, cushion = (
-        spec["radius_min_m"],
-        spec["radius_max_m"],
-        spec["b_m"],
-        spec["H_m"],
-        spec["cushion_m"],
-    )
     ids, ys, rs = packing_arrays()
-    porosity = measured_porosity(spec, cushion, cushion + H)
-    interior_low, interior_high = cushion + 2 * r_max, cushion + H - 2 * r_max
-    porosity_interior = (
-        measured_porosity(spec, interior_low, interior_high) if interior_high > interior_low else porosity
-    )
-    density = state["density_kg_m3"]
-    gamma = analysis.unit_weight_kN_m3(density, porosity)
     fixed = np.array([not O.bodies[i].dynamic for i in ids])
-    y = np.array(ys)
     unbalanced = _scene.U.unbalancedForce()
     wall_clock = elapsed()
     steps_total = O.iter - state.get("first_iter", 0)
@@ -300,28 +292,7 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
         "spec_hash": spec_hash,
         "seed": spec["seed"],
         "yade_version": _scene.yade_version(),
-        "n_particles": len(ids),
-        "n_fill": int(np.count_nonzero(~fixed)),
-        "n_cushion": int(np.count_nonzero(fixed)),
-        "layer_counts": state["layer_counts"],
-        "gamma_kN_m3": gamma,
-        "gamma_target_kN_m3": spec["gamma_target_kN_m3"],
-        "gamma_definition": "particle density x g x (1 - porosity) of the full-width strip "
-        "from the cushion top to the fill top (cushion_m .. cushion_m + H_m)",
-        "porosity": porosity,
-        "porosity_before_rescale": state["porosity_before_rescale"],
-        "porosity_interior": porosity_interior,
-        "porosity_interior_strip_m": [interior_low, interior_high],
-        "density_kg_m3": density,
-        "density_nominal_kg_m3": spec["density_nominal_kg_m3"],
-        "fill_top_m": cushion + H,
-        "highest_disc_top_m": float(np.max(y + np.array(rs))),
-        "b_m": b,
-        "H_m": H,
-        "cushion_m": cushion,
-        "radius_min_m": r_min,
-        "radius_max_m": r_max,
-        "wall_ids": {"bottom": BOTTOM, "retaining": RETAINING, "stable": STABLE},
+        **packing_record(spec, state, ids, ys, rs, fixed),
         "steps": steps_total,
         "phase_steps": state["phase_steps"],
         "dt_s": O.dt,
@@ -339,9 +310,52 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
     runtime.atomic_write_json(out / "sample.json", sample)  # completion marker, last
     log(
         f"[deposit] done: {len(ids)} discs ({sample['n_cushion']} cushion), porosity "
-        f"{porosity:.4f}, gamma {gamma:.3f} kN/m3, {steps_total} steps, "
+        f"{sample['porosity']:.4f}, gamma {sample['gamma_kN_m3']:.3f} kN/m3, {steps_total} steps, "
         f"{runtime.format_duration(wall_clock)}"
     )
+
+
+def packing_record(spec, state, ids, ys, rs, fixed):
+    """The counts, unit weight, porosity and geometry of the settled packing (sample.json keys)."""
+    import numpy as np
+
+    r_min, r_max, b, H, cushion = (
+        spec["radius_min_m"],
+        spec["radius_max_m"],
+        spec["b_m"],
+        spec["H_m"],
+        spec["cushion_m"],
+    )
+    porosity = measured_porosity(spec, cushion, cushion + H)
+    interior_low, interior_high = cushion + 2 * r_max, cushion + H - 2 * r_max
+    porosity_interior = (
+        measured_porosity(spec, interior_low, interior_high) if interior_high > interior_low else porosity
+    )
+    density = state["density_kg_m3"]
+    return {
+        "n_particles": len(ids),
+        "n_fill": int(np.count_nonzero(~fixed)),
+        "n_cushion": int(np.count_nonzero(fixed)),
+        "layer_counts": state["layer_counts"],
+        "gamma_kN_m3": analysis.unit_weight_kN_m3(density, porosity),
+        "gamma_target_kN_m3": spec["gamma_target_kN_m3"],
+        "gamma_definition": "particle density x g x (1 - porosity) of the full-width strip "
+        "from the cushion top to the fill top (cushion_m .. cushion_m + H_m)",
+        "porosity": porosity,
+        "porosity_before_rescale": state["porosity_before_rescale"],
+        "porosity_interior": porosity_interior,
+        "porosity_interior_strip_m": [interior_low, interior_high],
+        "density_kg_m3": density,
+        "density_nominal_kg_m3": spec["density_nominal_kg_m3"],
+        "fill_top_m": cushion + H,
+        "highest_disc_top_m": float(np.max(np.array(ys) + np.array(rs))),
+        "b_m": b,
+        "H_m": H,
+        "cushion_m": cushion,
+        "radius_min_m": r_min,
+        "radius_max_m": r_max,
+        "wall_ids": {"bottom": BOTTOM, "retaining": RETAINING, "stable": STABLE},
+    }
 
 
 if __name__ == "__main__":
