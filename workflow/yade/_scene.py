@@ -9,7 +9,9 @@ the stable wall (x = b); discs follow. The plane of the model is x (horizontal) 
 
 from __future__ import annotations
 
+import argparse
 import glob
+import json
 import math
 import os
 import sys
@@ -32,6 +34,34 @@ yade = None
 O = None
 W = None  # yade.wrapper
 U = None  # yade.utils
+
+
+def parse_args(argv, doc: str, spec_help: str, *options):
+    """The command line every YADE script shares: --spec (what spec_help says), --out, and each
+    (flag, argparse keyword arguments) of options."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--spec", required=True, help=spec_help)
+    parser.add_argument("--out", required=True, help="output directory")
+    for flag, keywords in options:
+        parser.add_argument(flag, **keywords)
+    return parser.parse_args(argv)
+
+
+def load_complete_sample(directory, what: str, files=("state.yade.gz",)) -> dict:
+    """sample.json of a finished deposit or compressed sample: refused (SpecError naming what,
+    the folder and what is missing) while it is absent, not marked complete, or without files."""
+    from narrowbackfill.dem.spec import SpecError
+
+    path = Path(directory) / "sample.json"
+    if not path.exists():
+        raise SpecError(f"{what} {directory}: no sample.json (not finished)")
+    sample = json.loads(path.read_text())
+    if not sample.get("complete"):
+        raise SpecError(f"{what} {directory}: sample.json is not marked complete")
+    for name in files:
+        if not (Path(directory) / name).exists():
+            raise SpecError(f"{what} {directory}: {name} missing")
+    return sample
 
 
 class RunError(RuntimeError):

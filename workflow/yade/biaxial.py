@@ -18,8 +18,6 @@ output key. Exit codes: 0 done, 2 refused spec, 3 run failed.
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 import time
 from pathlib import Path
@@ -52,29 +50,25 @@ LATERAL_RATE_MIN = 0.01  # 1/s, lower bound of that cap
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--spec", required=True, help="biaxial spec JSON")
-    parser.add_argument("--out", required=True, help="output directory")
-    parser.add_argument(
-        "--compress-only",
-        action="store_true",
-        help="run the compression only and save the sample (spec: a sample spec)",
+    args = _scene.parse_args(
+        argv,
+        __doc__,
+        "biaxial spec JSON",
+        (
+            "--compress-only",
+            {"action": "store_true", "help": "run the compression only and save the sample (spec: a sample spec)"},
+        ),
+        ("--sample", {"help": "directory of a compressed sample to start the test from"}),
     )
-    parser.add_argument("--sample", help="directory of a compressed sample to start the test from")
-    args = parser.parse_args(argv)
     if args.compress_only and args.sample:
-        parser.error("--compress-only and --sample exclude each other")
+        log("biaxial.py: --compress-only and --sample exclude each other")
+        raise SystemExit(2)
     return args
 
 
 def load_sample(directory, spec):
     """sample.json of a compressed sample, checked against the test's spec."""
-    path = Path(directory) / "sample.json"
-    if not path.exists():
-        raise specmod.SpecError(f"sample {directory}: no sample.json (compression not finished)")
-    sample = json.loads(path.read_text())
-    if not sample.get("complete") or not (Path(directory) / "state.yade.gz").exists():
-        raise specmod.SpecError(f"sample {directory}: not complete (sample.json or state.yade.gz)")
+    sample = _scene.load_complete_sample(directory, "compressed sample")
     mismatch = biaxial.sample_mismatch(spec, sample["spec"])
     if mismatch:
         raise specmod.SpecError(f"sample {directory} was compressed for another test: {mismatch}")

@@ -18,8 +18,6 @@ of one per width.
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
 from pathlib import Path
 
@@ -32,19 +30,17 @@ from narrowbackfill.dem import spec as specmod
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--spec", required=True, help="deposit spec JSON of the narrower fill")
-    parser.add_argument("--source", required=True, help="directory of the wider deposit (sample.json)")
-    parser.add_argument("--out", required=True, help="output directory")
-    return parser.parse_args(argv)
+    return _scene.parse_args(
+        argv,
+        __doc__,
+        "deposit spec JSON of the narrower fill",
+        ("--source", {"required": True, "help": "directory of the wider deposit (sample.json)"}),
+    )
 
 
 def load_source(directory, spec):
     """sample.json of the source deposit, checked against the cut's spec."""
-    path = Path(directory) / "sample.json"
-    if not path.exists() or not json.loads(path.read_text()).get("complete"):
-        raise specmod.SpecError(f"source deposit {directory}: no complete sample.json")
-    sample = json.loads(path.read_text())
+    sample = _scene.load_complete_sample(directory, "source deposit", ("state.yade.gz", "layers.npz"))
     for key, value in spec.items():
         if key not in specmod.CUT_KEYS and sample["spec"].get(key) != value:
             raise specmod.SpecError(

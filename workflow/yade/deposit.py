@@ -8,7 +8,6 @@ marker). See workflow/yade/README.md for the procedure and every output key.
 
 from __future__ import annotations
 
-import argparse
 import math
 import time
 from pathlib import Path
@@ -21,10 +20,7 @@ from narrowbackfill.dem import spec as specmod
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--spec", required=True, help="deposit spec JSON")
-    parser.add_argument("--out", required=True, help="output directory")
-    return parser.parse_args(argv)
+    return _scene.parse_args(argv, __doc__, "deposit spec JSON")
 
 
 def phases(spec):

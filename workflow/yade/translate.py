@@ -10,8 +10,6 @@ workflow/yade/README.md for every column and key.
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
 from pathlib import Path
 
@@ -25,24 +23,16 @@ WALLS = (("retaining", RETAINING), ("stable", STABLE))
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--spec", required=True, help="translate spec JSON")
-    parser.add_argument("--deposit", required=True, help="deposit directory (sample.json)")
-    parser.add_argument("--out", required=True, help="output directory")
-    return parser.parse_args(argv)
+    return _scene.parse_args(
+        argv,
+        __doc__,
+        "translate spec JSON",
+        ("--deposit", {"required": True, "help": "deposit directory (sample.json)"}),
+    )
 
 
 def load_sample(directory):
-    path = Path(directory) / "sample.json"
-    if not path.exists():
-        raise specmod.SpecError(f"deposit {directory}: no sample.json (deposit not finished)")
-    sample = json.loads(path.read_text())
-    if not sample.get("complete"):
-        raise specmod.SpecError(f"deposit {directory}: sample.json is not marked complete")
-    for name in ("state.yade.gz", "layers.npz"):
-        if not (Path(directory) / name).exists():
-            raise specmod.SpecError(f"deposit {directory}: {name} missing")
-    return sample
+    return _scene.load_complete_sample(directory, "deposit", ("state.yade.gz", "layers.npz"))
 
 
 class Recorder:

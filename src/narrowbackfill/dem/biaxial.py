@@ -245,8 +245,9 @@ def validate_biaxial_sample(spec) -> dict:
 
 
 def sample_spec(spec: Mapping) -> dict:
-    """The sample part of a validated test spec: the spec of the sample it starts from."""
-    return {key: spec[key] for key in BIAXIAL_SAMPLE}
+    """The sample part of a test spec (validated or not): the spec without the keys that act
+    after the compression (LOADING_KEYS), i.e. the spec of the sample the test starts from."""
+    return {key: value for key, value in spec.items() if key not in LOADING_KEYS}
 
 
 def sample_mismatch(test_spec: Mapping, sample_spec_used: Mapping) -> str | None:

@@ -141,7 +141,7 @@ def biaxial_sample_spec(dem: dict, fidelity: dict, pressure_kPa: float, seed: in
     spec without the keys that act after the compression (biaxial.LOADING_KEYS)."""
     any_mu_s = 0.0  # the compression runs at mu_deposit: mu_s does not enter the sample
     test = biaxial_spec(dem, fidelity, any_mu_s, pressure_kPa, seed)
-    return {key: value for key, value in test.items() if key not in biaxial.LOADING_KEYS}
+    return biaxial.sample_spec(test)
 
 
 def biaxial_spec(dem: dict, fidelity: dict, mu_s: float, pressure_kPa: float, seed: int) -> dict:
