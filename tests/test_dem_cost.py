@@ -53,3 +53,23 @@ def test_a_biaxial_test_from_a_shared_sample_counts_only_its_own_steps():
     # the compression is counted once, not once per test
     assert rows.loc["total", "particle_steps"] == 4 * (90 + 2 * 10)
     assert rows.loc["total", "wall_clock_s"] == pytest.approx(5.0)
+
+
+def test_the_cost_table_gives_each_stage_its_ratio_to_the_one_seed_build():
+    from narrowbackfill.runs.dem_cost import ONE_SEED_BUILD, cost_rows
+
+    wall = {"n_particles": 1000, "steps": {"total": 2_000_000}, "timing": {"wall_clock_s": 10.0}}
+    table = cost_rows([], [wall], []).set_index("stage")
+    assert table.loc["wall translation", "ratio_to_one_seed_build"] == pytest.approx(
+        2e9 / ONE_SEED_BUILD["wall translation"]
+    )
+    assert table.loc["total", "one_seed_build"] == ONE_SEED_BUILD["total"]
+
+
+def test_the_hosts_throughput_is_the_median_of_the_motions_and_the_tests():
+    from narrowbackfill.runs.dem_cost import yade_throughput
+
+    walls = [{"timing": {"phases": {"moving": {"particle_steps_per_s": rate}}}} for rate in (1e6, 3e6)]
+    tests = [{"timing": {"particle_steps_per_s": 2e6}}, {"timing": {"particle_steps_per_s": None}}]
+    assert yade_throughput(walls, tests) == pytest.approx(2e6)
+    assert yade_throughput([], []) is None

@@ -15,22 +15,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 from pathlib import Path
 
 import yaml
 
-from narrowbackfill.runs.dem_cost import cost_rows
+from narrowbackfill.runs.dem_cost import ONE_SEED_BUILD, cost_rows, yade_throughput
 from narrowbackfill.workflow import contracts, scenes
 
 REPO = Path(__file__).resolve().parents[2]
-ONE_SEED_BUILD = {
-    "calibration (compressed samples)": 2.387e8,
-    "calibration (biaxial tests)": 1.375e9,
-    "deposition": 3.054e9,
-    "wall translation": 6.148e8,
-    "total": 5.282e9,
-}
 
 
 def main():
@@ -65,10 +57,7 @@ def main():
         for s in seeds
     ]
     table = cost_rows(samples, walls, tests, compressed)
-    rates = [
-        meta["timing"]["particle_steps_per_s"] for meta in walls + tests if meta["timing"].get("particle_steps_per_s")
-    ]
-    throughput = args.throughput or statistics.median(rates)
+    throughput = args.throughput or yade_throughput(walls, tests)
     print(
         f"{args.results} (fidelity {args.fidelity}): {len(samples)} deposits, {len(walls)} wall runs, "
         f"{len(tests)} biaxial tests, {len(compressed)} compressed samples"

@@ -13,6 +13,16 @@ import pandas as pd
 
 _LAYER = re.compile(r"layer (\d+)/\d+")
 
+#: Particle-steps per stage of the default build with one seed per scene before issue 15
+#: (commit 53409c6): the reference of issue 15's cost target (at most 1.2 x its total).
+ONE_SEED_BUILD = {
+    "calibration (compressed samples)": 2.387e8,
+    "calibration (biaxial tests)": 1.375e9,
+    "deposition": 3.054e9,
+    "wall translation": 6.148e8,
+    "total": 5.282e9,
+}
+
 
 def deposit_particle_steps(sample: dict) -> float:
     """Particle-steps of a deposition: sum over phases of steps x discs present. A resumed run
@@ -70,4 +80,19 @@ def cost_rows(
             "wall_clock_s": sum(row["wall_clock_s"] for row in rows),
         }
     )
-    return pd.DataFrame(rows, columns=["stage", "runs", "particle_steps", "wall_clock_s"])
+    frame = pd.DataFrame(rows, columns=["stage", "runs", "particle_steps", "wall_clock_s"])
+    frame["one_seed_build"] = [ONE_SEED_BUILD.get(stage, float("nan")) for stage in frame["stage"]]
+    frame["ratio_to_one_seed_build"] = frame["particle_steps"] / frame["one_seed_build"]
+    return frame
+
+
+def yade_throughput(wall_runs: list[dict], biaxial_tests: list[dict]) -> float | None:
+    """Median particle-steps per second of one YADE process over the wall runs' moving phase and
+    the biaxial tests: the host's rate as the build measured it (None without records). Jobs ran
+    side by side, so it is the rate of one core of a busy host."""
+    import statistics
+
+    rates = [run["timing"]["phases"]["moving"]["particle_steps_per_s"] for run in wall_runs]
+    rates += [test["timing"]["particle_steps_per_s"] for test in biaxial_tests]
+    rates = [rate for rate in rates if rate]
+    return float(statistics.median(rates)) if rates else None
