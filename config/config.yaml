@@ -146,6 +146,10 @@ dem:
       damping: 0.7
       dt_safety: 0.8
       tolerance: 1.0e-3
+      # Every width deposited on its own: fills cut from the widest deposit cost 0.3 x a deposit but
+      # moved E_h and h0/H by more than the figures resolve at b = 2-3 m (README "Levers of the
+      # ensemble build").
+      deposit_cut: false
       # The layers before the last two settle to 1e-2 only (the last two bring the whole column
       # to 1e-3), from clouds of solid fraction 0.5 (0.35: a longer fall): at b = 3 m about half
       # the deposition steps for the same porosity (0.165).
