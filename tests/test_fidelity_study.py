@@ -181,6 +181,37 @@ def test_recommendation_picks_the_cheapest_agreeing_point():
     assert recommendation["figures"]["point"] == agreeing["point"].iloc[0]
 
 
+def run_meta(n_particles, steps, relaxed_kN_per_m, end_of_motion_kN_per_m, resultant_height_m, wall_clock_s, reached):
+    """The meta.json keys of a wall run that the study reads."""
+    return {
+        "n_particles": n_particles,
+        "steps": {"total": steps},
+        "dt_s": 1e-4,
+        "spec": {"wall_speed_m_s": 1e-3},
+        "inertial_number": 1e-5,
+        "plateau": {"reached": reached},
+        "K0": 0.7,
+        "wall_force_relaxed_kN_per_m": relaxed_kN_per_m,
+        "wall_force_end_of_motion_kN_per_m": end_of_motion_kN_per_m,
+        "relaxed": {"retaining": {"resultant_height_m": resultant_height_m}},
+        "timing": {"wall_clock_s": wall_clock_s},
+    }
+
+
+def deposit_sample(n_particles, n_cushion, steps, wall_clock_s):
+    """The sample.json keys of a one-layer deposit that the study reads (no spec)."""
+    return {
+        "radius_min_m": 0.03,
+        "radius_max_m": 0.05,
+        "steps": steps,
+        "n_particles": n_particles,
+        "n_cushion": n_cushion,
+        "layer_counts": [n_particles - n_cushion],
+        "phase_steps": [{"phase": "layer 1/1", "steps": steps}],
+        "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": wall_clock_s},
+    }
+
+
 def test_study_tables_from_files(tmp_path):
     """study_tables reads the workflow's files (meta.json, sample.json, slip.json, profile.csv,
     benchmark TSVs) of a synthetic study."""
@@ -202,29 +233,8 @@ def test_study_tables_from_files(tmp_path):
         for seed in (1, 2):
             folder = tmp_path / point / str(seed)
             folder.mkdir(parents=True)
-            meta = {
-                "n_particles": 1000,
-                "steps": {"total": 10_000},
-                "dt_s": 1e-4,
-                "spec": {"wall_speed_m_s": 1e-3},
-                "inertial_number": 1e-5,
-                "plateau": {"reached": True},
-                "K0": 0.7,
-                "wall_force_relaxed_kN_per_m": force + rng.normal(),
-                "wall_force_end_of_motion_kN_per_m": force,
-                "relaxed": {"retaining": {"resultant_height_m": 3.4}},
-                "timing": {"wall_clock_s": 20.0},
-            }
-            sample = {
-                "radius_min_m": 0.03,
-                "radius_max_m": 0.05,
-                "steps": 5000,
-                "n_particles": 1000,
-                "n_cushion": 100,
-                "layer_counts": [900],
-                "phase_steps": [{"phase": "layer 1/1", "steps": 5000}],
-                "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": 10.0},
-            }
+            meta = run_meta(1000, 10_000, force + rng.normal(), force, 3.4, wall_clock_s=20.0, reached=True)
+            sample = deposit_sample(1000, 100, 5000, wall_clock_s=10.0)
             (folder / "meta.json").write_text(json.dumps(meta))
             (folder / "sample.json").write_text(json.dumps(sample))
             (folder / "slip.json").write_text(json.dumps({"found": seed == 1, "fit": {"theta_deg": 60.0 + seed}}))
@@ -398,30 +408,8 @@ def test_the_figures_need_small_errors_not_only_a_wide_noise_floor():
 
 
 def _run_files(resultant_height_m, spec):
-    meta = {
-        "n_particles": 10,
-        "steps": {"total": 100},
-        "dt_s": 1e-4,
-        "spec": {"wall_speed_m_s": 1e-3},
-        "inertial_number": 1e-5,
-        "plateau": {"reached": False},
-        "K0": 0.7,
-        "wall_force_relaxed_kN_per_m": 0.0,
-        "wall_force_end_of_motion_kN_per_m": 0.0,
-        "relaxed": {"retaining": {"resultant_height_m": resultant_height_m}},
-        "timing": {"wall_clock_s": 1.0},
-    }
-    sample = {
-        "radius_min_m": 0.03,
-        "radius_max_m": 0.05,
-        "steps": 50,
-        "n_particles": 10,
-        "n_cushion": 1,
-        "layer_counts": [9],
-        "phase_steps": [{"phase": "layer 1/1", "steps": 50}],
-        "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": 1.0},
-        "spec": spec,
-    }
+    meta = run_meta(10, 100, 0.0, 0.0, resultant_height_m, wall_clock_s=1.0, reached=False)
+    sample = {**deposit_sample(10, 1, 50, wall_clock_s=1.0), "spec": spec}
     profile = pd.DataFrame(
         {"wall": "retaining", "zone": [0], "z_centre_m": [1.0], "sigma_x_kPa": [1.0], "contacts": [0]}
     )

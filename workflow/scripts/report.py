@@ -89,9 +89,8 @@ scene_table = report.scene_rows(config, angles)
 claims = report.claim_sentences(
     checks, config["dem"]["figures"]["width_scenes"], config["dem"]["figures"]["phi_scenes"]
 )
-differences = report.differences_from_paper(
-    config, paper["dem_model"], angles, dem_runs, pd.read_csv(snakemake.input.calibration_table)
-)
+calibration_table = pd.read_csv(snakemake.input.calibration_table)
+differences = report.differences_from_paper(config, paper["dem_model"], angles, dem_runs, calibration_table)
 fidelity = {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]}
 
 study = None
@@ -141,7 +140,7 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     study=study,
     dem_cost=dem_cost,
     throughput=yade_throughput(records["wall_metas"], records["biaxial_metas"]),
-    calibration=pd.read_csv(snakemake.input.calibration_table),
+    calibration=calibration_table,
     samples=report.sample_rows(samples),
     scene_table=scene_table,
     differences=differences,

@@ -86,13 +86,11 @@ class Cut:
     """What the phases of a cut share: the spec, the checkpointed state, the guard and the clock."""
 
     def __init__(self, spec, state, checkpointer, layer_of, elapsed):
-        self.spec, self.state, self.checkpointer, self.layer_of, self.elapsed = (
-            spec,
-            state,
-            checkpointer,
-            layer_of,
-            elapsed,
-        )
+        self.spec = spec
+        self.state = state
+        self.checkpointer = checkpointer
+        self.layer_of = layer_of
+        self.elapsed = elapsed
         r_max, top = spec["radius_max_m"], spec["cushion_m"] + spec["H_m"]
         self.top = top
         self.guard = _scene.Guard(spec["b_m"], r_max, 1.5 * top + 10 * r_max)

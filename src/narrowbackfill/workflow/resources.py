@@ -187,45 +187,32 @@ def memory_mb(particles: int) -> int:
     return max(MEMORY_FLOOR_MB, 64 * math.ceil(need / 64))
 
 
-def deposit_resources(spec: dict) -> dict:
-    """{"runtime": minutes, "mem_mb": MB, "particles": n, "steps": n} of a dem_deposit job."""
-    particles, steps = deposit_particles(spec), deposit_steps(spec)
+def job_resources(particles: int, steps: int, stage: str) -> dict:
+    """{"runtime": minutes, "mem_mb": MB, "particles": n, "steps": n} of a job of a stage
+    (a key of COST_S_PER_PARTICLE_STEP) that advances so many particles so many steps."""
     return {
-        "runtime": runtime_minutes(particles * steps, "deposit"),
+        "runtime": runtime_minutes(particles * steps, stage),
         "mem_mb": memory_mb(particles),
         "particles": particles,
         "steps": steps,
     }
+
+
+def deposit_resources(spec: dict) -> dict:
+    """The resources of a dem_deposit job."""
+    return job_resources(deposit_particles(spec), deposit_steps(spec), "deposit")
 
 
 def translate_resources(deposit: dict, settings: dict) -> dict:
     """The same for a dem_translate job: the deposit's particles, the wall run's steps."""
-    particles, steps = deposit_particles(deposit), translate_steps(deposit, settings)
-    return {
-        "runtime": runtime_minutes(particles * steps, "translate"),
-        "mem_mb": memory_mb(particles),
-        "particles": particles,
-        "steps": steps,
-    }
+    return job_resources(deposit_particles(deposit), translate_steps(deposit, settings), "translate")
 
 
 def biaxial_sample_resources(spec: dict) -> dict:
     """The same for a calibration_sample job (the compression of a shared sample)."""
-    particles, steps = biaxial_particles(spec), biaxial_sample_steps(spec)
-    return {
-        "runtime": runtime_minutes(particles * steps, "biaxial"),
-        "mem_mb": memory_mb(particles),
-        "particles": particles,
-        "steps": steps,
-    }
+    return job_resources(biaxial_particles(spec), biaxial_sample_steps(spec), "biaxial")
 
 
 def biaxial_resources(spec: dict) -> dict:
     """The same for a calibration_biaxial job."""
-    particles, steps = biaxial_particles(spec), biaxial_steps(spec)
-    return {
-        "runtime": runtime_minutes(particles * steps, "biaxial"),
-        "mem_mb": memory_mb(particles),
-        "particles": particles,
-        "steps": steps,
-    }
+    return job_resources(biaxial_particles(spec), biaxial_steps(spec), "biaxial")
