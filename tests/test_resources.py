@@ -179,6 +179,41 @@ def test_memory_is_whole_blocks_of_64_mb():
         assert resources.memory_mb(particles) % 64 == 0
 
 
+def phi_scene(name, b, phi=30.0, stop="plateau"):
+    return scenes.translate_settings(DEM, fidelity(name), {"b": b, "phi": phi}, stop)
+
+
+def test_the_wall_speed_of_a_wide_fill_is_set_by_the_wedge_not_by_b():
+    # H = 8.5 m, theta = 60 deg at phi = 30: the wedge is H cot theta = 4.91 m wide at the surface
+    wedge = 8.5 / math.tan(math.radians(60.0))
+    narrow, wide = phi_scene("default", 3.0), phi_scene("default", 8.0)
+    assert scenes.translate_shear_length_m(narrow, deposit("default", 3.0))[0] == 3.0
+    assert scenes.translate_shear_length_m(wide, deposit("default", 8.0))[0] == pytest.approx(wedge, rel=1e-12)
+    # the estimate slows the b = 8 m wall by wedge / b against the b-based speed of a mu_s scene
+    per_b = resources.wall_speed(deposit("default", 8.0), translate("default", 8.0))
+    assert resources.wall_speed(deposit("default", 8.0), wide) == pytest.approx(per_b * wedge / 8.0, rel=1e-12)
+
+
+def test_a_scene_that_declares_mu_s_keeps_b_as_its_shear_length():
+    length, source = scenes.translate_shear_length_m(translate("default", 8.0), deposit("default", 8.0))
+    assert length == 8.0 and "mu_s" in source
+
+
+def test_the_translate_spec_records_the_shear_length_its_speed_holds():
+    settings, deposit_8 = phi_scene("default", 8.0), deposit("default", 8.0)
+    sample = {"density_kg_m3": 2700.0, "gamma_kN_m3": 15.2}
+    spec, choice = scenes.translate_spec(settings, deposit_8, sample, mu_s=1.0)
+    assert spec["shear_length_m"] == choice["shear_length_m"] < 8.0
+    assert choice["inertial_number"] == pytest.approx(settings["inertial_number"], rel=1e-12)
+    assert "H cot theta" in choice["shear_length_from"]
+    # the run may not claim a shear length wider than its fill
+    from narrowbackfill.dem.spec import SpecError, validate_translate
+
+    validate_translate(spec, b_m=8.0)
+    with pytest.raises(SpecError, match="shear_length_m"):
+        validate_translate(dict(spec, shear_length_m=9.0), b_m=8.0)
+
+
 # --- against the measured jobs -------------------------------------------------------------
 
 # Wall-clock seconds measured by the default build on this machine (results/benchmarks/): the

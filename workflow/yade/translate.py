@@ -411,7 +411,9 @@ class Run:
         gamma, density = sample["gamma_kN_m3"], sample["density_kg_m3"]
         d_mean = sample["radius_min_m"] + sample["radius_max_m"]
         p_mid = gamma * H / 2.0
-        inertial = float(analysis.inertial_number(spec["wall_speed_m_s"], b, d_mean, density, p_mid))
+        # What the run held: its speed over the shear length its spec was chosen with.
+        length = spec["shear_length_m"] if spec["shear_length_m"] is not None else b
+        inertial = float(analysis.inertial_number(spec["wall_speed_m_s"], length, d_mean, density, p_mid))
         plateau = self.plateau()
         bodies = _scene.discs()
         return {
@@ -444,13 +446,14 @@ class Run:
             "inertial_number": inertial,
             "inertial_number_definition": analysis.INERTIAL_NUMBER_DEFINITION,
             "inertial_number_inputs": {
-                "gamma_dot_1_s": spec["wall_speed_m_s"] / b,
+                "gamma_dot_1_s": spec["wall_speed_m_s"] / length,
+                "shear_length_m": length,
                 "d_m": d_mean,
                 "rho_kg_m3": density,
                 "p_kPa": p_mid,
             },
             "speed_for_inertial_number_1e-3_m_s": float(
-                analysis.speed_for_inertial_number(1e-3, b, d_mean, density, p_mid)
+                analysis.speed_for_inertial_number(1e-3, length, d_mean, density, p_mid)
             ),
             "plateau": plateau,
             "at_rest": state["at_rest"],

@@ -209,14 +209,29 @@ def detect_plateau(
 
 
 INERTIAL_NUMBER_DEFINITION = (
-    "I = gamma_dot d sqrt(rho / p) with gamma_dot = v / b (wall speed over backfill width), "
+    "I = gamma_dot d sqrt(rho / p) with gamma_dot = v / L (wall speed over the shear length "
+    "L = min(b, H cot theta), theta = 45 + phi/2; L = b when phi is not known), "
     "d = mean particle diameter r_min + r_max, rho = particle density, p = vertical stress "
     "gamma H / 2 at mid-depth of the fill"
 )
 
 
+def shear_length_m(b_m: float, H_m: float, theta_deg: float | None = None) -> float:
+    """Length L (m) over which the moving wall shears the fill, the L of I = (v / L) d sqrt(rho / p).
+
+    The backfill width b, or the width H cot theta of the sliding wedge at the surface where that
+    is narrower: beyond it a wider fill adds no moving soil, so v / b would understate the rate at
+    which the wedge is sheared (at b = 8 m a 0.61 x slower wall moved the mobilised wall friction by
+    5 noise floors, README "Levers of the ensemble build"). theta None (not known): b.
+    """
+    if theta_deg is None:
+        return float(b_m)
+    return float(min(b_m, H_m / math.tan(math.radians(theta_deg))))
+
+
 # The one home of the inertial number I = gamma_dot d sqrt(rho / p) and its inverses: the wall run's
-# shear rate is v / b, the biaxial test's its axial strain rate (narrowbackfill.dem.biaxial).
+# shear rate is v / L (L = shear_length_m: b, or the wedge's H cot theta), the biaxial test's its
+# axial strain rate (narrowbackfill.dem.biaxial).
 def inertial_number_of_rate(rate_1_s, diameter_m, density_kg_m3, pressure_kPa):
     """Inertial number I = gamma_dot d sqrt(rho / p) of a shear rate (1/s); p in kPa, converted to Pa."""
     return rate_1_s * diameter_m * np.sqrt(density_kg_m3 / (pressure_kPa * 1000.0))
@@ -228,7 +243,7 @@ def rate_for_inertial_number(inertial, diameter_m, density_kg_m3, pressure_kPa):
 
 
 def inertial_number(speed_m_s, width_m, diameter_m, density_kg_m3, pressure_kPa):
-    """Inertial number of a wall run, I = (v / b) d sqrt(rho / p) (p in kPa)."""
+    """Inertial number of a wall run, I = (v / L) d sqrt(rho / p) over the shear length L = width_m (p in kPa)."""
     return inertial_number_of_rate(speed_m_s / width_m, diameter_m, density_kg_m3, pressure_kPa)
 
 

@@ -124,6 +124,15 @@ TRANSLATE = {
         float, 0.0, 10.0, lower_open=True, doc="speed of the retaining wall moving away from the fill, m/s"
     ),
     "displacement_m": param(float, 0.0, 1.0, lower_open=True, doc="total wall displacement, m (paper: 0.001 H)"),
+    "shear_length_m": param(
+        float,
+        0.0,
+        100.0,
+        lower_open=True,
+        default=None,
+        doc="length L of the recorded inertial number I = (v / L) d sqrt(rho / p), m (analysis.shear_length_m); "
+        "absent: the backfill width b",
+    ),
     "n_zones": param(int, 1, 1000, doc="number of equal measurement zones over the fill height"),
     "history_every_m": param(
         float, 0.0, 1.0, lower_open=True, doc="wall displacement between history rows while moving, m"
@@ -246,6 +255,11 @@ def validate_translate(spec, b_m: float | None = None) -> dict:
             f"translate spec: key 'history_every_m' = {out['history_every_m']!r} "
             f"exceeds displacement_m = {out['displacement_m']!r}; allowed "
             f"(0, displacement_m]"
+        )
+    if b_m is not None and out["shear_length_m"] is not None and out["shear_length_m"] > b_m * (1 + 1e-12):
+        raise SpecError(
+            f"translate spec: key 'shear_length_m' = {out['shear_length_m']!r} "
+            f"exceeds the deposit width b_m = {b_m!r}; allowed (0, b_m]"
         )
     if b_m is not None and out["displacement_m"] > b_m:
         raise SpecError(

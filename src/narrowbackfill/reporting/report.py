@@ -257,7 +257,8 @@ def _loading_differences(config: dict, published: dict, dem_runs: pd.DataFrame) 
             "item": "wall speed",
             "paper": published["wall_speed"],
             "here": speed,
-            "why": "quasi-static by the inertial number, so that wider fills are not driven harder",
+            "why": "quasi-static by the inertial number over the length the wall shears, min(b, H cot theta), "
+            "so that wider fills are not driven harder, nor their wedge faster than a narrower fill's",
         }
     )
     stops = dem["loading"]["stops"]

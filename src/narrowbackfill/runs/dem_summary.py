@@ -14,6 +14,7 @@ COLUMNS = (
     "mu_s",
     "mu_w",
     "wall_speed_m_s",
+    "shear_length_m",
     "inertial_number",
     "wall_displacement_m",
     "displacement_over_H",
@@ -49,6 +50,8 @@ def summary_row(meta: dict, scene: str, seed: int, stop: str) -> dict:
         "mu_s": meta["spec"]["mu_s"],
         "mu_w": meta["spec"]["mu_w"],
         "wall_speed_m_s": meta["spec"]["wall_speed_m_s"],
+        # runs recorded before the wedge rule sheared over b
+        "shear_length_m": meta.get("inertial_number_inputs", {}).get("shear_length_m", meta["b_m"]),
         "inertial_number": meta["inertial_number"],
         "wall_displacement_m": meta["wall_displacement_m"],
         "displacement_over_H": meta["wall_displacement_m"] / H,

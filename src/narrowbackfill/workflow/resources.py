@@ -53,6 +53,7 @@ from __future__ import annotations
 import math
 
 from narrowbackfill.dem import analysis, biaxial
+from narrowbackfill.workflow import scenes
 
 DEPOSIT_SOLID_FRACTION = 0.758
 BIAXIAL_FILL_FRACTION = 0.82
@@ -119,14 +120,15 @@ def deposit_steps(spec: dict) -> int:
 
 def wall_speed(deposit: dict, settings: dict) -> float:
     """The wall speed (m/s) of a translation: given, or from the inertial number
-    I = (v / b) d sqrt(rho / p) at p = gamma H / 2 (scenes.translate_spec)."""
+    I = (v / L) d sqrt(rho / p) at p = gamma H / 2 over the shear length L of scenes.translate_spec."""
     if settings.get("wall_speed") is not None:
         return settings["wall_speed"]
     gamma = deposit["gamma_target_kN_m3"]
+    length, _ = scenes.translate_shear_length_m(settings, deposit)
     return float(
         analysis.speed_for_inertial_number(
             settings["inertial_number"],
-            deposit["b_m"],
+            length,
             deposit["radius_min_m"] + deposit["radius_max_m"],
             fill_density(gamma),
             0.5 * gamma * deposit["H_m"],

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from narrowbackfill.dem import analysis, biaxial
 from narrowbackfill.dem.spec import CUT_KEYS
+from narrowbackfill.theory import analytic
 from narrowbackfill.workflow.contracts import deposit_name
 
 CHECKPOINT_EVERY_S = 60.0
@@ -93,13 +94,27 @@ def translate_settings(dem: dict, fidelity: dict, scene: dict, stop: str) -> dic
     }
 
 
+def translate_shear_length_m(settings: dict, deposit: dict) -> tuple[float, str]:
+    """Shear length L (m) of a wall run's inertial number and what set it: the width b, or the
+    sliding wedge's H cot theta with theta = 45 + phi/2 at the scene's declared phi where that is
+    narrower. A scene that declares mu_s has no phi at job time (only through the calibration,
+    which its runs do not depend on): its L is b."""
+    if settings.get("phi") is None:
+        return float(deposit["b_m"]), "b (the scene declares mu_s, not phi)"
+    theta = float(analytic.slip_angle_deg(settings["phi"]))
+    length = analysis.shear_length_m(deposit["b_m"], deposit["H_m"], theta)
+    if length < deposit["b_m"]:
+        return length, f"H cot theta, theta = 45 + phi/2 = {theta:g} deg (narrower than b)"
+    return length, f"b (narrower than H cot theta, theta = 45 + phi/2 = {theta:g} deg)"
+
+
 def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | None = None) -> tuple[dict, dict]:
     """The translate spec, and how its wall speed was chosen. mu_s (from the calibration)
     replaces the settings' when the scene declares phi instead.
 
-    With an inertial number I the speed is I b / (d sqrt(rho / p)): shear rate v/b across the
-    fill, mean diameter d, particle density rho of the sample, and p the mean vertical stress
-    gamma H / 2 of the fill (kPa -> Pa).
+    With an inertial number I the speed is I L / (d sqrt(rho / p)): shear rate v/L over the
+    shear length L = min(b, H cot theta) (translate_shear_length_m), mean diameter d, particle
+    density rho of the sample, and p the mean vertical stress gamma H / 2 of the fill (kPa -> Pa).
     """
     spec = {key: value for key, value in settings.items() if key not in ("wall_speed", "inertial_number", "phi")}
     if mu_s is not None:
@@ -109,18 +124,20 @@ def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | No
     diameter = deposit["radius_min_m"] + deposit["radius_max_m"]
     density = sample["density_kg_m3"]
     pressure_kPa = 0.5 * sample["gamma_kN_m3"] * deposit["H_m"]
+    length, length_from = translate_shear_length_m(settings, deposit)
     if settings["wall_speed"] is not None:
         speed = settings["wall_speed"]
     else:
-        speed = analysis.speed_for_inertial_number(
-            settings["inertial_number"], deposit["b_m"], diameter, density, pressure_kPa
-        )
+        speed = analysis.speed_for_inertial_number(settings["inertial_number"], length, diameter, density, pressure_kPa)
     spec["wall_speed_m_s"] = float(speed)
+    spec["shear_length_m"] = length
     choice = {
         "wall_speed_m_s": float(speed),
-        "inertial_number": float(analysis.inertial_number(speed, deposit["b_m"], diameter, density, pressure_kPa)),
+        "inertial_number": float(analysis.inertial_number(speed, length, diameter, density, pressure_kPa)),
         "chosen_by": "wall_speed" if settings["wall_speed"] is not None else "inertial_number",
-        "definition": "I = (v / b) d sqrt(rho / p), p = gamma H / 2",
+        "shear_length_m": length,
+        "shear_length_from": length_from,
+        "definition": analysis.INERTIAL_NUMBER_DEFINITION,
     }
     return spec, choice
 
