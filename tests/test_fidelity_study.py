@@ -1,4 +1,4 @@
-"""The fidelity study's pure functions (narrowbackfill.study.fidelity_study) on synthetic data."""
+"""The fidelity study's pure functions (narrowbackfill.study: design, statistics, tables) on synthetic data."""
 
 import copy
 import json
@@ -8,8 +8,10 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from run_records import deposit_sample, run_meta
 
-from narrowbackfill.study import fidelity_study as fs
+from narrowbackfill.runs import records
+from narrowbackfill.study import design, statistics, tables
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = yaml.safe_load((ROOT / "config/config.yaml").read_text())
@@ -22,7 +24,7 @@ def test_study_fidelities_apply_overrides_and_swap_the_speed_choice():
         "b": {"base": "default", "overrides": {}},
         "c": {"base": "default", "overrides": {"wall_speed": 1e-3}},
     }
-    levels = fs.study_fidelities(dem, study)
+    levels = design.study_fidelities(dem, study)
     assert set(levels) == {"study-a", "study-b", "study-c"}
     assert levels["study-a"]["inertial_number"] == 5e-6 and "wall_speed" not in levels["study-a"]
     assert (
@@ -32,7 +34,7 @@ def test_study_fidelities_apply_overrides_and_swap_the_speed_choice():
     assert levels["study-b"] == dem["fidelities"]["default"]
     assert levels["study-c"]["wall_speed"] == 1e-3 and "inertial_number" not in levels["study-c"]
     assert dem["fidelities"]["paper"]["wall_speed"] == 1e-4  # the base is not modified
-    assert fs.named_levels(levels, {**dem["fidelities"], **levels}) == {"b": "default"}
+    assert design.named_levels(levels, {**dem["fidelities"], **levels}) == {"b": "default"}
 
 
 def test_study_scenes_and_runs_cover_every_point_and_seed():
@@ -42,8 +44,8 @@ def test_study_scenes_and_runs_cover_every_point_and_seed():
         "stops": ["plateau"],
         "points": {"x": {"base": "default"}, "y": {"base": "default", "seeds": [3]}},
     }
-    assert fs.study_scenes(study) == {f"study-seed{n}": {"b": 2.0, "mu_s": 1.5, "seed": n} for n in (1, 2, 3)}
-    assert fs.study_runs(study) == [
+    assert design.study_scenes(study) == {f"study-seed{n}": {"b": 2.0, "mu_s": 1.5, "seed": n} for n in (1, 2, 3)}
+    assert design.study_runs(study) == [
         ("x", "study-x", "study-seed1", "plateau", 1),
         ("x", "study-x", "study-seed2", "plateau", 2),
         ("y", "study-y", "study-seed3", "plateau", 3),
@@ -57,7 +59,7 @@ def test_pareto_front_against_brute_force():
         cost = rng.integers(1, 6, n).astype(float)  # ties on purpose
         error = rng.integers(1, 6, n).astype(float)
         error[rng.random(n) < 0.1] = np.nan
-        front = fs.pareto_front(cost, error)
+        front = statistics.pareto_front(cost, error)
         for i in range(n):
             dominated = any(
                 np.isfinite(error[j])
@@ -70,32 +72,32 @@ def test_pareto_front_against_brute_force():
 
 
 def test_pareto_front_simple_case():
-    front = fs.pareto_front([1, 2, 3, 4, 2], [5, 3, 4, 1, 3])
+    front = statistics.pareto_front([1, 2, 3, 4, 2], [5, 3, 4, 1, 3])
     assert front.tolist() == [True, True, False, True, True]  # equal points do not dominate each other
 
 
 def test_noise_floor_is_the_scatter_of_a_difference_of_means():
-    assert fs.noise_floor(2.0, 3, 3) == pytest.approx(2.0 * np.sqrt(2 / 3))
+    assert statistics.noise_floor(2.0, 3, 3) == pytest.approx(2.0 * np.sqrt(2 / 3))
     # Monte Carlo: the difference of two 3-seed means of N(0, 1) has that standard deviation.
     rng = np.random.default_rng(1)
     samples = rng.normal(size=(200_000, 3)).mean(axis=1) - rng.normal(size=(200_000, 3)).mean(axis=1)
-    assert samples.std() == pytest.approx(fs.noise_floor(1.0, 3, 3), rel=0.01)
+    assert samples.std() == pytest.approx(statistics.noise_floor(1.0, 3, 3), rel=0.01)
 
 
 def test_noise_floor_takes_the_point_scatter_where_it_was_measured():
     # Welch: a 3-seed point scattering 3 times the reference widens the floor.
-    assert fs.noise_floor(1.0, 3, 3, 3.0) == pytest.approx(np.sqrt(9 / 3 + 1 / 3))
+    assert statistics.noise_floor(1.0, 3, 3, 3.0) == pytest.approx(np.sqrt(9 / 3 + 1 / 3))
     rng = np.random.default_rng(2)
     samples = (3.0 * rng.normal(size=(200_000, 3))).mean(axis=1) - rng.normal(size=(200_000, 2)).mean(axis=1)
-    assert samples.std() == pytest.approx(fs.noise_floor(1.0, 3, 2, 3.0), rel=0.01)
+    assert samples.std() == pytest.approx(statistics.noise_floor(1.0, 3, 2, 3.0), rel=0.01)
     # One seed (no scatter of its own, NaN) or no measurement: the reference's scatter stands in.
-    assert fs.noise_floor(1.0, [1, 3], 3, [np.nan, np.nan]).tolist() == pytest.approx(
+    assert statistics.noise_floor(1.0, [1, 3], 3, [np.nan, np.nan]).tolist() == pytest.approx(
         [np.sqrt(1 + 1 / 3), np.sqrt(2 / 3)]
     )
 
 
 def test_rankine_profile():
-    assert fs.rankine_sigma_x_kPa([0.0, 2.0], 15.0, 30.0) == pytest.approx([0.0, 10.0])
+    assert statistics.rankine_sigma_x_kPa([0.0, 2.0], 15.0, 30.0) == pytest.approx([0.0, 10.0])
 
 
 def _synthetic(reference_scatter=1.0, offset=0.0, n_zones=10, seed=2):
@@ -111,9 +113,9 @@ def _synthetic(reference_scatter=1.0, offset=0.0, n_zones=10, seed=2):
                 {
                     "point": point,
                     "seed": s,
-                    "E_h_kN_per_m": 200.0 + bias * 10 + noise,
-                    "h0_over_H": 0.4 + 0.01 * noise,
-                    "theta_deg": 60.0 + noise,
+                    "E_relaxed_kN_per_m": 200.0 + bias * 10 + noise,
+                    "h0_over_H_relaxed": 0.4 + 0.01 * noise,
+                    "theta_surface_deg": 60.0 + noise,
                     "particle_steps": {"ref": 9e8, "same": 3e8, "biased": 1e8}[point] * (1 + 0.01 * s),
                     "wall_s": 10.0,
                     "cpu_s": 9.0,
@@ -125,7 +127,7 @@ def _synthetic(reference_scatter=1.0, offset=0.0, n_zones=10, seed=2):
                 }
             )
             profiles.append(truth + bias + rng.normal(scale=reference_scatter, size=n_zones))
-    return pd.DataFrame(rows), np.stack(profiles), fs.rankine_sigma_x_kPa(z, 15.0, 30.0)
+    return pd.DataFrame(rows), np.stack(profiles), statistics.rankine_sigma_x_kPa(z, 15.0, 30.0)
 
 
 def test_run_errors_exact_values():
@@ -133,19 +135,19 @@ def test_run_errors_exact_values():
         {
             "point": ["ref", "ref", "p"],
             "seed": [1, 2, 1],
-            "E_h_kN_per_m": [100.0, 110.0, 120.0],
-            "h0_over_H": [0.4, 0.5, 0.3],
-            "theta_deg": [60.0, np.nan, 50.0],
+            "E_relaxed_kN_per_m": [100.0, 110.0, 120.0],
+            "h0_over_H_relaxed": [0.4, 0.5, 0.3],
+            "theta_surface_deg": [60.0, np.nan, 50.0],
         }
     )
     profiles = np.array([[1.0, 3.0], [3.0, 5.0], [5.0, 4.0]])
     rankine = np.array([3.0, 4.0])
-    errors = fs.run_errors(table, profiles, "ref", rankine)
+    errors = statistics.run_errors(table, profiles, "ref", rankine)
     # Reference runs against the other reference seed (leave one out), p against the mean.
-    assert errors["error_E_h_kN_per_m"].tolist() == pytest.approx([-10.0, 10.0, 15.0])
-    assert errors["error_E_h_frac"].tolist() == pytest.approx([-10 / 110, 10 / 100, 15 / 105])
-    assert errors["error_h0_over_H"].tolist() == pytest.approx([-0.1, 0.1, -0.15])
-    theta = errors["error_theta_deg"].to_numpy()
+    assert errors["error_E_relaxed_kN_per_m"].tolist() == pytest.approx([-10.0, 10.0, 15.0])
+    assert errors["error_E_relaxed_frac"].tolist() == pytest.approx([-10 / 110, 10 / 100, 15 / 105])
+    assert errors["error_h0_over_H_relaxed"].tolist() == pytest.approx([-0.1, 0.1, -0.15])
+    theta = errors["error_theta_surface_deg"].to_numpy()
     assert np.isnan(theta[0]) and np.isnan(theta[1]) and theta[2] == pytest.approx(-10.0)
     # p: mean reference profile (2, 4): difference (3, 0) -> RMS sqrt(4.5)
     assert errors["sigma_x_rms_kPa"].iloc[2] == pytest.approx(np.sqrt(4.5))
@@ -156,60 +158,29 @@ def test_run_errors_exact_values():
 
 def test_point_summary_scores_a_biased_point_and_accepts_an_unbiased_one():
     table, profiles, rankine = _synthetic(offset=20.0)
-    points = fs.point_summary(table, profiles, "ref", rankine).set_index("point")
+    points = statistics.point_summary(table, profiles, "ref", rankine).set_index("point")
     assert points.loc["ref", "score"] == 0.0 and points.loc["ref", "within_noise"]
     assert points.loc["same", "within_noise"]
     assert not points.loc["biased", "within_noise"] and points.loc["biased", "score"] > 10
-    assert points.loc["biased", "error_E_h_kN_per_m"] == pytest.approx(200.0, abs=5)
+    assert points.loc["biased", "error_E_relaxed_kN_per_m"] == pytest.approx(200.0, abs=5)
     assert (points["n_seeds"] == 3).all()
-    ref_std = table.loc[table["point"] == "ref", "E_h_kN_per_m"].std(ddof=1)
-    same_std = table.loc[table["point"] == "same", "E_h_kN_per_m"].std(ddof=1)
-    assert points.loc["same", "scatter_E_h_kN_per_m"] == pytest.approx(same_std)
-    assert points.loc["same", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(same_std**2 / 3 + ref_std**2 / 3))
+    ref_std = table.loc[table["point"] == "ref", "E_relaxed_kN_per_m"].std(ddof=1)
+    same_std = table.loc[table["point"] == "same", "E_relaxed_kN_per_m"].std(ddof=1)
+    assert points.loc["same", "scatter_E_relaxed_kN_per_m"] == pytest.approx(same_std)
+    assert points.loc["same", "noise_E_relaxed_kN_per_m"] == pytest.approx(np.sqrt(same_std**2 / 3 + ref_std**2 / 3))
     # Pareto on particle-steps against score: the cheap biased point and the unbiased ones.
     assert points["pareto"].to_dict() == {"ref": True, "same": True, "biased": True}
-    recommendation = fs.recommend(points.reset_index(), "ref")
+    recommendation = statistics.recommend(points.reset_index(), "ref")
     assert recommendation["figures"]["point"] == "same"
     assert recommendation["publication"]["point"] == "ref"
 
 
 def test_recommendation_picks_the_cheapest_agreeing_point():
     table, profiles, rankine = _synthetic(offset=0.0)
-    points = fs.point_summary(table, profiles, "ref", rankine)
-    recommendation = fs.recommend(points, "ref")
+    points = statistics.point_summary(table, profiles, "ref", rankine)
+    recommendation = statistics.recommend(points, "ref")
     agreeing = points[points["within_noise"]].sort_values("particle_steps")
     assert recommendation["figures"]["point"] == agreeing["point"].iloc[0]
-
-
-def run_meta(n_particles, steps, relaxed_kN_per_m, end_of_motion_kN_per_m, resultant_height_m, wall_clock_s, reached):
-    """The meta.json keys of a wall run that the study reads."""
-    return {
-        "n_particles": n_particles,
-        "steps": {"total": steps},
-        "dt_s": 1e-4,
-        "spec": {"wall_speed_m_s": 1e-3},
-        "inertial_number": 1e-5,
-        "plateau": {"reached": reached},
-        "K0": 0.7,
-        "wall_force_relaxed_kN_per_m": relaxed_kN_per_m,
-        "wall_force_end_of_motion_kN_per_m": end_of_motion_kN_per_m,
-        "relaxed": {"retaining": {"resultant_height_m": resultant_height_m}},
-        "timing": {"wall_clock_s": wall_clock_s},
-    }
-
-
-def deposit_sample(n_particles, n_cushion, steps, wall_clock_s):
-    """The sample.json keys of a one-layer deposit that the study reads (no spec)."""
-    return {
-        "radius_min_m": 0.03,
-        "radius_max_m": 0.05,
-        "steps": steps,
-        "n_particles": n_particles,
-        "n_cushion": n_cushion,
-        "layer_counts": [n_particles - n_cushion],
-        "phase_steps": [{"phase": "layer 1/1", "steps": steps}],
-        "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": wall_clock_s},
-    }
 
 
 def test_study_tables_from_files(tmp_path):
@@ -227,8 +198,8 @@ def test_study_tables_from_files(tmp_path):
             "cheap": {"base": "default", "overrides": {}},
         },
     }
-    levels = {**DEFAULT["dem"]["fidelities"], **fs.study_fidelities(DEFAULT["dem"], study)}
-    records = []
+    levels = {**DEFAULT["dem"]["fidelities"], **design.study_fidelities(DEFAULT["dem"], study)}
+    run_files = []
     for point, force in (("ref", 200.0), ("cheap", 205.0)):
         for seed in (1, 2):
             folder = tmp_path / point / str(seed)
@@ -237,7 +208,9 @@ def test_study_tables_from_files(tmp_path):
             sample = deposit_sample(1000, 100, 5000, wall_clock_s=10.0)
             (folder / "meta.json").write_text(json.dumps(meta))
             (folder / "sample.json").write_text(json.dumps(sample))
-            (folder / "slip.json").write_text(json.dumps({"found": seed == 1, "fit": {"theta_deg": 60.0 + seed}}))
+            (folder / "slip.json").write_text(
+                json.dumps({"found": seed == 1, "theta_deg": 60.0 + seed, "diffuse_band": None})
+            )
             zones = np.arange(4)
             pd.DataFrame(
                 {
@@ -250,7 +223,7 @@ def test_study_tables_from_files(tmp_path):
             ).to_csv(folder / "profile.csv", index=False)
             for name in ("deposit", "translate"):
                 (folder / f"{name}.tsv").write_text("s\th:m:s\tcpu_time\n12.5\t0:00:12\t11.0\n")
-            records.append(
+            run_files.append(
                 {
                     "point": point,
                     "seed": seed,
@@ -263,34 +236,36 @@ def test_study_tables_from_files(tmp_path):
                     "translate_benchmark": folder / "translate.tsv",
                 }
             )
-    table, points, recommendation = fs.study_tables(records, study, levels, 8.5, 15.2)
+    table, points, recommendation = tables.study_tables(run_files, study, levels, 15.2)
     assert len(table) == 4 and table["wall_s"].tolist() == [25.0] * 4
     assert table["particle_steps"].tolist() == [1000 * 10_000 + 1000 * 5000] * 4
-    assert table["h0_over_H"].tolist() == pytest.approx([3.4 / 8.5] * 4)
-    assert table["theta_deg"].isna().tolist() == [False, True, False, True]
+    assert table["h0_over_H_relaxed"].tolist() == pytest.approx([3.4 / 8.5] * 4)
+    assert table["theta_surface_deg"].isna().tolist() == [False, True, False, True]
     assert points.set_index("point").loc["cheap", "named_level"] == "default"
     assert set(recommendation) >= {"quick_look", "figures", "publication"}
     assert recommendation["rankine_phi_deg"] == 16.2
     # without rankine_phi the calibrated angle normalises the profile error; one of them is needed
     calibrated = {**study, "rankine_phi": None}
-    _, points_30, recommendation_30 = fs.study_tables(records, calibrated, levels, 8.5, 15.2, rankine_phi_deg=30.0)
+    _, points_30, recommendation_30 = tables.study_tables(run_files, calibrated, levels, 15.2, rankine_phi_deg=30.0)
     assert recommendation_30["rankine_phi_deg"] == 30.0
     fraction = {
         name: frame.set_index("point").loc["cheap", "sigma_x_rms_frac_rankine"]
         for name, frame in (("16.2", points), ("30", points_30))
     }
     ratio = fraction["30"] / fraction["16.2"]
-    assert ratio == pytest.approx(fs.rankine_sigma_x_kPa(9.0, 1.0, 16.2) / fs.rankine_sigma_x_kPa(9.0, 1.0, 30.0))
+    assert ratio == pytest.approx(
+        statistics.rankine_sigma_x_kPa(9.0, 1.0, 16.2) / statistics.rankine_sigma_x_kPa(9.0, 1.0, 30.0)
+    )
     with pytest.raises(ValueError, match="rankine_phi"):
-        fs.study_tables(records, calibrated, levels, 8.5, 15.2)
+        tables.study_tables(run_files, calibrated, levels, 15.2)
 
 
 def test_recommendation_ignores_points_with_fewer_seeds_than_the_reference():
     table, profiles, rankine = _synthetic(offset=0.0)
     keep = ~((table["point"] == "same") & (table["seed"] > 1)).to_numpy()
-    points = fs.point_summary(table[keep].reset_index(drop=True), profiles[keep], "ref", rankine)
+    points = statistics.point_summary(table[keep].reset_index(drop=True), profiles[keep], "ref", rankine)
     assert points.set_index("point").loc["same", "n_seeds"] == 1
-    assert fs.recommend(points, "ref")["figures"]["point"] != "same"
+    assert statistics.recommend(points, "ref")["figures"]["point"] != "same"
 
 
 def test_a_noisy_point_is_judged_by_its_own_scatter_and_a_quiet_biased_one_is_not_excused():
@@ -305,9 +280,9 @@ def test_a_noisy_point_is_judged_by_its_own_scatter_and_a_quiet_biased_one_is_no
                 {
                     "point": point,
                     "seed": seed,
-                    "E_h_kN_per_m": 100.0 + value,
-                    "h0_over_H": 0.4,
-                    "theta_deg": 60.0,
+                    "E_relaxed_kN_per_m": 100.0 + value,
+                    "h0_over_H_relaxed": 0.4,
+                    "theta_surface_deg": 60.0,
                     "particle_steps": {"ref": 9e8, "coarse": 1e8, "quiet_biased": 2e8}[point],
                     "wall_s": 1.0,
                     "cpu_s": 1.0,
@@ -320,19 +295,19 @@ def test_a_noisy_point_is_judged_by_its_own_scatter_and_a_quiet_biased_one_is_no
             )
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
     table = pd.DataFrame(rows)
-    points = fs.point_summary(table, np.stack(profiles), "ref", np.full(4, 10.0)).set_index("point")
+    points = statistics.point_summary(table, np.stack(profiles), "ref", np.full(4, 10.0)).set_index("point")
     # Sample standard deviation of (-1, 0, 1) times the scatter is the scatter itself.
-    assert points.loc["coarse", "scatter_E_h_kN_per_m"] == pytest.approx(5.0)
-    assert points.loc["coarse", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(25 / 3 + 0.25 / 3))
+    assert points.loc["coarse", "scatter_E_relaxed_kN_per_m"] == pytest.approx(5.0)
+    assert points.loc["coarse", "noise_E_relaxed_kN_per_m"] == pytest.approx(np.sqrt(25 / 3 + 0.25 / 3))
     assert points.loc["coarse", "score"] == pytest.approx(2.0 / np.sqrt(25 / 3 + 0.25 / 3))
     assert points.loc["coarse", "within_noise"]
     assert points.loc["quiet_biased", "score"] == pytest.approx(2.0 / np.sqrt(0.5 / 3))
     assert not points.loc["quiet_biased", "within_noise"]
-    assert fs.recommend(points.reset_index(), "ref")["figures"]["point"] == "coarse"
+    assert statistics.recommend(points.reset_index(), "ref")["figures"]["point"] == "coarse"
 
 
 def test_a_one_seed_point_borrows_the_scatter_of_multi_seed_points_of_its_packing_size():
-    scatter, source = fs.stand_in_scatter(
+    scatter, source = statistics.stand_in_scatter(
         [5.0, 3.0, np.nan, np.nan, 0.5],
         [3, 3, 1, 1, 3],
         [1294, 1300, 1290, 457, 2925],
@@ -354,9 +329,9 @@ def test_point_summary_judges_a_one_seed_point_by_the_scatter_of_its_packing_siz
                 {
                     "point": point,
                     "seed": seed,
-                    "E_h_kN_per_m": 100.0 + bias + scatter * offset,
-                    "h0_over_H": 0.4,
-                    "theta_deg": 60.0,
+                    "E_relaxed_kN_per_m": 100.0 + bias + scatter * offset,
+                    "h0_over_H_relaxed": 0.4,
+                    "theta_surface_deg": 60.0,
                     "particle_steps": 1e8,
                     "wall_s": 1.0,
                     "cpu_s": 1.0,
@@ -368,9 +343,11 @@ def test_point_summary_judges_a_one_seed_point_by_the_scatter_of_its_packing_siz
                 }
             )
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
-    points = fs.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0)).set_index("point")
+    points = statistics.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0)).set_index(
+        "point"
+    )
     # One seed scattering like 'coarse' (5 kN/m) against the reference's mean: sqrt(25 + 0.25 / 3).
-    assert points.loc["one", "noise_E_h_kN_per_m"] == pytest.approx(np.sqrt(25 + 0.25 / 3))
+    assert points.loc["one", "noise_E_relaxed_kN_per_m"] == pytest.approx(np.sqrt(25 + 0.25 / 3))
     assert points.loc["one", "scatter_source"] == "pooled: coarse"
     assert points.loc["one", "within_noise"]  # 6 kN/m is 1.2 floors, not 8.5 (the reference's alone)
     assert not points.loc["one", "pareto"]  # one seed: never on the front, whatever its score
@@ -387,9 +364,9 @@ def test_the_figures_need_small_errors_not_only_a_wide_noise_floor():
                 {
                     "point": point,
                     "seed": seed,
-                    "E_h_kN_per_m": 100.0 + bias + scatter * offset,
-                    "h0_over_H": 0.4,
-                    "theta_deg": 60.0,
+                    "E_relaxed_kN_per_m": 100.0 + bias + scatter * offset,
+                    "h0_over_H_relaxed": 0.4,
+                    "theta_surface_deg": 60.0,
                     "particle_steps": cost,
                     "wall_s": 1.0,
                     "cpu_s": 1.0,
@@ -401,27 +378,18 @@ def test_the_figures_need_small_errors_not_only_a_wide_noise_floor():
                 }
             )
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
-    points = fs.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0))
+    points = statistics.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0))
     noisy = points.set_index("point").loc["noisy"]
     assert noisy["within_noise"] and noisy["score"] == pytest.approx(6.0 / np.sqrt(36 / 3 + 0.25 / 3))
-    assert fs.recommend(points, "ref")["figures"]["point"] == "ref"
+    assert statistics.recommend(points, "ref")["figures"]["point"] == "ref"
 
 
-def _run_files(resultant_height_m, spec):
-    meta = run_meta(10, 100, 0.0, 0.0, resultant_height_m, wall_clock_s=1.0, reached=False)
-    sample = {**deposit_sample(10, 1, 50, wall_clock_s=1.0), "spec": spec}
-    profile = pd.DataFrame(
-        {"wall": "retaining", "zone": [0], "z_centre_m": [1.0], "sigma_x_kPa": [1.0], "contacts": [0]}
-    )
-    return meta, sample, profile
-
-
-def test_h0_over_H_divides_by_the_height_the_deposit_was_built_at():
-    """A study point that scales the geometry has its own H: the configured one would be wrong."""
-    meta, sample, profile = _run_files(1.7, {"H_m": 4.25, "mu_deposit": 0.0})
-    assert fs.run_row(meta, sample, None, profile, 8.5)["h0_over_H"] == pytest.approx(0.4)
-
-
-def test_a_wall_that_no_contact_touches_has_no_h0_over_H():
-    meta, sample, profile = _run_files(None, {"H_m": 8.5, "mu_deposit": 0.0})
-    assert np.isnan(fs.run_row(meta, sample, None, profile, 8.5)["h0_over_H"])
+def test_a_study_row_takes_the_records_quantities_and_the_profiles_contacts():
+    meta, sample = run_meta(resultant_height_m=1.7, H_m=4.25), {**deposit_sample(), "spec": {"mu_deposit": 0.0}}
+    run = {**records.wall_run(meta), **records.deposit(sample), **records.slip(None)}
+    profile = pd.DataFrame({"wall": ["retaining", "retaining", "stable"], "contacts": [4, 2, 9]})
+    row = tables.run_row(run, profile)
+    assert row["h0_over_H_relaxed"] == pytest.approx(0.4)  # over the scaled point's own H
+    assert np.isnan(row["theta_surface_deg"]) and not row["resumed"]
+    assert (row["contacts_per_zone_mean"], row["contacts_per_zone_min"]) == (3.0, 2)
+    assert set(tables.RUN_QUANTITIES) <= set(row)

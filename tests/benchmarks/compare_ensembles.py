@@ -19,15 +19,14 @@ FIGURES_H0 of h0/H, FIGURES_THETA_DEG of theta), the study's rule for the figure
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from pathlib import Path
 
 import pandas as pd
 
-from narrowbackfill.runs.dem_summary import COLUMNS, summary_row
 from narrowbackfill.runs.ensemble import scene_ensemble
-from narrowbackfill.study.fidelity_study import FIGURES_FRAC, FIGURES_H0, FIGURES_THETA_DEG, NOISE_K, noise_floor
+from narrowbackfill.runs.records import SUMMARY_COLUMNS, read_json, summary_row
+from narrowbackfill.study.statistics import FIGURES_FRAC, FIGURES_H0, FIGURES_THETA_DEG, NOISE_K, noise_floor
 
 QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute, or a fraction of the reference)
     "E_relaxed_kN_per_m": ("E_h (kN/m)", ("fraction", FIGURES_FRAC)),
@@ -90,11 +89,11 @@ def ensemble_of(source: str, scenes) -> pd.DataFrame:
         scene, seed, stop = run.parent.parent.name, int(run.parent.name.removeprefix("seed")), run.name
         if scenes and scene not in scenes:
             continue
-        rows.append(summary_row(json.loads((run / "meta.json").read_text()), scene, seed, stop))
-        slips[(scene, seed, stop)] = json.loads(slip_path.read_text())
+        rows.append(summary_row(read_json(run / "meta.json"), scene, seed, stop))
+        slips[(scene, seed, stop)] = read_json(slip_path)
     if not rows:
         raise SystemExit(f"no complete wall runs under {path}/scenes")
-    return scene_ensemble(pd.DataFrame(rows, columns=COLUMNS), slips)
+    return scene_ensemble(pd.DataFrame(rows, columns=SUMMARY_COLUMNS), slips)
 
 
 def main():

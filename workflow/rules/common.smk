@@ -3,7 +3,7 @@ from pathlib import Path
 
 from narrowbackfill.runs import calibration
 from narrowbackfill.workflow import contracts, figures, scenes
-from narrowbackfill.study import fidelity_study
+from narrowbackfill.study import design as study_design
 from narrowbackfill.workflow.config import ConfigError, validate_config
 
 try:
@@ -59,8 +59,8 @@ FIDELITY = config["fidelity"]
 # study-seed<n>; every DEM rule reads FIDELITIES and SCENES (the main workflow's dem_runs()
 # and summary still list DEM["scenes"] only).
 STUDY = canonical(config.get("fidelity_study") or {})
-FIDELITIES = {**DEM["fidelities"], **(fidelity_study.study_fidelities(DEM, STUDY) if STUDY else {})}
-SCENES = {**DEM["scenes"], **(fidelity_study.study_scenes(STUDY) if STUDY else {})}
+FIDELITIES = {**DEM["fidelities"], **(study_design.study_fidelities(DEM, STUDY) if STUDY else {})}
+SCENES = {**DEM["scenes"], **(study_design.study_scenes(STUDY) if STUDY else {})}
 
 
 # The dem subpackage but its biaxial spec, which only the calibration runs (as workflow/yade).
@@ -73,6 +73,10 @@ DEM_ENGINE_SOURCES = sorted(
 CALIBRATION_ENGINE_SOURCES = sorted(
     ["workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/dem/biaxial.py"] + DEM_PACKAGE_SOURCES
 )
+# The one reader of the runs' records (meta.json, sample.json, slip.json): a change to it reruns
+# every table built from them.
+RUN_RECORD_SOURCES = ["src/narrowbackfill/runs/dem_cost.py", "src/narrowbackfill/runs/records.py"]
+STUDY_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/study").glob("*.py")) + RUN_RECORD_SOURCES
 CALIBRATION = canonical(config["calibration"])
 DEM_STOPS = sorted(DEM["loading"]["stops"])
 SLIP = canonical(config["slip"])
@@ -282,13 +286,13 @@ def deposit_fidelity(fidelity, scene, seed):
     """The fidelity whose deposit a wall run uses: its own, or for a study fidelity the first
     study fidelity with the same deposit spec (points that differ only in the wall run, e.g. the
     wall speed, share one deposit)."""
-    if not fidelity.startswith(fidelity_study.PREFIX):
+    if not fidelity.startswith(study_design.PREFIX):
         return fidelity
     own = scene_deposit_spec(fidelity, scene, seed)
     return next(
         name
         for name in sorted(FIDELITIES)
-        if name.startswith(fidelity_study.PREFIX) and scene_deposit_spec(name, scene, seed) == own
+        if name.startswith(study_design.PREFIX) and scene_deposit_spec(name, scene, seed) == own
     )
 
 
@@ -361,7 +365,8 @@ def dem_runs(wildcards=None):
 
 def dem_summary_inputs(wildcards):
     return {
-        "metas": [f"{scene_run(scene, seed, stop, wildcards.fidelity)}/meta.json" for scene, seed, stop in dem_runs()]
+        "metas": [f"{scene_run(scene, seed, stop, wildcards.fidelity)}/meta.json" for scene, seed, stop in dem_runs()],
+        "code": RUN_RECORD_SOURCES,
     }
 
 
@@ -371,7 +376,7 @@ def dem_ensemble_inputs(wildcards):
         "summary": contracts.SUMMARY.format(fidelity=wildcards.fidelity),
         "slips": [f"{scene_run(*run, wildcards.fidelity)}/slip.json" for run in runs],
         "profiles": [f"{scene_run(*run, wildcards.fidelity)}/profile.csv" for run in runs],
-        "code": "src/narrowbackfill/runs/ensemble.py",
+        "code": ["src/narrowbackfill/runs/ensemble.py", *RUN_RECORD_SOURCES],
     }
 
 
@@ -384,7 +389,7 @@ def study_run_folders():
     return (
         [
             (point, seed, stop, scene_run(scene, seed, stop, fidelity))
-            for point, fidelity, scene, stop, seed in fidelity_study.study_runs(STUDY)
+            for point, fidelity, scene, stop, seed in study_design.study_runs(STUDY)
         ]
         if STUDY
         else []
@@ -399,7 +404,7 @@ def study_table_runs(wildcards=None):
     """One record per study run: where its outputs and both benchmark TSVs are."""
     records = []
     for point, seed, stop, folder in study_run_folders():
-        fidelity, scene = fidelity_study.fidelity_name(point), fidelity_study.scene_name(seed)
+        fidelity, scene = study_design.fidelity_name(point), study_design.scene_name(seed)
         records.append(
             {
                 "point": point,
@@ -427,7 +432,7 @@ def study_table_inputs(wildcards):
         "slips": [f"{run['folder']}/slip.json" for run in runs],
         "samples": [run["sample"] for run in runs],
         "benchmarks": [run[key] for run in runs for key in ("deposit_benchmark", "translate_benchmark")],
-        "code": "src/narrowbackfill/study/fidelity_study.py",
+        "code": STUDY_SOURCES,
         **(
             {"calibration": contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY)}
             if STUDY.get("rankine_phi") is None

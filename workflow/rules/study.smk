@@ -21,7 +21,6 @@ rule study_table:
         runs=study_table_runs,
         study=STUDY,
         fidelities={name: FIDELITIES[name] for name in FIDELITIES},
-        H_m=DEM["geometry"]["H"],
         gamma_kN_m3=DEM["material"]["gamma"],
         basis=CALIBRATION["basis"],
     script:

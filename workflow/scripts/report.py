@@ -97,18 +97,18 @@ study = None
 if "study_points" in snakemake.input.keys():  # fidelity_study.include_in_report
     import json
 
-    from narrowbackfill.study import fidelity_study
+    from narrowbackfill.study import prose
 
     study_points = pd.read_csv(snakemake.input.study_points, keep_default_na=False, na_values=[""])
     study_points["named_level"] = study_points["named_level"].fillna("")
     with open(snakemake.input.study_recommendation) as stream:
         recommendation = json.load(stream)
-    headings, rows = fidelity_study.report_rows(study_points)
+    headings, rows = prose.report_rows(study_points)
     study = {
         "config": config["fidelity_study"],
         "headings": headings,
         "rows": rows,
-        "recommendations": fidelity_study.recommendation_text(study_points, recommendation),
+        "recommendations": prose.recommendation_text(study_points, recommendation),
         "noise_k": recommendation["noise_k"],
         "rankine_phi_deg": recommendation.get("rankine_phi_deg"),
         "image": report.data_uri(snakemake.input.study_figure, "image/png"),

@@ -8,9 +8,9 @@ import pandas as pd
 
 from narrowbackfill.io import write_csv, write_text
 from narrowbackfill.runs import calibration
-from narrowbackfill.study import fidelity_study
+from narrowbackfill.study import tables
 
-records = [
+run_files = [
     {
         **run,
         "meta": f"{run['folder']}/meta.json",
@@ -25,8 +25,8 @@ if study.get("rankine_phi") is None:  # the main fidelity's calibration at the r
     rankine_phi = calibration.phi_for_mu(
         pd.read_csv(snakemake.input.calibration), study["reference_scene"]["mu_s"], snakemake.params.basis
     )
-table, points, recommendation = fidelity_study.study_tables(
-    records, study, snakemake.params.fidelities, snakemake.params.H_m, snakemake.params.gamma_kN_m3, rankine_phi
+table, points, recommendation = tables.study_tables(
+    run_files, study, snakemake.params.fidelities, snakemake.params.gamma_kN_m3, rankine_phi
 )
 write_csv(table, snakemake.output.table)
 write_csv(points, snakemake.output.points)

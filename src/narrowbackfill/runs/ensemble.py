@@ -12,6 +12,8 @@ from collections.abc import Iterable, Mapping
 
 import numpy as np
 
+from narrowbackfill.runs import records
+
 #: Confidence of the intervals the checks decide on.
 CONFIDENCE = 0.95
 
@@ -46,16 +48,7 @@ def seed_statistics(values: Iterable[float]) -> dict:
     return {"n": n, "mean": mean, "std": std, "se": se, "low": mean - half, "high": mean + half}
 
 
-def slip_angle(slip: Mapping) -> tuple[float, str]:
-    """(theta in deg, kind) of a slip.json: a surface, a diffuse band's centre line, or (nan, 'none')."""
-    if slip.get("found"):
-        return float(slip["theta_deg"]), "surface"
-    if slip.get("diffuse_band"):
-        return float(slip["diffuse_band"]["theta_deg"]), "band"
-    return math.nan, "none"
-
-
-#: Scalar columns of the per-run summary (dem_summary) that the ensemble table averages.
+#: Scalar columns of the per-run summary (runs.records) that the ensemble table averages.
 RUN_QUANTITIES = {
     "E_relaxed_kN_per_m": "relaxed wall force E_h (kN/m)",
     "h0_over_H_relaxed": "resultant height h0/H of the relaxed wall force",
@@ -81,7 +74,7 @@ def run_quantities(summary) -> pandas.DataFrame:  # noqa: F821
 def scene_ensemble(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
     """One row per scene and stop: n and the seed statistics of RUN_QUANTITIES, and of theta over
     the seeds with a surface or band (n_surface, n_band, n_none counted). summary: dem_summary's
-    table with a seed column; slips: (scene, seed, stop) -> slip.json."""
+    table with a seed column; slips: (scene, seed, stop) -> slip.json (read by runs.records.slip)."""
     import pandas as pd
 
     runs = run_quantities(summary)
@@ -99,10 +92,10 @@ def scene_ensemble(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
         for column in RUN_QUANTITIES:
             for key, value in seed_statistics(group[column]).items():
                 row[f"{column}_{key}"] = value
-        angles = [slip_angle(slips[(scene, int(seed), stop)]) for seed in group["seed"]]
-        kinds = [kind for _, kind in angles]
+        angles = [records.slip(slips[(scene, int(seed), stop)]) for seed in group["seed"]]
+        kinds = [angle["theta_kind"] for angle in angles]
         row.update({"n_surface": kinds.count("surface"), "n_band": kinds.count("band"), "n_none": kinds.count("none")})
-        for key, value in seed_statistics([theta for theta, _ in angles]).items():
+        for key, value in seed_statistics([angle["theta_deg"] for angle in angles]).items():
             row[f"theta_deg_{key}"] = value
         row["plateau_reached"] = int(group["plateau_reached"].astype(bool).sum())
         rows.append(row)

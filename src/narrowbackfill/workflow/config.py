@@ -239,12 +239,12 @@ def _check_scale(deposit: dict, level: dict, dem: dict) -> None:
 
 
 def _study_levels(config: dict, schema: dict) -> dict:
-    """The fidelity levels of the study points (fidelity_study), each validated like a level of
+    """The fidelity levels of the study points (study.design), each validated like a level of
     dem.fidelities."""
     study = config.get("fidelity_study")
     if not study:
         return {}
-    from narrowbackfill.study import fidelity_study
+    from narrowbackfill.study import design
 
     dem = config["dem"]
     for point, entry in study["points"].items():
@@ -258,21 +258,21 @@ def _study_levels(config: dict, schema: dict) -> dict:
             f"fidelity_study.reference_point = {study['reference_point']!r}: not a point "
             f"of fidelity_study.points (allowed: {', '.join(sorted(study['points']))})"
         )
-    levels = fidelity_study.study_fidelities(dem, study)
+    levels = design.study_fidelities(dem, study)
     validator = jsonschema.Draft202012Validator({"$defs": schema["$defs"], "$ref": "#/$defs/fidelity_level"})
     for name, level in levels.items():
         errors = sorted(validator.iter_errors(level), key=lambda e: list(map(str, e.absolute_path)))
         if errors:
-            point = name[len(fidelity_study.PREFIX) :]
+            point = name[len(design.PREFIX) :]
             raise ConfigError(f"fidelity_study.points.{point} (fidelity {name!r}): {_describe(errors[0])}")
     return levels
 
 
 def _study_level_seeds(study: dict):
-    from narrowbackfill.study import fidelity_study
+    from narrowbackfill.study import design
 
     for point in sorted(study["points"]):
-        yield fidelity_study.fidelity_name(point), fidelity_study.point_seeds(study, point)
+        yield design.fidelity_name(point), design.point_seeds(study, point)
 
 
 def validate_config(config: dict, schema_path) -> dict:
