@@ -42,20 +42,7 @@ class Recorder:
         self.base = sample["cushion_m"]
         self.H = sample["H_m"]
         self.n = n_zones
-        self.zone_columns = [f"sigma_x_kPa_zone{z:02d}" for z in range(n_zones)]
-        self.header = [
-            "step",
-            "time_s",
-            "wall_displacement_m",
-            "wall_force_kN_per_m",
-            "resultant_height_m",
-            "phase",
-            "stable_wall_force_kN_per_m",
-            "retaining_shear_kN_per_m",
-            "stable_shear_kN_per_m",
-            "unbalanced_force",
-            "kinetic_energy_J_per_m",
-        ] + self.zone_columns
+        self.header = analysis.history_columns(n_zones)
 
     def walls(self):
         out = {}
@@ -324,7 +311,9 @@ class Run:
         walls = self.recorder.walls()
         relaxed = wall_summary(walls, self.sample["gamma_kN_m3"], self.sample["H_m"])
         wall_displacement = self.x0 - _scene.O.bodies[RETAINING].state.pos[0]
-        runtime.atomic_write_text(self.out / "profile.csv", runtime.csv_text(PROFILE_COLUMNS, self.profile_rows(walls)))
+        runtime.atomic_write_text(
+            self.out / "profile.csv", runtime.csv_text(analysis.PROFILE_COLUMNS, self.profile_rows(walls))
+        )
         runtime.atomic_write_text(self.out / "history.csv", runtime.csv_text(self.recorder.header, self.state["rows"]))
         runtime.atomic_save_npz(self.out / "field.npz", **self.field_arrays(wall_displacement))
         meta = self.meta(relaxed, wall_displacement)
@@ -467,9 +456,6 @@ class Run:
             "mobilised_wall_friction": {name: relaxed[name]["mobilised_friction"] for name, _ in WALLS},
             "timing": self.timing(),
         }
-
-
-PROFILE_COLUMNS = ["wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa", "tau_kPa", "contacts"]
 
 
 def main(argv):

@@ -208,6 +208,27 @@ def detect_plateau(
     }
 
 
+#: Columns of a wall run's profile.csv: one row per wall and zone (workflow/yade/README.md).
+PROFILE_COLUMNS = ("wall", "zone", "z_top_m", "z_bottom_m", "z_centre_m", "sigma_x_kPa", "tau_kPa", "contacts")
+
+
+def history_columns(n_zones: int) -> list[str]:
+    """Columns of a wall run's history.csv: the wall totals of a row, then sigma_x of every zone."""
+    return [
+        "step",
+        "time_s",
+        "wall_displacement_m",
+        "wall_force_kN_per_m",
+        "resultant_height_m",
+        "phase",
+        "stable_wall_force_kN_per_m",
+        "retaining_shear_kN_per_m",
+        "stable_shear_kN_per_m",
+        "unbalanced_force",
+        "kinetic_energy_J_per_m",
+    ] + [f"sigma_x_kPa_zone{z:02d}" for z in range(n_zones)]
+
+
 INERTIAL_NUMBER_DEFINITION = (
     "I = gamma_dot d sqrt(rho / p) with gamma_dot = v / L (wall speed over the shear length "
     "L = min(b, H cot theta), theta = 45 + phi/2; L = b when phi is not known), "
