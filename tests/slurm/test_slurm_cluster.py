@@ -36,7 +36,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT / "tests" / "dem"))
 import cluster  # noqa: E402
 from dem_helpers import yade_available  # noqa: E402
-from test_workflow import copy_project  # noqa: E402
+from project import copy_project  # noqa: E402
 
 from narrowbackfill.workflow import contracts, resources, scenes  # noqa: E402
 

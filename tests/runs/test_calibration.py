@@ -15,7 +15,7 @@ from narrowbackfill.dem import biaxial
 from narrowbackfill.dem.spec import SpecError
 from narrowbackfill.runs import calibration as cal
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 SMOKE = {
     "width_m": 0.8,

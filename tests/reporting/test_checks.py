@@ -5,7 +5,7 @@ import yaml
 
 from narrowbackfill.reporting.checks import failed_strict, reproduce, run_checks
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PAPER = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
 
 

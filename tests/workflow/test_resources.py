@@ -12,11 +12,11 @@ import pytest
 import yaml
 from hypothesis import given
 from hypothesis import strategies as st
-from test_workflow import copy_project
+from project import copy_project
 
 from narrowbackfill.workflow import resources, scenes
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 DEM = CONFIG["dem"]
 FIDELITIES = ("smoke", "default", "paper")  # cheapest first

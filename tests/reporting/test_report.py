@@ -8,7 +8,7 @@ import yaml
 
 from narrowbackfill.reporting import report
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 PUBLISHED = yaml.safe_load((ROOT / "config/paper.yaml").read_text())["dem_model"]
 ANGLES = pd.DataFrame(

@@ -8,7 +8,7 @@ import yaml
 
 from narrowbackfill.workflow import figures
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 REGISTRY = figures.registry(CONFIG["analytic"]["cases"])
 # What every notebook receives from the figure rule besides its entry's inputs and parameters.

@@ -13,7 +13,7 @@ from run_records import deposit_sample, run_meta
 from narrowbackfill.runs import records
 from narrowbackfill.study import design, statistics, tables
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DEFAULT = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 
 

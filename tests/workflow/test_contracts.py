@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from narrowbackfill.workflow import contracts
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 # Widths, pressures and friction coefficients as a config writes them: a few significant digits.
 values = st.decimals(min_value="0.01", max_value="999", places=2).map(float)
 seeds = st.integers(min_value=0, max_value=20_000_000)
