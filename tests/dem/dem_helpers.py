@@ -16,6 +16,7 @@ YADE_PYTHON = "/usr/bin/python3"
 YADE_DIR = REPO / "workflow" / "yade"
 SMOKE_DEPOSIT = YADE_DIR / "smoke_deposit.json"
 SMOKE_TRANSLATE = YADE_DIR / "smoke_translate.json"
+SMOKE_BIAXIAL = YADE_DIR / "smoke_biaxial.json"
 
 
 def yade_available() -> bool:

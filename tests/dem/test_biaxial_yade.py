@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
+from dem_helpers import SMOKE_BIAXIAL as SMOKE_BIAXIAL_PATH
 from dem_helpers import run_script, yade_available
 
 from narrowbackfill.dem import biaxial
@@ -17,26 +18,7 @@ from narrowbackfill.dem import biaxial
 pytestmark = pytest.mark.dem
 
 # About 320 discs (paper radii), 3 % axial strain at inertial number 1e-3: ~5-10 s.
-SMOKE_BIAXIAL = {
-    "width_m": 1.0,
-    "height_m": 2.0,
-    "radius_min_m": 0.03,
-    "radius_max_m": 0.05,
-    "seed": 1,
-    "mu_deposit": 0.5,
-    "mu_s": 1.5,
-    "kn_particle_N_m": 75e6,
-    "ks_particle_N_m": 62.5e6,
-    "confining_kPa": 20.0,
-    "axial_strain_max": 0.03,
-    "inertial_number": 1e-3,
-    "damping": 0.7,
-    "dt_safety": 0.8,
-    "tolerance": 1e-3,
-    "checkpoint_every_s": 600,
-    "max_steps": 2_000_000,
-    "output_points": 30,
-}
+SMOKE_BIAXIAL = json.loads(SMOKE_BIAXIAL_PATH.read_text())
 COLUMNS = ["axial_strain", "volumetric_strain", "sigma_1_kPa", "sigma_3_kPa", "q_kPa", "p_kPa"]
 
 

@@ -17,26 +17,9 @@ from narrowbackfill.runs import calibration as cal
 
 REPO = Path(__file__).resolve().parents[2]
 
-SMOKE = {
-    "width_m": 0.8,
-    "height_m": 1.6,
-    "radius_min_m": 0.03,
-    "radius_max_m": 0.05,
-    "seed": 1,
-    "mu_deposit": 0.5,
-    "mu_s": 1.5,
-    "kn_particle_N_m": 75e6,
-    "ks_particle_N_m": 62.5e6,
-    "confining_kPa": 20,
-    "axial_strain_max": 0.03,
-    "strain_rate_1_s": 0.05,
-    "damping": 0.7,
-    "dt_safety": 0.8,
-    "tolerance": 1e-3,
-    "checkpoint_every_s": 600,
-    "max_steps": 2000000,
-    "output_points": 30,
-}
+# The smoke biaxial test of tests/dem (by inertial number), and the same by strain rate.
+SMOKE = json.loads((REPO / "workflow/yade/smoke_biaxial.json").read_text())
+BY_RATE = {**{key: value for key, value in SMOKE.items() if key != "inertial_number"}, "strain_rate_1_s": 0.05}
 
 
 # --- q-p' fit --------------------------------------------------------------------------
@@ -311,16 +294,13 @@ def test_table_to_inverse_end_to_end():
 
 
 def test_spec_defaults_and_rate():
-    spec = biaxial.validate_biaxial(SMOKE)
+    spec = biaxial.validate_biaxial(BY_RATE)
     assert spec["rolling_resistance"] == 0.0 and spec["check_every_steps"] == 200
     assert spec["inertial_number"] is None
     assert biaxial.strain_rate_of(spec) == 0.05
-    by_i = biaxial.validate_biaxial(
-        {**{k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"}, "inertial_number": 1e-3}
-    )
-    rate = biaxial.strain_rate_of(by_i)
+    rate = biaxial.strain_rate_of(biaxial.validate_biaxial(SMOKE))
     assert biaxial.inertial_number(rate, 0.08, 1900.0, 20.0) == pytest.approx(1e-3)
-    assert biaxial.particle_count(spec) == round(0.8 * 1.6 * 0.82 / (math.pi * (0.03**2 + 0.03 * 0.05 + 0.05**2) / 3))
+    assert biaxial.particle_count(spec) == round(1.0 * 2.0 * 0.82 / (math.pi * (0.03**2 + 0.03 * 0.05 + 0.05**2) / 3))
 
 
 @pytest.mark.parametrize(
@@ -334,7 +314,7 @@ def test_spec_defaults_and_rate():
         ({"radius_min_m": 0.06}, "radius_min_m"),
         ({"width_m": 0.2}, "width_m"),
         ({"seed": 1.5}, "seed"),
-        ({"inertial_number": 1e-3}, "inertial_number"),
+        ({"strain_rate_1_s": 0.05}, "inertial_number"),
         ({"output_points": 3}, "output_points"),
     ],
 )
@@ -345,7 +325,7 @@ def test_spec_refusals_name_the_key(change, key):
 
 
 def test_spec_needs_a_rate():
-    spec = {k: v for k, v in SMOKE.items() if k != "strain_rate_1_s"}
+    spec = {k: v for k, v in SMOKE.items() if k != "inertial_number"}
     with pytest.raises(SpecError, match="neither"):
         biaxial.validate_biaxial(spec)
     with pytest.raises(SpecError, match="missing required key 'mu_s'"):

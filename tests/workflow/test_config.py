@@ -47,3 +47,18 @@ def test_bad_config_gives_one_line_naming_the_key(change, message):
         validated(change)
     assert message in str(error.value)
     assert "\n" not in str(error.value)
+
+
+def test_the_quasi_static_check_judges_a_wide_fill_by_its_wedge():
+    """A fixed wall speed shears a wide fill's wedge, H cot(45 + phi/2) = 4.91 m at H = 8.5 m and
+    phi = 30 deg, not its whole width: the refusal estimates I over that length."""
+    import math
+
+    from narrowbackfill.workflow import config as config_module
+    from narrowbackfill.workflow import scenes
+
+    level = {"wall_speed": 1e-3}
+    deposit = scenes.deposit_spec(DEFAULT["dem"], DEFAULT["dem"]["fidelities"]["paper"], 8.0, 1)
+    over_b = config_module.estimated_inertial_number(deposit, level, 15.2)
+    over_wedge = config_module.estimated_inertial_number(deposit, level, 15.2, phi_deg=30.0)
+    assert over_wedge == pytest.approx(over_b * 8.0 / (8.5 / math.tan(math.radians(60.0))), rel=1e-12)

@@ -163,7 +163,7 @@ def _check_dem(config: dict, schema: dict) -> None:
         try:
             seed = scene["seed"] if "seed" in scene else scenes.wall_seeds(dem, levels[level])[0]
             deposit = spec.validate_deposit(scenes.deposit_spec(dem, levels[level], scene["b"], seed))
-            _check_scale(deposit, levels[level], dem)
+            _check_scale(deposit, levels[level], dem, scene.get("phi"))
         except spec.SpecError as error:
             raise ConfigError(f"{key} (b = {scene['b']!r} m) at fidelity {level!r}: {error}") from None
 
@@ -182,28 +182,22 @@ QUASI_STATIC_I = 1.0e-3
 MIN_DIAMETERS_ACROSS = 5.0
 
 
-def estimated_particles(deposit: dict) -> float:
-    """Disc count of a deposit spec, as the job resources estimate it (resources.deposit_particles:
-    the fill and cushion area at the deposits' measured solid fraction over the mean disc area)."""
-    from narrowbackfill.workflow import resources
-
-    return float(resources.deposit_particles(deposit))
-
-
-def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float) -> float:
+def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float, phi_deg: float | None = None) -> float:
     """Inertial number of a wall run before the deposit exists: the level's, or that of its
-    wall_speed with the particle density of the deposits' measured solid fraction
-    (resources.fill_density) and p = gamma H / 2."""
+    wall_speed over the run's shear length (scenes.translate_shear_length_m at the scene's phi)
+    with the particle density of the deposits' measured solid fraction (resources.fill_density)
+    and p = gamma H / 2."""
     if level.get("inertial_number") is not None:
         return float(level["inertial_number"])
     from narrowbackfill.dem import analysis
-    from narrowbackfill.workflow import resources
+    from narrowbackfill.workflow import resources, scenes
 
     density = resources.fill_density(gamma_kN_m3)
+    length, _ = scenes.translate_shear_length_m({"phi": phi_deg}, deposit)
     return float(
         analysis.inertial_number(
             level["wall_speed"],
-            deposit["b_m"],
+            length,
             deposit["radius_min_m"] + deposit["radius_max_m"],
             density,
             0.5 * gamma_kN_m3 * deposit["H_m"],
@@ -211,8 +205,9 @@ def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float) ->
     )
 
 
-def _check_scale(deposit: dict, level: dict, dem: dict) -> None:
+def _check_scale(deposit: dict, level: dict, dem: dict, phi_deg: float | None) -> None:
     from narrowbackfill.dem.spec import SpecError
+    from narrowbackfill.workflow import resources
 
     across = deposit["b_m"] / (deposit["radius_min_m"] + deposit["radius_max_m"])
     if across < MIN_DIAMETERS_ACROSS:
@@ -222,14 +217,14 @@ def _check_scale(deposit: dict, level: dict, dem: dict) -> None:
             f"{MIN_DIAMETERS_ACROSS:g} are needed: a wider b, a smaller radius_scale or "
             f"min_particles_across >= {MIN_DIAMETERS_ACROSS:g}"
         )
-    count = estimated_particles(deposit)
+    count = resources.deposit_particles(deposit)
     if count > MAX_PARTICLES:
         raise SpecError(
             f"about {count:,.0f} discs (radii {deposit['radius_min_m']:.3g}-"
             f"{deposit['radius_max_m']:.3g} m), above the cap of {MAX_PARTICLES:,} discs per "
             f"deposit; allowed: a wider b or a larger radius_scale / smaller min_particles_across"
         )
-    inertial = estimated_inertial_number(deposit, level, dem["material"]["gamma"])
+    inertial = estimated_inertial_number(deposit, level, dem["material"]["gamma"], phi_deg)
     if inertial > QUASI_STATIC_I:
         raise SpecError(
             f"inertial number {inertial:.3g} of the wall motion is above the quasi-static "
