@@ -39,3 +39,24 @@ def test_a_label_over_another_arrow_is_found_and_save_figure_refuses_it(tmp_path
         plotting.save_figure(fig, tmp_path / "bad.png", tmp_path / "bad.pdf")
     assert not (tmp_path / "bad.png").exists()
     plt.close(fig)
+
+
+def test_titles_and_tick_labels_of_neighbouring_panels_that_run_into_each_other_are_found():
+    fig, axes = plt.subplots(1, 2, figsize=(2.5, 2), gridspec_kw={"wspace": 0.05})
+    axes[0].set_title("a title far too long for its narrow panel")
+    axes[1].set_title("the next one")
+    axes[1].set_ylim(0, 1000)
+    problems = plotting.layout_problems(fig)
+    assert any("axes 0: 'a title far too long" in line and "of axes 1" in line for line in problems)
+    assert any("lies over the frame of axes 0" in line for line in problems)  # axes 1's y tick labels
+    plt.close(fig)
+
+
+def test_ticks_outside_the_view_limits_and_hidden_panels_are_not_drawn_text():
+    """get_yticklabels() lists ticks beyond the limits too; a hidden spare panel draws nothing."""
+    fig, axes = plt.subplots(1, 3, figsize=(9, 2))
+    axes[0].plot([0, 5], [0, 120])
+    axes[2].set_visible(False)
+    axes[1].set_title("a title that runs on over the hidden panel beside it and beyond")
+    assert plotting.layout_problems(fig) == []
+    plt.close(fig)

@@ -51,7 +51,8 @@ def layout_problems(fig) -> list[str]:
     """What makes a figure hard to read at the size the report shows it, found from the drawn
     extents (matplotlib's tight bounding boxes): a label of an axes (its texts and annotations)
     that straddles the axes' frame (half inside, half out: cut by the spine), a legend over the
-    axes' tick labels, and a label over an arrow that is not its own. One line per problem."""
+    axes' tick labels, a label over an arrow that is not its own, and a text of one panel (tick
+    label, title, axis label) over a text or the frame of another. One line per problem."""
     from matplotlib.patches import FancyArrowPatch
 
     fig.canvas.draw()
@@ -82,17 +83,55 @@ def layout_problems(fig) -> list[str]:
         legend = ax.get_legend()
         if legend is not None and legend.get_visible():
             box = extent(legend)
-            ticks = [
-                label
-                for label in ax.get_xticklabels() + ax.get_yticklabels()
-                if label.get_visible() and label.get_text()
-            ]
-            for label in ticks:
+            for label in _drawn_tick_labels(ax):
                 tick_box = extent(label)
                 if box is not None and tick_box is not None and box.overlaps(tick_box):
                     problems.append(f"axes {index}: the legend lies over the tick label {label.get_text()!r}")
                     break
+    problems += _panels_overlap(fig.axes, extent)
     return sorted(set(problems))
+
+
+def _drawn_tick_labels(ax) -> list:
+    """The tick labels an axes draws: get_xticklabels() also lists those of ticks outside the view
+    limits, which are never drawn but still have a box."""
+    labels = []
+    for axis in (ax.xaxis, ax.yaxis):
+        for tick in axis._update_ticks():
+            labels += [label for label in (tick.label1, tick.label2) if label.get_visible() and label.get_text()]
+    return labels
+
+
+def _panel_texts(ax) -> list:
+    """The visible, non-empty texts in an axes' margins: tick labels, titles, axis labels."""
+    texts = _drawn_tick_labels(ax) + [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label]
+    return [text for text in texts if text.get_visible() and text.get_text().strip()]
+
+
+def _panels_overlap(axes, extent) -> list[str]:
+    """A text of one panel over a text of another, or over another panel's frame."""
+    panels = [
+        (index, ax, [(text, extent(text)) for text in _panel_texts(ax)])
+        for index, ax in enumerate(axes)
+        if ax.axison and ax.get_visible()
+    ]
+    problems = []
+    for index, _, texts in panels:
+        for other_index, other, other_texts in panels:
+            if other_index == index:
+                continue
+            frame = other.get_window_extent()
+            for text, box in texts:
+                if box is None:
+                    continue
+                if _boxes_cross(box, frame):
+                    problems.append(f"axes {index}: {text.get_text()!r} lies over the frame of axes {other_index}")
+                    continue
+                for other_text, other_box in other_texts:
+                    if other_index > index and other_box is not None and _boxes_cross(box, other_box):
+                        over = f"{other_text.get_text()!r} of axes {other_index}"
+                        problems.append(f"axes {index}: {text.get_text()!r} lies over {over}")
+    return problems
 
 
 def _boxes_cross(text_box, arrow_box, margin_px: float = 1.0) -> bool:
