@@ -138,7 +138,11 @@ dem:
     default:
       geometry_scale: 1.0
       radius_scale: 1.5
-      min_particles_across: 8
+      # The fidelity study at b = 2 m (README "Speed and accuracy"): 16.7 mean diameters across b
+      # (the default's radii) agree with the paper's radii (25 across); 12.5 and 10 (radii x 2 and
+      # 2.5) put h0/H 0.024-0.046 high and theta 4.6-5.1 deg steep. So every scene has at least 16:
+      # b = 1 m (8 across before) at 0.78 x the paper's radii; b >= 2 m keeps 1.5 x.
+      min_particles_across: 16
       n_layers: 9
       # From the fidelity study (README "Speed and accuracy"): at these radii I = 5e-5 gives the
       # results of 1.5e-5 (the former default) within their seed scatter at 0.3 x the wall run's steps.
@@ -230,8 +234,9 @@ fidelity_study:
     r10i05: {base: paper, seeds: [1], overrides: {inertial_number: 5.0e-6, history_points: 100, max_steps: 100000000}}
     r10i50: {base: paper, overrides: {inertial_number: 5.0e-5, history_points: 100, max_steps: 100000000}}
     default: {base: default, overrides: {}}
-    r20: {base: default, overrides: {radius_scale: 2.0}}
-    r25: {base: default, overrides: {radius_scale: 2.5}}
+    # (the cap of 8 diameters across that these points were measured with keeps their radii)
+    r20: {base: default, overrides: {radius_scale: 2.0, min_particles_across: 8}}
+    r25: {base: default, overrides: {radius_scale: 2.5, min_particles_across: 8}}
     i05: {base: default, seeds: [1], overrides: {inertial_number: 5.0e-6}}
     i15: {base: default, overrides: {inertial_number: 1.5e-5}}
     i15e4: {base: default, seeds: [1], overrides: {inertial_number: 1.5e-4}}

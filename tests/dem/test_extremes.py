@@ -40,8 +40,8 @@ def accepted(b, fidelity):
 
 
 # The narrowest width of each fidelity level (m): paper keeps Table 1's radii, so b needs
-# MIN_DIAMETERS_ACROSS = 5 mean diameters of 0.08 m; default and smoke shrink the radii to keep 8
-# and 5 diameters across, down to the schema's 0.1 m (default: about 5,900 discs at b = 0.1 m).
+# MIN_DIAMETERS_ACROSS = 5 mean diameters of 0.08 m; default and smoke shrink the radii to keep 16
+# and 5 diameters across, down to the schema's 0.1 m.
 NARROWEST = {"paper": 0.4, "default": 0.1, "smoke": 0.1}
 
 
