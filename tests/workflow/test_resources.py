@@ -62,11 +62,15 @@ def test_a_translation_with_a_fixed_wall_speed_uses_it():
 
 
 def test_the_speed_from_the_inertial_number_is_the_one_of_the_translate_spec():
-    spec, settings = deposit("default", 1.0), dict(translate("default", 1.0), inertial_number=1.5e-5)
-    # measured by the default build at I = 1.5e-5 (meta.json of fig4_b1): 7.0285e-4 m/s with the
-    # rescaled density; the speed is proportional to the inertial number
-    assert resources.wall_speed(spec, settings) == pytest.approx(7.0285e-4, rel=0.01)
-    assert resources.wall_speed(spec, dict(settings, inertial_number=5e-5)) == pytest.approx(7.0285e-4 / 0.3, rel=0.01)
+    spec, settings = deposit("default", 2.0), translate("default", 2.0)
+    # measured by the default build at I = 5e-5 (meta.json of b2_phi30, seed 1): 4.9116e-3 m/s with
+    # the sample's density, which the estimate's fill density (resources.fill_density) misses by
+    # about 10 % (speed 4.6 %); the speed is proportional to the inertial number
+    assert settings["inertial_number"] == 5e-5
+    assert resources.wall_speed(spec, settings) == pytest.approx(4.9116e-3, rel=0.05)
+    assert resources.wall_speed(spec, dict(settings, inertial_number=1.5e-5)) == pytest.approx(
+        4.9116e-3 * 0.3, rel=0.01
+    )
 
 
 def test_bad_input_is_refused_with_its_value():
@@ -124,7 +128,8 @@ def test_memory_grows_with_particles(particles, more):
 
 @pytest.mark.parametrize("name", FIDELITIES)
 def test_wider_scenes_ask_for_more(name):
-    widths = (1.0, 2.0, 3.0, 4.0, 6.0, 8.0)
+    # from 2 m: at b = 1 m the default level shrinks its radii to keep 16 diameters across
+    widths = (2.0, 3.0, 4.0, 6.0, 8.0)
     deposits = [resources.deposit_resources(deposit(name, b)) for b in widths]
     for narrow, wide in zip(deposits, deposits[1:]):
         assert wide["particles"] > narrow["particles"]
@@ -132,8 +137,15 @@ def test_wider_scenes_ask_for_more(name):
     assert deposits[-1]["particles"] > 3 * deposits[0]["particles"]
 
 
+def test_a_narrow_fill_at_finer_particles_asks_for_more_than_its_width_alone():
+    """b = 1 m at the default level has 16 diameters across (0.78 x the paper's radii), b = 2 m 16.7
+    at 1.5 x: the narrow deposit holds more discs than the wider one."""
+    assert resources.deposit_particles(deposit("default", 1.0)) > resources.deposit_particles(deposit("default", 2.0))
+
+
 def test_estimates_scale_with_the_fidelity():
-    for b in (1.0, 3.0, 8.0):
+    # (at b = 1 m the default's 16 diameters across make it finer than the paper level's radii)
+    for b in (3.0, 8.0):
         jobs = {
             name: (
                 resources.deposit_resources(deposit(name, b)),
