@@ -100,6 +100,26 @@ def test_rankine_profile():
     assert statistics.rankine_sigma_x_kPa([0.0, 2.0], 15.0, 30.0) == pytest.approx([0.0, 10.0])
 
 
+def study_row(point, seed, E_h, particle_steps, n_particles=1000, **changes):
+    """One run of the study's runs table, as study.tables writes it (the columns point_summary reads)."""
+    return {
+        "point": point,
+        "seed": seed,
+        "E_relaxed_kN_per_m": E_h,
+        "h0_over_H_relaxed": 0.4,
+        "theta_surface_deg": 60.0,
+        "particle_steps": particle_steps,
+        "wall_s": 1.0,
+        "cpu_s": 1.0,
+        "engine_wall_s": 1.0,
+        "contacts_per_zone_mean": 3.0,
+        "inertial_number": 1e-5,
+        "n_particles": n_particles,
+        "plateau_reached": True,
+        **changes,
+    }
+
+
 def _synthetic(reference_scatter=1.0, offset=0.0, n_zones=10, seed=2):
     """Three points x three seeds: the reference, a copy with the same scatter, and a biased one."""
     rng = np.random.default_rng(seed)
@@ -110,21 +130,17 @@ def _synthetic(reference_scatter=1.0, offset=0.0, n_zones=10, seed=2):
         for s in (1, 2, 3):
             noise = rng.normal(scale=reference_scatter)
             rows.append(
-                {
-                    "point": point,
-                    "seed": s,
-                    "E_relaxed_kN_per_m": 200.0 + bias * 10 + noise,
-                    "h0_over_H_relaxed": 0.4 + 0.01 * noise,
-                    "theta_surface_deg": 60.0 + noise,
-                    "particle_steps": {"ref": 9e8, "same": 3e8, "biased": 1e8}[point] * (1 + 0.01 * s),
-                    "wall_s": 10.0,
-                    "cpu_s": 9.0,
-                    "engine_wall_s": 8.0,
-                    "contacts_per_zone_mean": 3.0,
-                    "inertial_number": 1e-5,
-                    "n_particles": 1000,
-                    "plateau_reached": True,
-                }
+                study_row(
+                    point,
+                    s,
+                    200.0 + bias * 10 + noise,
+                    {"ref": 9e8, "same": 3e8, "biased": 1e8}[point] * (1 + 0.01 * s),
+                    h0_over_H_relaxed=0.4 + 0.01 * noise,
+                    theta_surface_deg=60.0 + noise,
+                    wall_s=10.0,
+                    cpu_s=9.0,
+                    engine_wall_s=8.0,
+                )
             )
             profiles.append(truth + bias + rng.normal(scale=reference_scatter, size=n_zones))
     return pd.DataFrame(rows), np.stack(profiles), statistics.rankine_sigma_x_kPa(z, 15.0, 30.0)
@@ -277,21 +293,7 @@ def test_a_noisy_point_is_judged_by_its_own_scatter_and_a_quiet_biased_one_is_no
         for seed, offset in zip((1, 2, 3), offsets):
             value = bias + scatter * offset
             rows.append(
-                {
-                    "point": point,
-                    "seed": seed,
-                    "E_relaxed_kN_per_m": 100.0 + value,
-                    "h0_over_H_relaxed": 0.4,
-                    "theta_surface_deg": 60.0,
-                    "particle_steps": {"ref": 9e8, "coarse": 1e8, "quiet_biased": 2e8}[point],
-                    "wall_s": 1.0,
-                    "cpu_s": 1.0,
-                    "engine_wall_s": 1.0,
-                    "contacts_per_zone_mean": 3.0,
-                    "inertial_number": 1e-5,
-                    "n_particles": 100,
-                    "plateau_reached": True,
-                }
+                study_row(point, seed, 100.0 + value, {"ref": 9e8, "coarse": 1e8, "quiet_biased": 2e8}[point], 100)
             )
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
     table = pd.DataFrame(rows)
@@ -325,23 +327,7 @@ def test_point_summary_judges_a_one_seed_point_by_the_scatter_of_its_packing_siz
     runs = [("ref", 0.5, 0.0, 3000, (1, 2, 3)), ("coarse", 5.0, 0.0, 1000, (1, 2, 3)), ("one", 0.0, 6.0, 1010, (1,))]
     for point, scatter, bias, discs, seeds in runs:
         for seed, offset in zip(seeds, offsets):
-            rows.append(
-                {
-                    "point": point,
-                    "seed": seed,
-                    "E_relaxed_kN_per_m": 100.0 + bias + scatter * offset,
-                    "h0_over_H_relaxed": 0.4,
-                    "theta_surface_deg": 60.0,
-                    "particle_steps": 1e8,
-                    "wall_s": 1.0,
-                    "cpu_s": 1.0,
-                    "engine_wall_s": 1.0,
-                    "contacts_per_zone_mean": 3.0,
-                    "inertial_number": 1e-5,
-                    "n_particles": discs,
-                    "plateau_reached": True,
-                }
-            )
+            rows.append(study_row(point, seed, 100.0 + bias + scatter * offset, 1e8, discs))
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
     points = statistics.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0)).set_index(
         "point"
@@ -360,23 +346,7 @@ def test_the_figures_need_small_errors_not_only_a_wide_noise_floor():
     rows, profiles = [], []
     for point, scatter, bias, cost in (("ref", 0.5, 0.0, 9e8), ("noisy", 6.0, 6.0, 1e8)):
         for seed, offset in zip((1, 2, 3), offsets):
-            rows.append(
-                {
-                    "point": point,
-                    "seed": seed,
-                    "E_relaxed_kN_per_m": 100.0 + bias + scatter * offset,
-                    "h0_over_H_relaxed": 0.4,
-                    "theta_surface_deg": 60.0,
-                    "particle_steps": cost,
-                    "wall_s": 1.0,
-                    "cpu_s": 1.0,
-                    "engine_wall_s": 1.0,
-                    "contacts_per_zone_mean": 3.0,
-                    "inertial_number": 1e-5,
-                    "n_particles": 1000,
-                    "plateau_reached": True,
-                }
-            )
+            rows.append(study_row(point, seed, 100.0 + bias + scatter * offset, cost))
             profiles.append(np.full(4, 10.0) + 0.1 * offset)
     points = statistics.point_summary(pd.DataFrame(rows), np.stack(profiles), "ref", np.full(4, 10.0))
     noisy = points.set_index("point").loc["noisy"]
