@@ -11,7 +11,7 @@ the wall runs found under scenes/ (with narrowbackfill.runs.ensemble, as the dem
 so that a lever can be measured on a few scenes without building the whole default target.
 For relaxed E_h, h0/H, theta, the mobilised wall friction and the porosity it
 prints the difference of the means, the noise floor (Welch's standard error of that difference,
-narrowbackfill.study.fidelity_study.noise_floor) and the difference in floors; a scene agrees when every
+narrowbackfill.study.statistics.noise_floor) and the difference in floors; a scene agrees when every
 difference is within NOISE_K floors and below what the figures resolve (FIGURES_FRAC of E_h,
 FIGURES_H0 of h0/H, FIGURES_THETA_DEG of theta), the study's rule for the figures.
 """

@@ -73,7 +73,7 @@ def run_quantities(summary) -> pandas.DataFrame:  # noqa: F821
 
 def scene_ensemble(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
     """One row per scene and stop: n and the seed statistics of RUN_QUANTITIES, and of theta over
-    the seeds with a surface or band (n_surface, n_band, n_none counted). summary: dem_summary's
+    the seeds with a surface or band (n_surface, n_band, n_none counted). summary: summary.csv's
     table with a seed column; slips: (scene, seed, stop) -> slip.json (read by runs.records.slip)."""
     import pandas as pd
 
