@@ -8,7 +8,8 @@ fig03:
     peak states of every seed with the line q/p' = sin(phi) of the seed-mean fit and its standard error (dashed: the
     paper's 0.588); phi against mu_s for the grid {{ config.calibration.mu_s | join(', ') }}, the mean over
     n = {{ config.calibration.seeds | length }} seed(s) with bars of one standard error of that mean, peak (a moving mean
-    over 0.5 % of axial strain) and residual (mean over the last 20 % of the strain). Scenes that declare phi take
+    over 0.5 % of axial strain) and residual (mean over the last 20 % of the strain; not measured, and not drawn,
+    when the tests end after their peak, the biaxial key peak_hold_strain). Scenes that declare phi take
     mu_s from the {{ config.calibration.basis }} curve.
 fig02:
   title: "Figure 2. The DEM model as built"

@@ -243,3 +243,28 @@ def test_contacts_across_the_periodic_boundary_shear_only_with_relative_motion()
     assert result["sliding"]["shear_N"] == pytest.approx(expected, rel=0.1)
     # Table 1 in series at every contact: 37.5 and 31.25 MN/m
     assert result["still"]["kn"] == pytest.approx(37.5e6) and result["still"]["ks"] == pytest.approx(31.25e6)
+
+
+def test_a_test_that_ends_after_its_peak_records_the_longer_tests_curve_up_to_there(smoke_runs, tmp_path):
+    """peak_hold_strain ends the loading once the peak lies that far behind: the rows it records
+    are the full test's, byte for byte, so its peak is the full test's peak of those rows, and it
+    claims no residual."""
+    full_dir = smoke_runs[0]["dir"]
+    hold = 0.006
+    spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, "peak_hold_strain": hold})
+    run_script("biaxial.py", "--spec", spec, "--out", tmp_path / "out", timeout=120)
+    full_lines = (full_dir / "curve.csv").read_text().splitlines()
+    held_lines = (tmp_path / "out" / "curve.csv").read_text().splitlines()
+    assert 3 < len(held_lines) < len(full_lines)
+    assert held_lines == full_lines[: len(held_lines)]
+    held = read_curve(tmp_path / "out" / "curve.csv")
+    assert biaxial.peak_passed(held, hold)
+    assert not biaxial.peak_passed({k: v[:-1] for k, v in held.items()}, hold)
+    meta = json.loads((tmp_path / "out" / "meta.json").read_text())
+    assert meta["phases"]["loading"]["ended_after_peak"] is True
+    assert meta["phases"]["loading"]["axial_strain_end"] == pytest.approx(held["axial_strain"][-1])
+    assert meta["peak"] == biaxial.peak_state(held)
+    assert meta["residual"]["measured"] is False and meta["residual"]["phi_deg"] is None
+    full_meta = json.loads((full_dir / "meta.json").read_text())
+    assert meta["steps"]["loading"] < full_meta["steps"]["loading"]
+    assert meta["steps"]["compression"] == full_meta["steps"]["compression"]

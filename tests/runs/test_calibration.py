@@ -119,6 +119,43 @@ def test_residual_state_window():
         biaxial.residual_state({k: v[:50] for k, v in curve.items()}, 0.10, 0.8)
 
 
+def test_peak_passed_waits_for_the_hold_strain_beyond_the_peak():
+    curve, _ = synthetic_curve()  # peak at 2 % strain, rows every 0.1 %, a window of 5 rows
+    upto = lambda strain: {k: v[curve["axial_strain"] <= strain + 1e-12] for k, v in curve.items()}  # noqa: E731
+    assert biaxial.peak_state(upto(0.03))["row"] == 20
+    assert not biaxial.peak_passed(upto(0.031), 0.01)  # 0.9 % beyond the window's end (2.2 %)
+    assert biaxial.peak_passed(upto(0.032), 0.01)
+    assert not biaxial.peak_passed(upto(0.10), 0.0)  # 0: the loading always runs to axial_strain_max
+    # a rising curve has its peak at its newest rows: never passed
+    assert not biaxial.peak_passed(upto(0.015), 0.001)
+
+
+def test_a_curve_that_ended_after_its_peak_has_no_residual():
+    curve, _ = synthetic_curve()
+    short = {k: v[:31] for k, v in curve.items()}  # ended at 3 %, the residual window is 8-10 %
+    summary = biaxial.curve_summary(short, 0.10, 0.8, ended_after_peak=True)
+    assert summary["peak"] == biaxial.peak_state(short)
+    assert summary["residual"]["measured"] is False and summary["residual"]["phi_deg"] is None
+    with pytest.raises(ValueError, match="no curve row"):  # a test that should have run to the end
+        biaxial.curve_summary(short, 0.10, 0.8)
+    record = cal.record_of_test({"spec": {**SMOKE, "axial_strain_max": 0.10}, **summary})
+    assert math.isnan(record["residual_p_kPa"]) and math.isnan(record["residual_q_kPa"])
+    assert record["peak_q_kPa"] / record["peak_p_kPa"] == pytest.approx(summary["peak"]["q_over_p"])
+
+
+def test_a_table_without_residuals_keeps_its_peaks_and_refuses_the_residual_basis():
+    records = synthetic_records({0.1: 15.0, 0.5: 22.0, 1.5: 26.0})
+    for record in records:
+        record["residual_p_kPa"] = record["residual_q_kPa"] = float("nan")
+    table = cal.phi_of_mu_table(records)
+    assert table["phi_peak_deg"].tolist() == pytest.approx([15.0, 22.0, 26.0])
+    assert table["phi_residual_deg"].isna().all()
+    assert cal.mu_for_phi(table, 22.0) == pytest.approx(0.5)
+    with pytest.raises(ValueError, match="peak_hold_strain"):
+        cal.mu_for_phi(table, 12.0, basis="residual")
+    assert cal.phi_by_pressure(records)["phi_residual_deg"].isna().all()
+
+
 def test_peak_needs_a_loaded_row():
     with pytest.raises(ValueError, match="loaded"):
         biaxial.peak_state({"axial_strain": [0.0], "q_kPa": [0.0], "p_kPa": [20.0]})

@@ -40,6 +40,18 @@ def test_default_config_is_valid_and_defaults_are_filled():
         (lambda c: c["analytic"]["cases"]["case1"].pop("H"), "analytic.cases.case1: 'H' is a required property"),
         # beyond what discs without rolling resistance reach at any mu_s: refused before any job
         (lambda c: c["dem"]["scenes"]["b3_phi30"].update(phi=60.0), "dem.scenes.b3_phi30.phi = 60.0: above"),
+        # a test that ends after its peak has no residual to calibrate on
+        (
+            lambda c: (
+                c["calibration"].update(basis="residual"),
+                c["dem"]["fidelities"]["default"]["biaxial"].update(peak_hold_strain=0.01),
+            ),
+            "dem.fidelities.default.biaxial.peak_hold_strain = 0.01 with calibration.basis = 'residual'",
+        ),
+        (
+            lambda c: c["dem"]["fidelities"]["default"]["biaxial"].update(peak_hold_strain=0.7),
+            "dem.fidelities.default.biaxial.peak_hold_strain = 0.7",
+        ),
     ],
 )
 def test_bad_config_gives_one_line_naming_the_key(change, message):

@@ -449,6 +449,17 @@ def row_targets(spec, rate, dt):
 COLUMN = {name: index for index, name in enumerate(CURVE_COLUMNS)}
 
 
+def curve_columns(rows):
+    """The curve rows so far as the columns biaxial.peak_passed reads."""
+    return {name: [row[COLUMN[name]] for row in rows] for name in ("axial_strain", "q_kPa", "p_kPa")}
+
+
+def residual_text(residual):
+    if not residual.get("measured", True):
+        return "residual not measured (ended after the peak)"
+    return f"residual q/p {residual['q_over_p']:.4f} (phi {residual['phi_deg']:.2f} deg)"
+
+
 class Test:
     """One biaxial job: a compression to a sample (--compress-only), or a test from a sample or a
     cloud. self.state is the checkpointed state; each phase of PHASES runs once, in order."""
@@ -637,16 +648,26 @@ class Test:
         last_check = O.iter
         sample_every = spec["sigma_3_sample_steps"]
         sigma_3 = Sigma3Record(info["sigma_3"], self.p, spec["sigma_3_tolerance"])
-        while info["next"] < len(targets):
+        info.setdefault("ended_after_peak", False)
+        while info["next"] < len(targets) and not info["ended_after_peak"]:
             done = O.iter - start
             chunk = min(every - (O.iter - last_check), targets[info["next"]] - done, sample_every - done % sample_every)
             step_n(max(chunk, 0), "loading")
             if (O.iter - start) % sample_every == 0:
                 sigma_3.sample(stresses_kPa()[0], lateral_rate_at_cap(), O.iter)
+            new_row = False
             while info["next"] < len(targets) and O.iter - start >= targets[info["next"]]:
                 state["rows"].append(curve_row(state, start, info["start_time"]))
                 info["next"] += 1
-            if O.iter - last_check >= every or info["next"] == len(targets):
+                new_row = True
+            if new_row and biaxial.peak_passed(curve_columns(state["rows"]), spec["peak_hold_strain"]):
+                info["ended_after_peak"] = True
+                log(
+                    f"[biaxial] loading ends after the peak: axial strain "
+                    f"{state['rows'][-1][COLUMN['axial_strain']]:.4f} lies {spec['peak_hold_strain']:g} "
+                    f"beyond it (peak_hold_strain)"
+                )
+            if O.iter - last_check >= every or info["next"] == len(targets) or info["ended_after_peak"]:
                 last_check = O.iter
                 self.guard.check("loading")
                 if O.iter >= spec["max_steps"]:
@@ -668,6 +689,8 @@ class Test:
             "dt_s": info["dt_s"],
             "unbalanced_force": _scene.U.unbalancedForce(),
             "sigma_3": sigma_3.summary(),
+            "ended_after_peak": info["ended_after_peak"],
+            "axial_strain_end": state["rows"][-1][COLUMN["axial_strain"]],
         }
 
     def write_sample(self):
@@ -680,7 +703,12 @@ class Test:
 
         rows = self.state["rows"]
         columns = {name: np.array([r[i] for r in rows], dtype=float) for i, name in enumerate(CURVE_COLUMNS)}
-        summary = biaxial.curve_summary(columns, self.spec["axial_strain_max"], self.spec["residual_from_fraction"])
+        summary = biaxial.curve_summary(
+            columns,
+            self.spec["axial_strain_max"],
+            self.spec["residual_from_fraction"],
+            ended_after_peak=self.state["phases"]["loading"]["ended_after_peak"],
+        )
         meta = self.meta(columns, summary)
         runtime.atomic_write_text(self.out / "curve.csv", runtime.csv_text(CURVE_COLUMNS, rows))
         runtime.atomic_write_json(self.out / "meta.json", meta)  # completion marker, last
@@ -689,8 +717,7 @@ class Test:
         log(
             f"[biaxial] done: {self.state['n_particles']} discs, mu_s {self.spec['mu_s']:g}, p {self.p:g} kPa: "
             f"peak q/p {pk['q_over_p']:.4f} (phi {pk['phi_deg']:.2f} deg at axial strain "
-            f"{pk['axial_strain']:.4f}), residual q/p {rs['q_over_p']:.4f} (phi "
-            f"{rs['phi_deg']:.2f} deg), {meta['steps']['total']} steps, "
+            f"{pk['axial_strain']:.4f}), {residual_text(rs)}, {meta['steps']['total']} steps, "
             f"{runtime.format_duration(meta['timing']['wall_clock_s'])}"
         )
 

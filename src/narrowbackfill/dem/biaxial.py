@@ -149,6 +149,16 @@ BIAXIAL = {
     "residual_from_fraction": _spec.param(
         float, 0.0, 1.0, upper_open=True, default=0.8, doc="residual window starts at this fraction of axial_strain_max"
     ),
+    "peak_hold_strain": _spec.param(
+        float,
+        0.0,
+        0.5,
+        upper_open=True,
+        default=0.0,
+        doc="the loading ends at the first curve row that lies this much axial strain beyond the "
+        "end of the peak window of the rows so far (PEAK_DEFINITION), or at axial_strain_max; 0: always at "
+        "axial_strain_max. A test that ends after its peak measures no residual (peak_passed)",
+    ),
     "lateral_servo_damping": _spec.param(
         float,
         0.0,
@@ -206,6 +216,7 @@ LOADING_KEYS = (
     "inertial_number",
     "output_points",
     "residual_from_fraction",
+    "peak_hold_strain",
     "lateral_servo_damping",
     "lateral_servo_update_steps",
     "sigma_3_sample_steps",
@@ -398,5 +409,45 @@ def residual_state(curve, axial_strain_max: float, from_fraction: float = 0.8) -
     }
 
 
-def curve_summary(curve, axial_strain_max: float, from_fraction: float = 0.8) -> dict:
-    return {"peak": peak_state(curve), "residual": residual_state(curve, axial_strain_max, from_fraction)}
+def peak_passed(curve, hold_strain: float) -> bool:
+    """Whether a test's loading may end before axial_strain_max: hold_strain > 0 and the newest
+    curve row lies at least hold_strain of axial strain beyond the last row of the peak window
+    (peak_state) of the rows so far (from the window's end, not its centre: on a rising curve the
+    best window is the newest one, whose centre already lies half a window behind). The curve up
+    to that row is the one a longer test records, so the peak is the longer test's unless its
+    curve rises above it again later (BIAXIAL.md, "Ending after the peak")."""
+    if hold_strain <= 0:
+        return False
+    strain = _curve_arrays(curve)["axial_strain"]
+    if np.count_nonzero(strain > 0) < 2:
+        return False
+    peak = peak_state(curve)
+    window_end = strain[min(peak["row"] + peak["window_rows"] // 2, strain.size - 1)]
+    # rows fall on whole time steps: a row one step short of the hold still counts
+    return bool(strain[-1] - window_end >= hold_strain * (1.0 - 1e-3))
+
+
+def residual_not_measured(axial_strain_max: float, from_fraction: float = 0.8) -> dict:
+    """The residual record of a test whose loading ended after its peak, before the window."""
+    return {
+        "window_axial_strain": [from_fraction * axial_strain_max, axial_strain_max],
+        "n_rows": 0,
+        "q_over_p": None,
+        "q_over_p_std": None,
+        "q_kPa": None,
+        "p_kPa": None,
+        "phi_deg": None,
+        "measured": False,
+        "definition": RESIDUAL_DEFINITION + "; not measured: the loading ended after the peak (peak_hold_strain)",
+    }
+
+
+def curve_summary(curve, axial_strain_max: float, from_fraction: float = 0.8, ended_after_peak: bool = False) -> dict:
+    """Peak and residual of a curve; a curve whose loading ended after its peak (peak_passed)
+    short of the residual window has the residual residual_not_measured."""
+    strain = _curve_arrays(curve)["axial_strain"]
+    if ended_after_peak and strain[-1] < from_fraction * axial_strain_max * (1.0 - 1e-3):
+        residual = residual_not_measured(axial_strain_max, from_fraction)
+    else:
+        residual = residual_state(curve, axial_strain_max, from_fraction)
+    return {"peak": peak_state(curve), "residual": residual}

@@ -65,10 +65,17 @@ def record_of_test(meta: Mapping, curve=None) -> dict:
     (meta.json's sigma_3_held; nan for a test that did not record it)."""
     spec = meta["spec"]
     if curve is not None:
-        summary = curve_summary(curve, spec["axial_strain_max"], spec.get("residual_from_fraction", 0.8))
+        ended_after_peak = bool(meta.get("phases", {}).get("loading", {}).get("ended_after_peak", False))
+        summary = curve_summary(
+            curve, spec["axial_strain_max"], spec.get("residual_from_fraction", 0.8), ended_after_peak=ended_after_peak
+        )
     else:
         summary = {"peak": meta["peak"], "residual": meta["residual"]}
     held = meta.get("sigma_3_held") or {}
+
+    def measured(value):  # a test that ended after its peak has no residual (None in meta.json)
+        return float("nan") if value is None else float(value)
+
     return {
         "mu_s": float(spec["mu_s"]),
         "seed": int(spec["seed"]),
@@ -76,8 +83,8 @@ def record_of_test(meta: Mapping, curve=None) -> dict:
         "peak_p_kPa": summary["peak"]["p_kPa"],
         "peak_q_kPa": summary["peak"]["q_kPa"],
         "peak_axial_strain": summary["peak"]["axial_strain"],
-        "residual_p_kPa": summary["residual"]["p_kPa"],
-        "residual_q_kPa": summary["residual"]["q_kPa"],
+        "residual_p_kPa": measured(summary["residual"]["p_kPa"]),
+        "residual_q_kPa": measured(summary["residual"]["q_kPa"]),
         "sigma_3_mean_abs_rel_deviation": float(held.get("mean_abs_rel_deviation", float("nan"))),
         "sigma_3_max_abs_rel_deviation": float(held.get("max_abs_rel_deviation", float("nan"))),
     }
@@ -113,6 +120,16 @@ TABLE_DEFINITION = (
 )
 
 
+def _fit_if_measured(p_kPa, q_kPa) -> dict:
+    """fit_friction_angle, or nan when a test of the seed did not measure the state (the
+    residual of a test that ended after its peak)."""
+    if not (
+        np.all(np.isfinite(np.asarray(p_kPa, dtype=float))) and np.all(np.isfinite(np.asarray(q_kPa, dtype=float)))
+    ):
+        return {"phi_deg": float("nan"), "sin_phi": float("nan")}
+    return fit_friction_angle(p_kPa, q_kPa)
+
+
 def _seed_statistics(values) -> tuple[float, float, float]:
     """Mean, sample standard deviation and standard error of per-seed values (nan for one)."""
     values = np.asarray(values, dtype=float)
@@ -146,8 +163,7 @@ def phi_of_mu_table(records: Iterable[Mapping]):
         }
         for basis in ("peak", "residual"):
             fits = [
-                fit_friction_angle(g[f"{basis}_p_kPa"], g[f"{basis}_q_kPa"])
-                for _, g in group.groupby("seed", sort=True)
+                _fit_if_measured(g[f"{basis}_p_kPa"], g[f"{basis}_q_kPa"]) for _, g in group.groupby("seed", sort=True)
             ]
             row[f"phi_{basis}_deg"], row[f"phi_{basis}_std_deg"], row[f"phi_{basis}_se_deg"] = _seed_statistics(
                 [fit["phi_deg"] for fit in fits]
@@ -257,6 +273,12 @@ def _curve_from_table(table, basis):
         mu = np.asarray(table["mu_s"], dtype=float)
         phi = np.asarray(table[column], dtype=float)
         w = np.asarray(table["n_seeds"], dtype=float) if "n_seeds" in table else None
+    if not np.all(np.isfinite(phi)):
+        missing = ", ".join(f"{m:g}" for m in mu[~np.isfinite(phi)])
+        raise ValueError(
+            f"the calibration table has no {basis} phi at mu_s {missing}: its tests ended after the peak "
+            "(biaxial key peak_hold_strain); the residual basis needs peak_hold_strain: 0"
+        )
     return monotone_curve(mu, phi, w)
 
 

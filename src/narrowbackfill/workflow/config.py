@@ -142,6 +142,12 @@ def _check_dem(config: dict, schema: dict) -> None:
             f"calibration.check_mu_s = {calibration['check_mu_s']!r}: must be one of "
             f"calibration.mu_s {calibration['mu_s']}"
         )
+    hold = levels[fidelity_name]["biaxial"].get("peak_hold_strain") or 0.0
+    if calibration["basis"] == "residual" and hold > 0:
+        raise ConfigError(
+            f"dem.fidelities.{fidelity_name}.biaxial.peak_hold_strain = {hold!r} with calibration.basis = "
+            "'residual': a test that ends after its peak measures no residual; allowed 0 with the residual basis"
+        )
     from narrowbackfill.runs.calibration import DISC_PHI_LIMIT_DEG
 
     for name, scene in dem["scenes"].items():
