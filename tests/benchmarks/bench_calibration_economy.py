@@ -3,11 +3,11 @@ measured on a calibration whose tests ran to axial_strain_max: ending each test 
 (the biaxial key peak_hold_strain) and dropping confining pressures.
 
     .venv/bin/python tests/benchmarks/bench_calibration_economy.py [--results results]
-        [--fidelity default] [--hold 0 0.005 0.01 0.015] [--pressures 20,40,80 40,80]
+        [--fidelity default] [--hold 0 0.005 0.01 0.015] [--drop 0 0.1] [--pressures 20,40,80 40,80]
 
 A test that ends after its peak records the rows of the full test up to there, byte for byte
 (tests/dem/test_biaxial_yade.py), so its outcome can be read off the full curve: for each hold,
-the row where peak_passed first holds and the peak of the curve up to it. A design with fewer
+and peak_drop, the row where peak_passed first holds and the peak of the curve up to it. A design with fewer
 pressures keeps their tests and samples. For every design: how many tests' peaks change and by
 how much, how far the phi(mu_s) table's peak phi moves (in degrees and in its standard errors),
 its standard error, the mu_s it gives the declared friction angles of the scenes, and its
@@ -46,10 +46,11 @@ def read_tests(folder: Path) -> list[dict]:
     return tests
 
 
-def end_row(curve: pd.DataFrame, hold: float) -> int:
-    """Index of the last row a test with this hold records (the last row when it never ends early)."""
+def end_row(curve: pd.DataFrame, hold: float, drop: float = 0.0) -> int:
+    """Index of the last row a test with this hold and drop records (the last row when it never
+    ends early)."""
     for k in range(2, len(curve)):
-        if biaxial.peak_passed(curve.iloc[: k + 1], hold):
+        if biaxial.peak_passed(curve.iloc[: k + 1], hold, drop):
             return k
     return len(curve) - 1
 
@@ -73,14 +74,14 @@ def scene_phis(config: dict) -> list[float]:
     return sorted({scene["phi"] for scene in config["dem"]["scenes"].values() if "phi" in scene})
 
 
-def design(tests, full_records, samples, hold, pressures):
-    """Records and particle-steps of the calibration with this hold and these pressures."""
+def design(tests, full_records, samples, hold, pressures, drop=0.0):
+    """Records and particle-steps of the calibration with this hold, drop and these pressures."""
     records, cost, changed, worst, ends = [], 0.0, 0, 0.0, []
     for test, full in zip(tests, full_records):
         meta, curve = test["meta"], test["curve"]
         if float(meta["spec"]["confining_kPa"]) not in pressures:
             continue
-        k = end_row(curve, hold) if hold > 0 else len(curve) - 1
+        k = end_row(curve, hold, drop) if hold > 0 else len(curve) - 1
         short = curve.iloc[: k + 1]
         ended = k < len(curve) - 1
         loading = {**meta["phases"]["loading"], "ended_after_peak": ended}
@@ -104,6 +105,7 @@ def main():
     parser.add_argument("--results", type=Path, default=REPO / "results")
     parser.add_argument("--fidelity", default="default")
     parser.add_argument("--hold", type=float, nargs="+", default=[0.0, 0.005, 0.01, 0.015])
+    parser.add_argument("--drop", type=float, nargs="+", default=[0.0, 0.1], help="peak_drop values with each hold")
     parser.add_argument(
         "--pressures",
         nargs="+",
@@ -138,15 +140,15 @@ def main():
     )
     print(f"mu_s of the scenes' phi {phis}: {scene_mu_s(full_table, phis)}")
     for pressures in pressure_sets:
-        for hold in args.hold:
-            records, cost, info = design(tests, full_records, samples, hold, pressures)
+        for hold, drop in [(h, d) for h in args.hold for d in (args.drop if h > 0 else [0.0])]:
+            records, cost, info = design(tests, full_records, samples, hold, pressures, drop)
             table = cal.phi_of_mu_table(records)
             delta_phi = table["phi_peak_deg"].to_numpy() - full_table["phi_peak_deg"].to_numpy()
             in_se = np.abs(delta_phi) / full_table["phi_peak_se_deg"].to_numpy()
             se_ratio = np.nanmedian(table["phi_peak_se_deg"].to_numpy() / full_table["phi_peak_se_deg"].to_numpy())
             ends = info["ends"]
             print(
-                f"pressures {[f'{p:g}' for p in pressures]} hold {hold:g}: tests end at axial strain "
+                f"pressures {[f'{p:g}' for p in pressures]} hold {hold:g} drop {drop:g}: tests end at axial strain "
                 f"{min(ends):.4f}-{max(ends):.4f} (median {np.median(ends):.4f}); peak changed in "
                 f"{info['changed']} of {len(records)} tests (largest drop {info['worst']:.3f} deg); table peak phi "
                 f"moves by at most {np.max(np.abs(delta_phi)):.3f} deg ({np.max(in_se):.2f} standard errors), its "

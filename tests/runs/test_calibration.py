@@ -130,6 +130,20 @@ def test_peak_passed_waits_for_the_hold_strain_beyond_the_peak():
     assert not biaxial.peak_passed(upto(0.015), 0.001)
 
 
+def test_peak_drop_keeps_a_curve_that_only_levels_off_running():
+    curve, ratio = synthetic_curve()  # falls from 0.6 at 2 % to 0.35 at large strain
+    upto = lambda strain: {k: v[curve["axial_strain"] <= strain + 1e-12] for k, v in curve.items()}  # noqa: E731
+    assert biaxial.peak_passed(upto(0.032), 0.01, drop=0.05)  # q/p at 0.5 there: 17 % below
+    assert not biaxial.peak_passed(upto(0.032), 0.01, drop=0.25)
+    eps = np.linspace(0.0, 0.05, 51)
+    level = 0.4 * (1.0 - np.exp(-eps / 0.004))  # rises and levels off: never 5 % below its largest window
+    p = 20.0 / (1.0 - level)
+    plateau = {"axial_strain": eps, "q_kPa": level * p, "p_kPa": p}
+    assert not any(
+        biaxial.peak_passed({k: v[: n + 1] for k, v in plateau.items()}, 0.005, drop=0.05) for n in range(2, eps.size)
+    )
+
+
 def test_a_curve_that_ended_after_its_peak_has_no_residual():
     curve, _ = synthetic_curve()
     short = {k: v[:31] for k, v in curve.items()}  # ended at 3 %, the residual window is 8-10 %

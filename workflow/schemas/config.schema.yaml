@@ -59,6 +59,7 @@ $defs:
           seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}, description: "seeds of the biaxial tests at this level (default: calibration.seeds)"}
           sigma_3_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1, description: "largest relative deviation of sigma_3 during loading (default: the biaxial spec's)"}
           peak_hold_strain: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "the loading ends this much axial strain beyond the peak (0: at axial_strain_max; no residual when it ends earlier)"}
+          peak_drop: {type: number, minimum: 0, exclusiveMaximum: 1, description: "with peak_hold_strain: and only once q/p has fallen this fraction below the peak"}
   range:
     type: object
     additionalProperties: false

@@ -660,12 +660,14 @@ class Test:
                 state["rows"].append(curve_row(state, start, info["start_time"]))
                 info["next"] += 1
                 new_row = True
-            if new_row and biaxial.peak_passed(curve_columns(state["rows"]), spec["peak_hold_strain"]):
+            if new_row and biaxial.peak_passed(
+                curve_columns(state["rows"]), spec["peak_hold_strain"], spec["peak_drop"]
+            ):
                 info["ended_after_peak"] = True
                 log(
                     f"[biaxial] loading ends after the peak: axial strain "
                     f"{state['rows'][-1][COLUMN['axial_strain']]:.4f} lies {spec['peak_hold_strain']:g} "
-                    f"beyond it (peak_hold_strain)"
+                    f"beyond it (peak_hold_strain), q/p {spec['peak_drop']:g} below it (peak_drop)"
                 )
             if O.iter - last_check >= every or info["next"] == len(targets) or info["ended_after_peak"]:
                 last_check = O.iter

@@ -159,6 +159,16 @@ BIAXIAL = {
         "end of the peak window of the rows so far (PEAK_DEFINITION), or at axial_strain_max; 0: always at "
         "axial_strain_max. A test that ends after its peak measures no residual (peak_passed)",
     ),
+    "peak_drop": _spec.param(
+        float,
+        0.0,
+        1.0,
+        upper_open=True,
+        default=0.0,
+        doc="with peak_hold_strain: the loading ends only once the mean q/p of the newest peak "
+        "window has also fallen this fraction below the peak's, so that a curve that only levels "
+        "off (a plateau, whose largest window can come late) runs to axial_strain_max",
+    ),
     "lateral_servo_damping": _spec.param(
         float,
         0.0,
@@ -217,6 +227,7 @@ LOADING_KEYS = (
     "output_points",
     "residual_from_fraction",
     "peak_hold_strain",
+    "peak_drop",
     "lateral_servo_damping",
     "lateral_servo_update_steps",
     "sigma_3_sample_steps",
@@ -409,22 +420,30 @@ def residual_state(curve, axial_strain_max: float, from_fraction: float = 0.8) -
     }
 
 
-def peak_passed(curve, hold_strain: float) -> bool:
-    """Whether a test's loading may end before axial_strain_max: hold_strain > 0 and the newest
+def peak_passed(curve, hold_strain: float, drop: float = 0.0) -> bool:
+    """Whether a test's loading may end before axial_strain_max: hold_strain > 0, the newest
     curve row lies at least hold_strain of axial strain beyond the last row of the peak window
-    (peak_state) of the rows so far (from the window's end, not its centre: on a rising curve the
-    best window is the newest one, whose centre already lies half a window behind). The curve up
-    to that row is the one a longer test records, so the peak is the longer test's unless its
-    curve rises above it again later (BIAXIAL.md, "Ending after the peak")."""
+    (peak_state) of the rows so far, and the newest window's mean q / mean p lies at least the
+    fraction drop below the peak's. The hold counts from the window's end, not its centre: on a
+    rising curve the best window is the newest one, whose centre already lies half a window
+    behind. The drop keeps a curve that only levels off running (its largest window can come
+    late). The curve up to the last row is the one a longer test records, so the peak is the
+    longer test's unless its curve rises above it again later (BIAXIAL.md, "Ending after the
+    peak")."""
     if hold_strain <= 0:
         return False
-    strain = _curve_arrays(curve)["axial_strain"]
+    c = _curve_arrays(curve)
+    strain = c["axial_strain"]
     if np.count_nonzero(strain > 0) < 2:
         return False
     peak = peak_state(curve)
-    window_end = strain[min(peak["row"] + peak["window_rows"] // 2, strain.size - 1)]
+    rows = peak["window_rows"]
+    window_end = strain[min(peak["row"] + rows // 2, strain.size - 1)]
     # rows fall on whole time steps: a row one step short of the hold still counts
-    return bool(strain[-1] - window_end >= hold_strain * (1.0 - 1e-3))
+    if strain[-1] - window_end < hold_strain * (1.0 - 1e-3):
+        return False
+    newest = float(np.mean(c["q_kPa"][-rows:]) / np.mean(c["p_kPa"][-rows:]))
+    return bool(newest <= (1.0 - drop) * peak["q_over_p"])
 
 
 def residual_not_measured(axial_strain_max: float, from_fraction: float = 0.8) -> dict:

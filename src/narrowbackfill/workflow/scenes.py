@@ -184,5 +184,9 @@ def biaxial_spec(dem: dict, fidelity: dict, mu_s: float, pressure_kPa: float, se
         "checkpoint_every_s": CHECKPOINT_EVERY_S,
         "max_steps": fidelity["max_steps"],
         "output_points": biaxial["output_points"],
-        **{key: biaxial[key] for key in ("sigma_3_tolerance", "peak_hold_strain") if biaxial.get(key) is not None},
+        **{
+            key: biaxial[key]
+            for key in ("sigma_3_tolerance", "peak_hold_strain", "peak_drop")
+            if biaxial.get(key) is not None
+        },
     }
