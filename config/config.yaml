@@ -162,8 +162,12 @@ dem:
       history_points: 100
       max_steps: 50000000
       # The calibration's rate: the fastest whose seed-mean peak lies within 0.5 deg of an eight times
-      # slower test's (workflow/yade/BIAXIAL.md, "Rate"); the peaks lie at 0.4-1.5 % of axial strain.
-      biaxial: {width: 2.7, height: 5.4, inertial_number: 6.25e-5, axial_strain_max: 0.05, output_points: 50}
+      # slower test's (workflow/yade/BIAXIAL.md, "Rate"); the peaks lie at 0.5-2.4 % of axial strain
+      # (0 and 0.1: plateaus, largest late). A test ends 2 % of strain past its peak once q/p has
+      # fallen 10 % below it (BIAXIAL.md "Economy": no peak of 42 full-length tests changed, 0.82 x
+      # their cost); a plateau runs to 5 %.
+      biaxial: {width: 2.7, height: 5.4, inertial_number: 6.25e-5, axial_strain_max: 0.05, output_points: 50,
+                peak_hold_strain: 0.02, peak_drop: 0.1}
     smoke:
       geometry_scale: 0.25
       radius_scale: 0.8
@@ -181,7 +185,7 @@ dem:
       max_steps: 5000000
       # At I = 1e-3 (16 times the default's rate) the servo lags the dilation by up to 1.5 % of sigma_3.
       biaxial: {width: 1.0, height: 2.0, inertial_number: 1.0e-3, axial_strain_max: 0.03, output_points: 30,
-                sigma_3_tolerance: 0.02, seeds: [1]}
+                sigma_3_tolerance: 0.02, seeds: [1], peak_hold_strain: 0.01, peak_drop: 0.1}
 
 # Slip surfaces read off the DEM displacement fields (narrowbackfill.runs.slip): a particle moves
 # when the median of |u| / u_wall over its neighbours reaches threshold; the uncertainty
@@ -203,8 +207,11 @@ calibration:
   # The mean stress of the sliding wedge at the active state (about 30-90 kPa at H = 8.5 m);
   # the peak phi rises with the pressure of the isotropic compression (denser samples: 1-2 deg
   # from 20 to 80 kPa, BIAXIAL.md "Pressure"), so the calibration spans the fill's range
-  # rather than the paper's 10-40 kPa.
-  pressures: [20, 40, 80]
+  # rather than the paper's 10-40 kPa. Not 20 kPa (issue 15, BIAXIAL.md "Economy"): the fit
+  # through the origin weighs a pressure by p^2 (20 kPa: 1/21 of the weight) while its tests
+  # took 45 % of the loading steps; without it the table moved by at most 0.05 deg (0.09
+  # standard errors) at 0.54 x the cost.
+  pressures: [40, 80]
   seeds: [1, 2, 3]
   check_mu_s: 1.5
 
