@@ -11,7 +11,7 @@ import yaml
 
 from narrowbackfill.io import write_text
 from narrowbackfill.reporting import report
-from narrowbackfill.runs.dem_cost import cost_rows, yade_throughput
+from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, cost_rows, yade_throughput
 from narrowbackfill.workflow.figures import registry as figure_registry
 
 config = snakemake.params.config
@@ -139,6 +139,7 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     environment=report.environment_summary(),
     study=study,
     dem_cost=dem_cost,
+    cost_target_ratio=COST_TARGET_RATIO,
     throughput=yade_throughput(records["wall_metas"], records["biaxial_metas"]),
     calibration=calibration_table,
     samples=report.sample_rows(samples),

@@ -13,8 +13,10 @@ import pandas as pd
 
 _LAYER = re.compile(r"layer (\d+)/\d+")
 
+#: Issue 15's cost target: the ensemble build's particle-steps at most this times ONE_SEED_BUILD's.
+COST_TARGET_RATIO = 1.2
 #: Particle-steps per stage of the default build with one seed per scene before issue 15
-#: (commit 53409c6): the reference of issue 15's cost target (at most 1.2 x its total).
+#: (commit 53409c6): the reference of issue 15's cost target.
 ONE_SEED_BUILD = {
     "calibration (compressed samples)": 2.387e8,
     "calibration (biaxial tests)": 1.375e9,
