@@ -6,9 +6,9 @@ measured on a calibration whose tests ran to axial_strain_max: ending each test 
         [--fidelity default] [--hold 0 0.005 0.01 0.015] [--drop 0 0.1] [--pressures 20,40,80 40,80]
 
 A test that ends after its peak records the rows of the full test up to there, byte for byte
-(tests/dem/test_biaxial_yade.py), so its outcome can be read off the full curve: for each hold,
-and peak_drop, the row where peak_passed first holds and the peak of the curve up to it. A design with fewer
-pressures keeps their tests and samples. For every design: how many tests' peaks change and by
+(tests/dem/test_biaxial_yade.py), so its outcome can be read off the full curve: for each hold
+and drop, the row where peak_passed first holds and the peak of the curve up to it. A design
+with fewer pressures keeps their tests and samples. For every design: how many tests' peaks change and by
 how much, how far the phi(mu_s) table's peak phi moves (in degrees and in its standard errors),
 its standard error, the mu_s it gives the declared friction angles of the scenes, and its
 particle-steps against the full design (the steps to a row follow from the constant true strain

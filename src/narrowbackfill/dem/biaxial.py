@@ -396,14 +396,21 @@ def peak_state(curve, window_strain: float = PEAK_WINDOW_STRAIN) -> dict:
     }
 
 
+def _residual_rows(c: dict, axial_strain_max: float, from_fraction: float) -> np.ndarray:
+    """Mask of the curve arrays' rows in the residual window (rows fall on whole time steps: a
+    tolerance of 1e-3 x axial_strain_max admits rows one step short of a window edge)."""
+    eps = 1e-3 * axial_strain_max
+    strain = c["axial_strain"]
+    return (strain >= from_fraction * axial_strain_max - eps) & (strain <= axial_strain_max + eps) & (c["p_kPa"] > 0)
+
+
 def residual_state(curve, axial_strain_max: float, from_fraction: float = 0.8) -> dict:
     """Mean state over the rows with axial strain in [from_fraction, 1] x axial_strain_max
     (rows fall on whole time steps: a tolerance of 1e-3 x axial_strain_max admits rows
     that are one step short of a window edge)."""
     c = _curve_arrays(curve)
     lo, hi = from_fraction * axial_strain_max, axial_strain_max
-    eps = 1e-3 * axial_strain_max
-    keep = (c["axial_strain"] >= lo - eps) & (c["axial_strain"] <= hi + eps) & (c["p_kPa"] > 0)
+    keep = _residual_rows(c, axial_strain_max, from_fraction)
     if not np.any(keep):
         raise ValueError(f"no curve row with axial strain in [{lo:g}, {hi:g}]")
     ratio = c["q_kPa"][keep] / c["p_kPa"][keep]
@@ -464,8 +471,7 @@ def residual_not_measured(axial_strain_max: float, from_fraction: float = 0.8) -
 def curve_summary(curve, axial_strain_max: float, from_fraction: float = 0.8, ended_after_peak: bool = False) -> dict:
     """Peak and residual of a curve; a curve whose loading ended after its peak (peak_passed)
     short of the residual window has the residual residual_not_measured."""
-    strain = _curve_arrays(curve)["axial_strain"]
-    if ended_after_peak and strain[-1] < from_fraction * axial_strain_max * (1.0 - 1e-3):
+    if ended_after_peak and not np.any(_residual_rows(_curve_arrays(curve), axial_strain_max, from_fraction)):
         residual = residual_not_measured(axial_strain_max, from_fraction)
     else:
         residual = residual_state(curve, axial_strain_max, from_fraction)
