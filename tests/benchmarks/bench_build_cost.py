@@ -64,13 +64,14 @@ def main():
     )
     print(
         f"{'stage':34s} {'runs':>5s} {'particle-steps':>15s} {'one-seed build':>15s} {'ratio':>6s} "
-        f"{'CPU h at rate':>13s}"
+        f"{'CPU h at rate':>13s} {'YADE clock h':>12s} {'own rate':>9s}"
     )
     for row in table.itertuples():
         before = ONE_SEED_BUILD.get(row.stage, float("nan"))
         print(
             f"{row.stage:34s} {row.runs:5d} {row.particle_steps:15.3e} {before:15.3e} "
-            f"{row.particle_steps / before:6.2f} {row.particle_steps / throughput / 3600:13.2f}"
+            f"{row.particle_steps / before:6.2f} {row.particle_steps / throughput / 3600:13.2f} "
+            f"{row.wall_clock_s / 3600:12.2f} {row.particle_steps / row.wall_clock_s:9.3g}"
         )
     print(
         f"throughput {throughput:.3g} particle-steps/s per core "

@@ -6,7 +6,7 @@ files, against the build's measured wall-clock.
         [--throughput R --scale-to R2]
 
 Prints, per rule, the jobs, their summed and longest run time (s) and the share of the whole; the
-job-seconds of the DEM rules (calibration and DEM) apart; and, given the build's wall-clock (read
+job-seconds of the rules that run YADE apart; and, given the build's wall-clock (read
 from the first and last timestamps of a Snakemake log, or stated), how well the cores were kept
 busy: job-seconds / (cores x wall-clock). With --throughput (this host's `bench_dem.py` rate,
 particle-steps per second on one core) and --scale-to (another host's), the DEM rules' share of
@@ -27,7 +27,8 @@ from pathlib import Path
 from narrowbackfill.reporting.report import runtime_rows
 
 REPO = Path(__file__).resolve().parents[2]
-DEM_RULE_PREFIXES = ("calibration_", "dem_", "study_dem")
+#: The rules whose jobs run YADE (the aggregating calibration_table, dem_summary, dem_ensemble do not).
+YADE_RULES = ("calibration_sample", "calibration_biaxial", "dem_deposit", "dem_translate")
 LOG_TIMESTAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
 
 
@@ -68,7 +69,7 @@ def main():
     print(f"{'rule':28s} {'jobs':>5s} {'job-s':>9s} {'longest s':>10s} {'share':>6s}")
     for rule, row in per_rule.iterrows():
         print(f"{rule:28s} {int(row.jobs):5d} {row.total_s:9.0f} {row.longest_s:10.0f} {row.share:6.1%}")
-    dem_s = float(jobs.loc[jobs["rule"].str.startswith(DEM_RULE_PREFIXES), "seconds"].sum())
+    dem_s = float(jobs.loc[jobs["rule"].isin(YADE_RULES), "seconds"].sum())
     print(f"\nall jobs: {len(jobs)}, {total_s:.0f} job-s; DEM rules {dem_s:.0f} job-s ({dem_s / total_s:.1%})")
     print(f"on {args.cores} cores kept busy: at least {total_s / args.cores:.0f} s of wall-clock")
 
