@@ -1,61 +1,39 @@
-"""Benchmark (prints, not a test): where a build's time went, per rule, from Snakemake's benchmark
-files, against the build's measured wall-clock.
+"""Benchmark (prints, not a test): where a build's time went, per rule, and the build's wall-clock,
+both from Snakemake's benchmark files.
 
-    .venv/bin/python tests/benchmarks/bench_build_time.py [--results results]
-        [--log .snakemake/log/NEWEST.snakemake.log | --wall-clock SECONDS] [--cores 2]
-        [--throughput R --scale-to R2]
+    .venv/bin/python tests/benchmarks/bench_build_time.py [--results results] [--cores 2]
+        [--speed-up F]
 
 Prints, per rule, the jobs, their summed and longest run time (s) and the share of the whole; the
-job-seconds of the rules that run YADE apart; and, given the build's wall-clock (read
-from the first and last timestamps of a Snakemake log, or stated), how well the cores were kept
-busy: job-seconds / (cores x wall-clock). With --throughput (this host's `bench_dem.py` rate,
-particle-steps per second on one core) and --scale-to (another host's), the DEM rules' share of
-the wall-clock scaled to that host, the rest kept.
-
-A build that was stopped and continued has more than one log: pass the wall-clock summed over
-its runs with --wall-clock. Job-seconds of jobs that ran before a restart and were rerun are
-counted once (a benchmark file holds the last run).
+job-seconds of the rules that run YADE apart; and the build's wall-clock as its jobs' records give
+it (narrowbackfill.reporting.build_clock: each job ran for its run time up to its benchmark file's
+modification time; idle stretches of five minutes or more, a build stopped and continued, are left
+out), the jobs running at once on average and at most, and how busy the cores were:
+job-seconds / (cores x wall-clock). With --speed-up F (the ratio of another host's `bench_dem.py`
+rate to this one's), the wall-clock on that host, the YADE share scaled by 1/F and the rest kept.
+The report's provenance renders the same figures for the jobs behind it. Set-up before Snakemake
+is not in the records. Jobs that ran before a restart and were rerun count once (a benchmark file
+holds the last run).
 """
 
 from __future__ import annotations
 
 import argparse
-import datetime
-import re
 from pathlib import Path
 
+from narrowbackfill.reporting.build_clock import build_clock, scaled_wall_clock_s
 from narrowbackfill.reporting.report import runtime_rows
+from narrowbackfill.workflow.contracts import YADE_RULES
 
 REPO = Path(__file__).resolve().parents[2]
-#: The rules whose jobs run YADE (the aggregating calibration_table, dem_summary, dem_ensemble do not).
-YADE_RULES = ("calibration_sample", "calibration_biaxial", "dem_deposit", "dem_translate")
-LOG_TIMESTAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
-
-
-def log_wall_clock_s(log_path: Path) -> float:
-    """Seconds between the first and the last timestamp Snakemake wrote to its log."""
-    stamps = [
-        datetime.datetime.strptime(match.group(1), "%a %b %d %H:%M:%S %Y")
-        for line in log_path.read_text().splitlines()
-        if (match := LOG_TIMESTAMP.match(line.strip()))
-    ]
-    if len(stamps) < 2:
-        raise SystemExit(f"{log_path}: fewer than two timestamps; is it a Snakemake log?")
-    return (stamps[-1] - stamps[0]).total_seconds()
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", type=Path, default=REPO / "results")
-    clock = parser.add_mutually_exclusive_group()
-    clock.add_argument("--log", type=Path, help="the build's Snakemake log")
-    clock.add_argument("--wall-clock", type=float, help="the build's wall-clock, s")
-    parser.add_argument("--cores", type=int, default=2)
-    parser.add_argument("--throughput", type=float, help="this host's bench_dem.py rate, particle-steps/s")
-    parser.add_argument("--scale-to", type=float, help="another host's bench_dem.py rate, particle-steps/s")
+    parser.add_argument("--cores", type=int, default=2, help="the build's --cores")
+    parser.add_argument("--speed-up", type=float, help="another host's bench_dem.py rate / this host's")
     args = parser.parse_args()
-    if (args.throughput is None) != (args.scale_to is None):
-        parser.error("--throughput and --scale-to go together")
 
     paths = sorted((args.results / "benchmarks").rglob("*.tsv"))
     if not paths:
@@ -73,19 +51,24 @@ def main():
     print(f"\nall jobs: {len(jobs)}, {total_s:.0f} job-s; DEM rules {dem_s:.0f} job-s ({dem_s / total_s:.1%})")
     print(f"on {args.cores} cores kept busy: at least {total_s / args.cores:.0f} s of wall-clock")
 
-    wall_clock_s = log_wall_clock_s(args.log) if args.log else args.wall_clock
-    if wall_clock_s is None:
-        return
-    busy = total_s / (args.cores * wall_clock_s)
-    print(f"measured wall-clock {wall_clock_s:.0f} s ({wall_clock_s / 3600:.2f} h): cores busy {busy:.0%}")
-    if args.throughput:
-        # Only the DEM rules run at YADE's pace; the rest (set-up, notebooks, the report) is kept.
-        dem_share_of_clock = dem_s / total_s
-        scaled = wall_clock_s * (dem_share_of_clock * args.throughput / args.scale_to + 1 - dem_share_of_clock)
-        print(
-            f"at {args.scale_to:.3g} particle-steps/s instead of {args.throughput:.3g}: "
-            f"about {scaled:.0f} s ({scaled / 3600:.2f} h)"
+    clock = build_clock(jobs, YADE_RULES)
+    print(
+        f"jobs ran from {clock['first_start_utc']} to {clock['last_end_utc']}: wall-clock "
+        f"{clock['wall_clock_s']:.0f} s ({clock['wall_clock_s'] / 3600:.2f} h) with a job running"
+        + (
+            f", {clock['interruptions']} idle stretch(es) of {clock['interrupted_s'] / 3600:.2f} h left out"
+            if clock["interruptions"]
+            else ""
         )
+    )
+    busy = total_s / (args.cores * clock["wall_clock_s"])
+    print(
+        f"jobs at once: {clock['mean_jobs_at_once']:.2f} on average, at most {clock['most_jobs_at_once']}; "
+        f"{args.cores} cores busy {busy:.0%}"
+    )
+    if args.speed_up:
+        scaled = scaled_wall_clock_s(clock["wall_clock_s"], clock["yade_share"], args.speed_up)
+        print(f"on a host whose YADE runs {args.speed_up:.3g} x as fast: about {scaled:.0f} s ({scaled / 3600:.2f} h)")
 
 
 if __name__ == "__main__":

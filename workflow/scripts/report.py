@@ -11,7 +11,9 @@ import yaml
 
 from narrowbackfill.io import write_text
 from narrowbackfill.reporting import report
+from narrowbackfill.reporting.build_clock import build_clock
 from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, cost_rows, yade_throughput
+from narrowbackfill.workflow.contracts import YADE_RULES
 from narrowbackfill.workflow.figures import registry as figure_registry
 
 config = snakemake.params.config
@@ -141,6 +143,7 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     dem_cost=dem_cost,
     cost_target_ratio=COST_TARGET_RATIO,
     throughput=yade_throughput(records["wall_metas"], records["biaxial_metas"]),
+    build=build_clock(runtimes, YADE_RULES),
     calibration=calibration_table,
     samples=report.sample_rows(samples),
     scene_table=scene_table,

@@ -61,7 +61,8 @@ def git_commit(directory=".") -> str:
 
 
 def runtime_rows(benchmark_paths) -> pd.DataFrame:
-    """Run time and peak memory per job from Snakemake's benchmark TSV files."""
+    """Run time and peak memory per job from Snakemake's benchmark TSV files, and when each job
+    ended (ended_s, epoch s: the file's modification time; Snakemake writes it as the job ends)."""
     rows = []
     for path in benchmark_paths:
         path = Path(path)
@@ -74,9 +75,10 @@ def runtime_rows(benchmark_paths) -> pd.DataFrame:
                 "job": job,
                 "seconds": float(table["s"].iloc[0]),
                 "max_rss_MB": float(table["max_rss"].iloc[0]) if "max_rss" in table else float("nan"),
+                "ended_s": path.stat().st_mtime,
             }
         )
-    return pd.DataFrame(rows, columns=["rule", "job", "seconds", "max_rss_MB"])
+    return pd.DataFrame(rows, columns=["rule", "job", "seconds", "max_rss_MB", "ended_s"])
 
 
 def environment_summary() -> dict:

@@ -47,6 +47,10 @@ BENCHMARKS = {
     "study_table": "results/benchmarks/study_table.tsv",
 }
 
+#: The rules whose jobs run YADE (the aggregating calibration_table, dem_summary and dem_ensemble
+#: do not): the share of a build that scales with a host's YADE throughput.
+YADE_RULES = ("calibration_sample", "calibration_biaxial", "dem_deposit", "dem_translate")
+
 
 def benchmark(rule: str, **wildcards) -> str:
     """The benchmark file of one job of a rule."""
