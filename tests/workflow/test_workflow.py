@@ -307,3 +307,47 @@ def test_a_dry_run_refuses_a_phi_beyond_the_built_calibration_table(built):
     assert completed.returncode != 0
     assert "dem.scenes.b3_phi5.phi = 5.0 deg is outside the reachable range" in output
     assert "built calibration table" in output and "remove results/calibration/smoke/phi_of_mu.csv" in output
+
+
+@pytest.mark.parametrize("without_surface", ["one scene", "every scene"])
+def test_the_slip_figure_marks_scenes_without_a_surface_in_any_seed(built, tmp_path, without_surface):
+    """The default build has such a scene (b = 3 m, phi = 20 deg at the paper's stop); the smoke
+    build does not, so its ensemble is edited: the figure must still pass its layout check."""
+    import ast
+    import json
+
+    import papermill
+
+    executed = (built / "results/notebooks/fig06.ipynb").read_text()
+    injected = next(
+        cell for cell in json.loads(executed)["cells"] if "injected-parameters" in cell["metadata"].get("tags", [])
+    )
+    source = "".join(injected["source"])
+    parameters = {
+        node.targets[0].id: ast.literal_eval(node.value)
+        for node in ast.parse(source).body
+        if isinstance(node, ast.Assign)
+    }
+    ensemble = pd.read_csv(built / parameters["ensemble"])
+    chosen = ensemble["stop"].eq(parameters["stop"]) & ensemble["scene"].isin(parameters["labels"].split())
+    if without_surface == "one scene":
+        chosen &= ensemble["scene"].eq(parameters["labels"].split()[0])
+    ensemble.loc[chosen, ["theta_deg_n", "n_surface", "n_band"]] = 0
+    ensemble.loc[chosen, ["theta_deg_mean", "theta_deg_se"]] = float("nan")
+    ensemble.to_csv(tmp_path / "ensemble.csv", index=False)
+    parameters |= {
+        "ensemble": str(tmp_path / "ensemble.csv"),
+        **{suffix: str(tmp_path / f"fig06.{suffix}") for suffix in ("png", "pdf", "csv")},
+    }
+    papermill.execute_notebook(
+        built / "notebooks/fig_dem_fields.ipynb",
+        tmp_path / "fig06.ipynb",
+        parameters=parameters,
+        kernel_name="python3",
+        progress_bar=False,
+        cwd=str(built),
+    )
+    table = pd.read_csv(tmp_path / "fig06.csv")
+    ensemble_rows = table[table["source"].str.startswith("ensemble")]
+    assert (ensemble_rows["theta_seeds"] == 0).sum() == chosen.sum() > 0
+    assert (tmp_path / "fig06.png").stat().st_size > 0
