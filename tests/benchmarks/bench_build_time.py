@@ -42,16 +42,18 @@ def main():
     per_rule = (
         jobs.groupby("rule")["seconds"].agg(jobs="count", total_s="sum", longest_s="max").sort_values("total_s")[::-1]
     )
-    total_s = float(jobs["seconds"].sum())
+    clock = build_clock(jobs, YADE_RULES)
+    total_s = clock["job_s"]
     per_rule["share"] = per_rule["total_s"] / total_s
     print(f"{'rule':28s} {'jobs':>5s} {'job-s':>9s} {'longest s':>10s} {'share':>6s}")
     for rule, row in per_rule.iterrows():
         print(f"{rule:28s} {int(row.jobs):5d} {row.total_s:9.0f} {row.longest_s:10.0f} {row.share:6.1%}")
-    dem_s = float(jobs.loc[jobs["rule"].isin(YADE_RULES), "seconds"].sum())
-    print(f"\nall jobs: {len(jobs)}, {total_s:.0f} job-s; DEM rules {dem_s:.0f} job-s ({dem_s / total_s:.1%})")
+    print(
+        f"\nall jobs: {clock['jobs']}, {total_s:.0f} job-s; rules that run YADE "
+        f"{clock['yade_share'] * total_s:.0f} job-s ({clock['yade_share']:.1%})"
+    )
     print(f"on {args.cores} cores kept busy: at least {total_s / args.cores:.0f} s of wall-clock")
 
-    clock = build_clock(jobs, YADE_RULES)
     print(
         f"jobs ran from {clock['first_start_utc']} to {clock['last_end_utc']}: wall-clock "
         f"{clock['wall_clock_s']:.0f} s ({clock['wall_clock_s'] / 3600:.2f} h) with a job running"

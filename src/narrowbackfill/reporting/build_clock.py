@@ -58,11 +58,9 @@ def build_clock(jobs: pd.DataFrame, yade_rules, interruption_s: float = INTERRUP
     starts_s = ends_s - jobs["seconds"].to_numpy(dtype=float)
     periods = busy_periods(starts_s, ends_s)
     idle_s = periods[1:, 0] - periods[:-1, 1]
-    interruptions = [
-        (float(a), float(b)) for a, b, gap in zip(periods[:-1, 1], periods[1:, 0], idle_s) if gap >= interruption_s
-    ]
+    interruptions_s = idle_s[idle_s >= interruption_s]
     span_s = float(periods[-1, 1] - periods[0, 0])
-    wall_clock_s = span_s - sum(b - a for a, b in interruptions)
+    wall_clock_s = span_s - float(interruptions_s.sum())
     job_s = float(jobs["seconds"].sum())
     yade_s = float(jobs.loc[jobs["rule"].isin(yade_rules), "seconds"].sum())
     return {
@@ -70,7 +68,7 @@ def build_clock(jobs: pd.DataFrame, yade_rules, interruption_s: float = INTERRUP
         "last_end_utc": _utc(periods[-1, 1]),
         "span_s": span_s,
         "wall_clock_s": wall_clock_s,
-        "interruptions": len(interruptions),
+        "interruptions": int(interruptions_s.size),
         "interrupted_s": span_s - wall_clock_s,
         "jobs": len(jobs),
         "job_s": job_s,
