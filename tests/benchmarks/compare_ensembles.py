@@ -24,9 +24,18 @@ from pathlib import Path
 
 import pandas as pd
 
-from narrowbackfill.runs.ensemble import scene_ensemble
+from narrowbackfill.runs import records
+from narrowbackfill.runs.ensemble import run_quantities, scene_ensemble
 from narrowbackfill.runs.records import SUMMARY_COLUMNS, read_json, summary_row
-from narrowbackfill.study.statistics import FIGURES_FRAC, FIGURES_H0, FIGURES_THETA_DEG, NOISE_K, noise_floor
+from narrowbackfill.study.statistics import (
+    FIGURES_FRAC,
+    FIGURES_H0,
+    FIGURES_THETA_DEG,
+    NOISE_K,
+    equivalence_verdict,
+    noise_floor,
+    pooled_difference,
+)
 
 QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute, or a fraction of the reference)
     "E_relaxed_kN_per_m": ("E_h (kN/m)", ("fraction", FIGURES_FRAC)),
@@ -77,14 +86,11 @@ def compare(reference: pd.DataFrame, other: pd.DataFrame, scenes, stops) -> list
     return rows
 
 
-def ensemble_of(source: str, scenes) -> pd.DataFrame:
-    """The ensemble table of an ensemble.csv, or of the complete wall runs (slip.json written) of
-    the scenes (all when None) under a results/dem/{fidelity} folder."""
-    path = Path(source)
-    if path.is_file():
-        return pd.read_csv(path)
+def runs_of(folder: Path, scenes) -> tuple[pd.DataFrame, dict]:
+    """The complete wall runs (slip.json written) of the scenes (all when None) under a
+    results/dem/{fidelity} folder: one summary row per run, and (scene, seed, stop) -> slip.json."""
     rows, slips = [], {}
-    for slip_path in sorted(path.glob("scenes/*/seed*/*/slip.json")):
+    for slip_path in sorted(folder.glob("scenes/*/seed*/*/slip.json")):
         run = slip_path.parent
         scene, seed, stop = run.parent.parent.name, int(run.parent.name.removeprefix("seed")), run.name
         if scenes and scene not in scenes:
@@ -92,8 +98,61 @@ def ensemble_of(source: str, scenes) -> pd.DataFrame:
         rows.append(summary_row(read_json(run / "meta.json"), scene, seed, stop))
         slips[(scene, seed, stop)] = read_json(slip_path)
     if not rows:
-        raise SystemExit(f"no complete wall runs under {path}/scenes")
-    return scene_ensemble(pd.DataFrame(rows, columns=SUMMARY_COLUMNS), slips)
+        raise SystemExit(f"no complete wall runs under {folder}/scenes")
+    return pd.DataFrame(rows, columns=SUMMARY_COLUMNS), slips
+
+
+def ensemble_of(source: str, scenes) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """The ensemble table of an ensemble.csv (and no runs), or of the complete wall runs of a
+    results/dem/{fidelity} folder (and those runs, with their derived quantities and theta)."""
+    path = Path(source)
+    if path.is_file():
+        return pd.read_csv(path), None
+    summary, slips = runs_of(path, scenes)
+    table = run_quantities(summary)
+    table["theta_deg"] = [
+        records.slip(slips[(row.scene, int(row.seed), row.stop)])["theta_deg"] for row in table.itertuples()
+    ]
+    return scene_ensemble(summary, slips), table
+
+
+def seeds_for_a_verdict(result: dict, limit: float) -> float:
+    """Seeds a side at which an interval as wide per seed would fit between the bias and the limit
+    (the same bias and scatter, the interval shrinking as 1 / sqrt(n)); nan when the bias is at or
+    beyond the limit or there is no interval."""
+    half = (result["high"] - result["low"]) / 2.0
+    room = limit - abs(result["difference"])
+    if not (math.isfinite(half) and math.isfinite(room)) or room <= 0:
+        return math.nan
+    n = max(result["n_reference"], result["n_other"])
+    return max(float(n), math.ceil(n * (half / room) ** 2))
+
+
+def pooled(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops) -> list[dict]:
+    """Per stop and quantity with a figure resolution: the bias pooled over the scenes both sides
+    have, seed averages compared (narrowbackfill.study.statistics.pooled_difference), and whether
+    its 95 % interval lies within what the figures resolve."""
+    rows = []
+    for stop in stops:
+        reference = reference_runs[reference_runs["stop"] == stop]
+        other = other_runs[other_runs["stop"] == stop]
+        for column, (label, resolution) in QUANTITIES.items():
+            relative = resolution is not None and resolution[0] == "fraction"
+            result = pooled_difference(reference, other, column, relative)
+            limit = resolution[1] if resolution is not None else math.nan
+            verdict = equivalence_verdict(result["low"], result["high"], limit) if resolution is not None else ""
+            rows.append(
+                {
+                    "stop": stop,
+                    "label": label,
+                    "relative": relative,
+                    "limit": limit,
+                    "verdict": verdict,
+                    "seeds_for_a_verdict": seeds_for_a_verdict(result, limit),
+                    **result,
+                }
+            )
+    return rows
 
 
 def main():
@@ -103,7 +162,10 @@ def main():
     parser.add_argument("--stops", nargs="+", default=["plateau", "paper"])
     parser.add_argument("--scenes", nargs="*")
     args = parser.parse_args()
-    reference, other = ensemble_of(args.reference, args.scenes), ensemble_of(args.other, args.scenes)
+    (reference, reference_runs), (other, other_runs) = (
+        ensemble_of(args.reference, args.scenes),
+        ensemble_of(args.other, args.scenes),
+    )
     rows = compare(reference, other, args.scenes, args.stops)
     labels = [label for label, _ in QUANTITIES.values()]
     print(f"reference {args.reference}; other {args.other}; cells: reference -> other (difference, in noise floors)")
@@ -124,6 +186,36 @@ def main():
         f"\n{agreeing} of {len(rows)} scene-stops agree (NOISE_K = {NOISE_K:g}; figures: E_h {FIGURES_FRAC:.0%}, "
         f"h0/H {FIGURES_H0:g}, theta {FIGURES_THETA_DEG:g} deg)"
     )
+    if reference_runs is None or other_runs is None:
+        print("\n(no pooled bias: it needs the runs of both sides, results/dem/{fidelity} folders)")
+        return
+    print(
+        "\nPooled over the scenes both sides have, with the seed (the packing) as the unit: each run against "
+        "its scene's reference mean, averaged per seed; other - reference, 95 % Welch interval; 'within' when the "
+        "whole interval lies inside what the figures resolve"
+    )
+    print(
+        "| Stop | Quantity | scenes | seeds (reference, other) | bias | 95 % interval | figures resolve | verdict "
+        "| seeds a side for a verdict |"
+    )
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for row in pooled(reference_runs, other_runs, args.stops):
+
+        def unit(value, row=row):
+            if row["relative"]:
+                return f"{100 * value:+.1f} %"
+            return f"{value:+.4f}" if row["label"] in ("h0/H", "porosity") else f"{value:+.2f}"
+
+        limit = (
+            ""
+            if not math.isfinite(row["limit"])
+            else ("+-" + (f"{100 * row['limit']:.0f} %" if row["relative"] else f"{row['limit']:g}"))
+        )
+        print(
+            f"| {row['stop']} | {row['label']} | {row['scenes']} | {row['n_reference']}, {row['n_other']} | "
+            f"{unit(row['difference'])} | {unit(row['low'])} to {unit(row['high'])} | {limit} | {row['verdict']} | "
+            f"{'' if not math.isfinite(row['seeds_for_a_verdict']) else int(row['seeds_for_a_verdict'])} |"
+        )
 
 
 if __name__ == "__main__":

@@ -281,3 +281,61 @@ def recommend(points: pd.DataFrame, reference: str) -> dict:
         "figures_h0": FIGURES_H0,
         "figures_theta_deg": FIGURES_THETA_DEG,
     }
+
+
+def pooled_difference(reference: pd.DataFrame, other: pd.DataFrame, column: str, relative: bool) -> dict:
+    """A lever's bias pooled over scenes, with the packing as the unit of replication.
+
+    reference, other: one row per run (columns scene, seed and ``column``), one stop. Each run is
+    taken against the reference's mean of its scene (``value / mean - 1`` when relative, else
+    ``value - mean``), over the scenes both sides have; each seed's runs are averaged over those
+    scenes (NaN runs left out), and the two sides' seed averages are compared: the difference of
+    their means, Welch's standard error, the Welch-Satterthwaite degrees of freedom and the 95 %
+    interval. A seed is the unit because the runs of one seed are not independent: the scenes
+    of one width share a deposit, and fills cut from one deposit share its discs.
+    """
+    from narrowbackfill.runs.ensemble import CONFIDENCE
+
+    scenes = sorted(set(reference["scene"]) & set(other["scene"]))
+    reference = reference[reference["scene"].isin(scenes)]
+    means = reference.groupby("scene")[column].mean()
+
+    def seed_averages(runs: pd.DataFrame) -> np.ndarray:
+        runs = runs[runs["scene"].isin(scenes)]
+        scene_mean = runs["scene"].map(means).astype(float)
+        values = runs[column].astype(float)
+        deviation = values / scene_mean - 1.0 if relative else values - scene_mean
+        averages = deviation.groupby(runs["seed"]).mean()
+        return averages[np.isfinite(averages)].to_numpy()
+
+    a, b = seed_averages(reference), seed_averages(other)
+    result = {"scenes": len(scenes), "n_reference": int(a.size), "n_other": int(b.size)}
+    if a.size < 2 or b.size < 2:
+        return {**result, "difference": np.nan, "se": np.nan, "dof": np.nan, "low": np.nan, "high": np.nan}
+    var_a, var_b = a.var(ddof=1) / a.size, b.var(ddof=1) / b.size
+    se = float(np.sqrt(var_a + var_b))
+    dof = float((var_a + var_b) ** 2 / (var_a**2 / (a.size - 1) + var_b**2 / (b.size - 1))) if se > 0 else np.inf
+    from scipy.stats import t
+
+    difference = float(b.mean() - a.mean())
+    half = float(t.ppf(0.5 + CONFIDENCE / 2.0, dof)) * se
+    return {
+        **result,
+        "difference": difference,
+        "se": se,
+        "dof": dof,
+        "low": difference - half,
+        "high": difference + half,
+    }
+
+
+def equivalence_verdict(low: float, high: float, limit: float) -> str:
+    """Whether an interval of a lever's bias shows it smaller than what the figures resolve:
+    'within' (the interval inside +-limit), 'beyond' (the interval outside it), 'undecided'."""
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return "undecided"
+    if -limit <= low and high <= limit:
+        return "within"
+    if low > limit or high < -limit:
+        return "beyond"
+    return "undecided"
