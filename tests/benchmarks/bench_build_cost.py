@@ -6,7 +6,9 @@ stage, against the one-seed build before issue 15 (5.28e9 particle-steps: 1.37e9
         [--throughput PARTICLE_STEPS_PER_S]
 
 Reads every sample.json and meta.json of the build (the ones the report's cost table reads) and
-prints particle-steps per stage, the ratio to the one-seed build, and the CPU time this host
+prints particle-steps per stage, the ratio to the one-seed build, the floor that no deposition route
+serving every width from one packing per seed and particle size goes below (dem_cost.cost_floor: the
+calibration and wall runs as built, the widest deposits), and the CPU time this host
 would need at its measured YADE throughput (--throughput, e.g. from
 `/usr/bin/python3 tests/benchmarks/bench_dem.py`; default: the build's own median).
 """
@@ -19,7 +21,7 @@ from pathlib import Path
 
 import yaml
 
-from narrowbackfill.runs.dem_cost import ONE_SEED_BUILD, cost_rows, yade_throughput
+from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, ONE_SEED_BUILD, cost_floor, cost_rows, yade_throughput
 from narrowbackfill.workflow import contracts, scenes
 
 REPO = Path(__file__).resolve().parents[2]
@@ -76,7 +78,14 @@ def main():
     print(
         f"throughput {throughput:.3g} particle-steps/s per core "
         f"({'given' if args.throughput else 'median of the build'}); "
-        f"the target of issue 15: at most 1.2 x the one-seed build's {ONE_SEED_BUILD['total']:.3g}"
+        f"the target of issue 15: at most {COST_TARGET_RATIO:g} x the one-seed build's {ONE_SEED_BUILD['total']:.3g}"
+    )
+    floor = cost_floor(samples, table)
+    print(
+        f"floor of any one-packing-per-seed deposition route (every narrower fill free; the calibration and the "
+        f"wall runs as built, the {floor['deposits']} widest deposits of each seed and particle size, "
+        f"{floor['deposition_particle_steps']:.3g}): {floor['particle_steps']:.3g} particle-steps, "
+        f"{floor['ratio_to_one_seed_build']:.2f} x the one-seed build"
     )
 
 

@@ -73,3 +73,32 @@ def test_the_hosts_throughput_is_the_median_of_the_motions_and_the_tests():
     tests = [{"timing": {"particle_steps_per_s": 2e6}}, {"timing": {"particle_steps_per_s": None}}]
     assert yade_throughput(walls, tests) == pytest.approx(2e6)
     assert yade_throughput([], []) is None
+
+
+def test_the_cost_floor_keeps_only_the_widest_deposit_of_each_seed_and_particle_size():
+    def deposit(seed, b_m, radius_min_m, scale):
+        return {
+            **SAMPLE,
+            "seed": seed,
+            "b_m": b_m,
+            "radius_min_m": radius_min_m,
+            "radius_max_m": 2 * radius_min_m,
+            "steps": 160 * scale,
+        }
+
+    samples = [
+        deposit(1, 8.0, 0.045, 4),
+        deposit(1, 2.0, 0.045, 1),
+        deposit(1, 1.0, 0.023, 2),  # other radii: a packing of its own
+        deposit(2, 8.0, 0.045, 3),
+        deposit(2, 5.0, 0.045, 1),
+    ]
+    wall = {"n_particles": 1000, "steps": {"total": 1_000_000}, "timing": {"wall_clock_s": 10.0}}
+    table = dem_cost.cost_rows(samples, [wall], [])
+    kept = dem_cost.unavoidable_deposits(samples)
+    assert sorted((s["seed"], s["b_m"]) for s in kept) == [(1, 1.0), (1, 8.0), (2, 8.0)]
+    floor = dem_cost.cost_floor(samples, table)
+    one = dem_cost.deposit_particle_steps(SAMPLE)
+    assert floor["deposition_particle_steps"] == pytest.approx((4 + 2 + 3) * one)
+    assert floor["particle_steps"] == pytest.approx(1e9 + 9 * one)
+    assert floor["ratio_to_one_seed_build"] == pytest.approx(floor["particle_steps"] / dem_cost.ONE_SEED_BUILD["total"])

@@ -12,7 +12,7 @@ import yaml
 from narrowbackfill.io import write_text
 from narrowbackfill.reporting import report
 from narrowbackfill.reporting.build_clock import build_clock
-from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, cost_rows, yade_throughput
+from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, cost_floor, cost_rows, yade_throughput
 from narrowbackfill.workflow.contracts import YADE_RULES
 from narrowbackfill.workflow.figures import registry as figure_registry
 
@@ -142,6 +142,7 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     study=study,
     dem_cost=dem_cost,
     cost_target_ratio=COST_TARGET_RATIO,
+    cost_floor=cost_floor(list(samples.values()), dem_cost),
     throughput=yade_throughput(records["wall_metas"], records["biaxial_metas"]),
     build=build_clock(runtimes, YADE_RULES),
     calibration=calibration_table,

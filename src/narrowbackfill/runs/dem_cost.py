@@ -88,6 +88,36 @@ def cost_rows(
     return frame
 
 
+def unavoidable_deposits(samples: list[dict]) -> list[dict]:
+    """The deposits no route that serves every width from one packing can spare: per seed and
+    particle size (the radii), the widest. Fills cut from it (sample.json's cut_from) or tiled
+    from a periodic packing still settle against their new walls, so the least such a route costs
+    is these deposits alone."""
+    widest: dict[tuple, dict] = {}
+    for sample in samples:
+        key = (sample["seed"], sample["radius_min_m"], sample["radius_max_m"])
+        if key not in widest or sample["b_m"] > widest[key]["b_m"]:
+            widest[key] = sample
+    return list(widest.values())
+
+
+def cost_floor(samples: list[dict], table: pd.DataFrame) -> dict:
+    """The build's particle-steps if every narrower fill of a seed and particle size came free:
+    the calibration and the wall runs as built (cost_rows' table) and the unavoidable deposits,
+    with its ratio to ONE_SEED_BUILD. Below this no deposition route goes without fewer seeds,
+    scenes, stops or calibration tests."""
+    stages = table.set_index("stage")["particle_steps"]
+    kept = unavoidable_deposits(samples)
+    deposition = sum(map(deposit_particle_steps, kept))
+    total = float(stages["total"] - stages["deposition"] + deposition)
+    return {
+        "deposits": len(kept),
+        "deposition_particle_steps": float(deposition),
+        "particle_steps": total,
+        "ratio_to_one_seed_build": total / ONE_SEED_BUILD["total"],
+    }
+
+
 def yade_throughput(wall_runs: list[dict], biaxial_tests: list[dict]) -> float | None:
     """Median particle-steps per second of one YADE process over the wall runs' moving phase and
     the biaxial tests: the host's rate as the build measured it (None without records). Jobs ran
