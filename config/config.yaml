@@ -201,9 +201,12 @@ slip:
 # strain). check_mu_s: the mu_s of the paper's q/p' = 0.588 (Table 1).
 calibration:
   basis: peak
-  # 0 (frictionless discs) keeps phi = 20 deg inside the reachable range; 3.0 reaches about
-  # 38 deg (Figure 4 declares 36; at mu_s = 10 the discs reach about 40 deg, BIAXIAL.md).
-  mu_s: [0.0, 0.1, 0.3, 0.6, 1.0, 1.5, 3.0]
+  # 0.1 reaches about 15 deg, below the scenes' lowest 20; 3.0 about 38 deg (Figure 4 declares
+  # 36; at mu_s = 10 the discs reach about 40 deg, BIAXIAL.md). Not 0 (issue 15, BIAXIAL.md
+  # "Economy"): the frictionless tests (6.5 deg) were 17.5 % of the tests' particle-steps and
+  # only bend the interpolant below mu_s 0.3: phi = 20 deg takes mu_s 0.213 instead of 0.208
+  # (+0.17 deg, 0.31 standard errors, by the full table), every other scene's mu_s unchanged.
+  mu_s: [0.1, 0.3, 0.6, 1.0, 1.5, 3.0]
   # The mean stress of the sliding wedge at the active state (about 30-90 kPa at H = 8.5 m);
   # the peak phi rises with the pressure of the isotropic compression (denser samples: 1-2 deg
   # from 20 to 80 kPa, BIAXIAL.md "Pressure"), so the calibration spans the fill's range
