@@ -150,8 +150,10 @@ dem:
       damping: 0.7
       dt_safety: 0.8
       tolerance: 1.0e-3
-      # Every width deposited on its own: fills cut from the widest deposit cost 0.3 x a deposit but
-      # moved E_h and h0/H by more than the figures resolve at b = 2-3 m (README "Levers of the
+      # Every width deposited on its own: fills cut from the widest deposit cost 0.28 x the deposits
+      # they replace, but over the nine scenes of b = 2-7 m their K0 is lower (0.93 against
+      # 0.95-0.98), their wall friction at the paper's stop 1.6 deg higher, and E_h at it 3.5 % lower,
+      # with no verdict within the figures' resolution at three seeds (README "Levers of the
       # ensemble build").
       deposit_cut: false
       # The layers before the last two settle to 1e-2 only (the last two bring the whole column

@@ -43,6 +43,7 @@ QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute,
     "theta_deg": ("theta (deg)", ("absolute", FIGURES_THETA_DEG)),
     "delta_mobilised_deg": ("delta (deg)", None),
     "porosity": ("porosity", None),
+    "K0": ("K0", None),
 }
 
 
@@ -178,7 +179,7 @@ def main():
                 cells.append("")
                 continue
             a, b, difference, floor, score = row[label]
-            digits = 3 if label in ("h0/H", "porosity") else 1
+            digits = 3 if label in ("h0/H", "porosity", "K0") else 1
             cells.append(f"{a:.{digits}f} -> {b:.{digits}f} ({score:.1f})" if math.isfinite(difference) else "n/a")
         print(f"| {row['scene']} | {row['stop']} | " + " | ".join(cells) + f" | {'yes' if row['agrees'] else 'no'} |")
     agreeing = sum(row["agrees"] for row in rows)
@@ -204,7 +205,7 @@ def main():
         def unit(value, row=row):
             if row["relative"]:
                 return f"{100 * value:+.1f} %"
-            return f"{value:+.4f}" if row["label"] in ("h0/H", "porosity") else f"{value:+.2f}"
+            return f"{value:+.4f}" if row["label"] in ("h0/H", "porosity", "K0") else f"{value:+.2f}"
 
         limit = (
             ""
