@@ -60,3 +60,20 @@ def test_ticks_outside_the_view_limits_and_hidden_panels_are_not_drawn_text():
     axes[1].set_title("a title that runs on over the hidden panel beside it and beyond")
     assert plotting.layout_problems(fig) == []
     plt.close(fig)
+
+
+@pytest.mark.parametrize("kind", ["marker", "scatter"])
+def test_a_legend_over_a_data_point_is_found_but_not_over_a_bare_line(kind):
+    fig, ax = plt.subplots(figsize=(3, 3))
+    ax.plot([0, 1], [0, 1], label="line")
+    if kind == "marker":
+        ax.plot([0.1, 0.9], [0.9, 0.1], "ko", mfc="none", label="points")
+    else:
+        ax.scatter([0.1, 0.9], [0.9, 0.1], label="points")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.legend(loc="upper left")
+    assert "axes 0: the legend hides a data point" in plotting.layout_problems(fig)
+    ax.legend(loc="center")  # over the bare line only
+    assert plotting.layout_problems(fig) == []
+    plt.close(fig)

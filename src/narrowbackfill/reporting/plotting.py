@@ -51,8 +51,9 @@ def layout_problems(fig) -> list[str]:
     """What makes a figure hard to read at the size the report shows it, found from the drawn
     extents (matplotlib's tight bounding boxes): a label of an axes (its texts and annotations)
     that straddles the axes' frame (half inside, half out: cut by the spine), a legend over the
-    axes' tick labels, a label over an arrow that is not its own, and a text of one panel (tick
-    label, title, axis label) over a text or the frame of another. One line per problem."""
+    axes' tick labels or over a plotted point (a marker, a scatter point: a hidden measurement), a
+    label over an arrow that is not its own, and a text of one panel (tick label, title, axis
+    label) over a text or the frame of another. One line per problem."""
     from matplotlib.patches import FancyArrowPatch
 
     fig.canvas.draw()
@@ -88,8 +89,34 @@ def layout_problems(fig) -> list[str]:
                 if box is not None and tick_box is not None and box.overlaps(tick_box):
                     problems.append(f"axes {index}: the legend lies over the tick label {label.get_text()!r}")
                     break
+            if box is not None and _points_under(ax, box):
+                problems.append(f"axes {index}: the legend hides a data point")
     problems += _panels_overlap(fig.axes, extent)
     return sorted(set(problems))
+
+
+def _points_under(ax, box) -> bool:
+    """Whether a plotted point (a line's marker, a scatter's point) of the axes lies inside a
+    box in display coordinates: a legend over it hides a measurement. Lines without markers and
+    filled bands may pass under a legend."""
+    import numpy as np
+    from matplotlib.collections import PathCollection
+
+    shown = []
+    for line in ax.get_lines():
+        if line.get_visible() and line.get_marker() not in (None, "None", "", " "):
+            data = np.column_stack([line.get_xdata(orig=False), line.get_ydata(orig=False)]).astype(float)
+            shown.append(line.get_transform().transform(data))
+    for collection in ax.collections:
+        offsets = np.asarray(collection.get_offsets(), dtype=float)
+        if isinstance(collection, PathCollection) and collection.get_visible() and offsets.ndim == 2 and len(offsets):
+            shown.append(collection.get_offset_transform().transform(offsets))
+    for points in shown:
+        points = points[np.all(np.isfinite(points), axis=1)]
+        inside = (points[:, 0] > box.x0) & (points[:, 0] < box.x1) & (points[:, 1] > box.y0) & (points[:, 1] < box.y1)
+        if inside.any():
+            return True
+    return False
 
 
 def _drawn_tick_labels(ax) -> list:
