@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
 
 import yaml
@@ -57,7 +58,7 @@ def main():
         mu = scene_mu_s(table, phis)
         cells = []
         for phi, m in zip(phis, mu):
-            if m != m:  # nan: the smaller grid does not reach this phi
+            if math.isnan(m):  # the smaller grid does not reach this phi
                 cells.append(f"{phi:g} deg: out of reach")
                 continue
             moved = cal.phi_for_mu(full_table, m) - phi

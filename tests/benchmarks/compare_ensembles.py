@@ -19,6 +19,7 @@ FIGURES_H0 of h0/H, FIGURES_THETA_DEG of theta), the study's rule for the figure
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 from pathlib import Path
 
@@ -45,6 +46,8 @@ QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute,
     "porosity": ("porosity", None),
     "K0": ("K0", None),
 }
+# Labels printed with more digits: dimensionless quantities of order 0.1-1.
+FINE = ("h0/H", "porosity", "K0")
 
 
 def compare(reference: pd.DataFrame, other: pd.DataFrame, scenes, stops) -> list[dict]:
@@ -156,6 +159,13 @@ def pooled(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops) -> lis
     return rows
 
 
+def pooled_cell(row: dict, value: float) -> str:
+    """A pooled bias or interval end: in percent when relative, else in the quantity's unit."""
+    if row["relative"]:
+        return f"{100 * value:+.1f} %"
+    return f"{value:+.4f}" if row["label"] in FINE else f"{value:+.2f}"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("reference")
@@ -179,7 +189,7 @@ def main():
                 cells.append("")
                 continue
             a, b, difference, floor, score = row[label]
-            digits = 3 if label in ("h0/H", "porosity", "K0") else 1
+            digits = 3 if label in FINE else 1
             cells.append(f"{a:.{digits}f} -> {b:.{digits}f} ({score:.1f})" if math.isfinite(difference) else "n/a")
         print(f"| {row['scene']} | {row['stop']} | " + " | ".join(cells) + f" | {'yes' if row['agrees'] else 'no'} |")
     agreeing = sum(row["agrees"] for row in rows)
@@ -201,12 +211,7 @@ def main():
     )
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for row in pooled(reference_runs, other_runs, args.stops):
-
-        def unit(value, row=row):
-            if row["relative"]:
-                return f"{100 * value:+.1f} %"
-            return f"{value:+.4f}" if row["label"] in ("h0/H", "porosity", "K0") else f"{value:+.2f}"
-
+        unit = functools.partial(pooled_cell, row)
         limit = (
             ""
             if not math.isfinite(row["limit"])
