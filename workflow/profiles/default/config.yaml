@@ -6,5 +6,13 @@ rerun-incomplete: true
 # Show the command of any shell job in the log (every rule runs a script at present; the
 # figures run papermill from Python).
 printshellcmds: true
-# Stop scheduling new jobs after a failure, so the first error is the one you read.
-keep-going: false
+# After a failed job, go on with every job that does not depend on it. The default build
+# takes hours of DEM work: a cheap failure early on (a figure's layout check, one wall run)
+# would otherwise stop all of it, and the hours it could have run meanwhile would be lost.
+# The build still ends with an error (make report exits non-zero) when any job failed, and
+# the next make report reruns only what failed or did not run.
+keep-going: true
+# Print the log of each failed job (the logs/ file that its rule names) when it fails, so the
+# error is on the screen and not only in one file among hundreds under logs/; with
+# keep-going the build runs on past it, so look for it above the later jobs' lines.
+show-failed-logs: true
