@@ -252,3 +252,73 @@ def test_narrow_fill_may_exceed_full_width_slightly_near_the_transition():
     full = float(classic.full_width(H, 1.0, 18.0, phi, delta).E_h)
     assert E.max() > full
     assert E.max() < 1.01 * full
+
+
+# --- the method with each wall's own friction ------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        dict(STUDY, delta_stable=3.0),
+        dict(STUDY, b=2.0, delta_stable=0.0),
+        dict(STUDY, b=1e-4 * 8.5, delta_stable=10.0),
+        dict(H=4.0, b=1.2, gamma=17.658, phi=37.0, delta=10.0, delta_stable=25.0),
+        dict(STUDY, delta=0.0, delta_stable=15.0),
+        dict(STUDY, q=25.0, delta_stable=7.0),
+        dict(STUDY, b=10.0, delta_stable=1.0),
+    ],
+)
+def test_two_wall_resultant_matches_quadrature_of_its_profile(case):
+    result = analytic.solve_two_walls(**case)
+    H, h = case["H"], float(result.h)
+    pieces = [(0.0, h), (h, H)] if h > 0 else [(0.0, H)]
+    arguments = {key: value for key, value in case.items() if key != "H"}
+
+    def sigma(z):
+        return float(analytic.lateral_stress_two_walls(z, H, **arguments))
+
+    force = sum(quad(sigma, a, c, epsabs=0, epsrel=1e-12, limit=500)[0] for a, c in pieces)
+    moment = sum(quad(lambda z: sigma(z) * (H - z), a, c, epsabs=0, epsrel=1e-12, limit=500)[0] for a, c in pieces)
+    assert float(result.E_h) == pytest.approx(force, rel=1e-9)
+    assert float(result.M) == pytest.approx(moment, rel=1e-9)
+
+
+@given(
+    st.floats(0.5, 10.0),
+    st.floats(5.0, 60.0),
+    st.floats(0.0, 1.0),
+)
+def test_two_walls_with_equal_friction_is_the_paper_method(b, phi, fraction):
+    delta = phi * fraction
+    one = analytic.solve(8.5, b, 18.0, phi, delta)
+    two = analytic.solve_two_walls(8.5, b, 18.0, phi, delta, delta)
+    for a, c in zip(one, two):
+        assert float(c) == pytest.approx(float(a), rel=1e-14, abs=1e-300)
+
+
+def test_less_friction_on_the_stable_wall_arches_less_and_pushes_more():
+    values = [float(analytic.solve_two_walls(8.5, 3.0, 18.0, 30.0, 20.0, d).E_h) for d in (0.0, 5.0, 10.0, 20.0, 30.0)]
+    assert all(a > c for a, c in zip(values, values[1:]))
+
+
+def test_the_stable_wall_does_not_touch_a_fully_developed_wedge():
+    # b tan(theta) >= H: no upper rectangle, so the stable wall's friction cannot matter.
+    a = analytic.solve_two_walls(8.5, 8.0, 18.0, 30.0, 20.0, 0.0)
+    c = analytic.solve_two_walls(8.5, 8.0, 18.0, 30.0, 20.0, 30.0)
+    assert float(a.E_h) == float(c.E_h) and float(a.h0) == float(c.h0)
+
+
+def test_two_wall_silo_limit_shares_the_friction_between_the_walls():
+    # b -> 0: sigma_z saturates at gamma b / (K (tan delta + tan delta_stable)).
+    b, delta, stable = 1e-4 * 8.5, 20.0, 5.0
+    result = analytic.solve_two_walls(8.5, b, 18.0, 30.0, delta, stable)
+    silo = 18.0 * b / (np.tan(np.radians(delta)) + np.tan(np.radians(stable)))
+    assert float(result.E_h) == pytest.approx(silo * 8.5, rel=1e-3)
+
+
+def test_stable_wall_friction_above_phi_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"delta_stable = 31 is outside the allowed range \[0, phi\] deg"):
+        analytic.solve_two_walls(8.5, 3.0, 18.0, 30.0, 20.0, 31.0)
+    with pytest.raises(ValueError, match="delta_stable = -1"):
+        analytic.solve_two_walls(8.5, 3.0, 18.0, 30.0, 20.0, -1.0)

@@ -9,6 +9,13 @@ throughout, with K of equation 5. E_h and its moment about the heel integrate in
 form over both parts (equations 15-17). A uniform surcharge q on the fill (sigma_z(0) = q)
 extends the paper.
 
+The paper puts one wall friction delta on both walls (2 tan delta in equations 4, 7 and 8). The
+two-wall form (solve_two_walls, lateral_stress_two_walls) gives each wall its own: the upper
+rectangle's layer rubs on the retaining wall (delta) and on the stable wall (delta_stable), so
+its equilibrium carries K (tan delta + tan delta_stable) sigma_z / b; the wedge's layers end on
+the slip plane and touch the retaining wall only, and K is the retaining wall's (equation 5), so
+the wedge keeps delta. At delta_stable = delta it is the paper's method exactly.
+
 Units: H, b, z, h, h0 in m; gamma in kN/m3; q, stresses in kPa; E_h in kN/m; M in kN m/m;
 angles in degrees at the interface, radians inside. Every function broadcasts numpy arrays.
 """
@@ -20,7 +27,7 @@ from typing import NamedTuple
 import numpy as np
 
 from narrowbackfill.theory._special import one_minus_power_over_exponent, phi_functions
-from narrowbackfill.theory.parameters import check_parameters
+from narrowbackfill.theory.parameters import check_parameters, check_range
 
 
 class EarthPressure(NamedTuple):
@@ -69,9 +76,12 @@ def wedge_coefficient(phi_deg, delta_deg) -> np.ndarray:
     return -K * tan_delta * (tan_theta + 2.0 * tan_delta / (root + np.sin(phi)))
 
 
-def arching_decay(K, delta_deg, b) -> np.ndarray:
-    """Rate 2 K tan(delta) / b (1/m) at which arching between two walls b apart relieves sigma_z."""
-    return 2.0 * K * np.tan(np.radians(delta_deg)) / b
+def arching_decay(K, delta_deg, b, delta_stable_deg=None) -> np.ndarray:
+    """Rate K (tan(delta) + tan(delta_stable)) / b (1/m) at which arching between two walls b apart
+    relieves sigma_z; 2 K tan(delta) / b when both walls mobilise delta (delta_stable None)."""
+    tan_delta = np.tan(np.radians(delta_deg))
+    tan_stable = tan_delta if delta_stable_deg is None else np.tan(np.radians(delta_stable_deg))
+    return K * (tan_delta + tan_stable) / b
 
 
 def arching_vertical_stress(z, gamma, q, decay) -> np.ndarray:
@@ -98,19 +108,19 @@ class _State(NamedTuple):
     b0: np.ndarray
     h: np.ndarray  # depth of the upper rectangle (m)
     wedge_height: np.ndarray  # H - h = min(b tan theta, H) (m)
-    decay: np.ndarray  # arching rate 2 K tan(delta) / b (1/m)
+    decay: np.ndarray  # arching rate K (tan(delta) + tan(delta_stable)) / b (1/m)
     sigma_z_h: np.ndarray  # vertical stress at z = h (kPa)
     upper_integral: np.ndarray  # integral of sigma_z over the upper rectangle (kN/m)
     upper_moment_about_h: np.ndarray  # its moment about z = h (kN m/m)
 
 
-def _state(H, b, gamma, phi, delta, q) -> _State:
+def _state(H, b, gamma, phi, delta, q, delta_stable=None) -> _State:
     K = lateral_coefficient(phi, delta)
     theta_deg = slip_angle_deg(phi)
     b0 = wedge_coefficient(phi, delta)
     wedge_height = np.minimum(b * np.tan(np.radians(theta_deg)), H)
     h = H - wedge_height
-    decay = arching_decay(K, delta, b)
+    decay = arching_decay(K, delta, b, delta_stable)
     sigma_z_h, integral, moment = arching_integrals(h, gamma, q, decay)
     return _State(K, theta_deg, b0, h, wedge_height, decay, sigma_z_h, integral, moment)
 
@@ -124,7 +134,23 @@ def solve(H, b, gamma, phi, delta, q=0.0) -> EarthPressure:
     by b0 + 1, which vanishes inside the valid domain.
     """
     H, b, gamma, phi, delta, q = check_parameters(H, b, gamma, phi, delta, q)
-    s = _state(H, b, gamma, phi, delta, q)
+    return _resultant(H, gamma, _state(H, b, gamma, phi, delta, q))
+
+
+def solve_two_walls(H, b, gamma, phi, delta, delta_stable, q=0.0) -> EarthPressure:
+    """The method with each wall's own friction: delta on the retaining wall, delta_stable
+    (deg, 0 <= delta_stable <= phi) on the stable wall; solve() is its case delta_stable = delta."""
+    H, b, gamma, phi, delta, q, delta_stable = _check_two_walls(H, b, gamma, phi, delta, q, delta_stable)
+    return _resultant(H, gamma, _state(H, b, gamma, phi, delta, q, delta_stable))
+
+
+def _check_two_walls(H, b, gamma, phi, delta, q, delta_stable):
+    H, b, gamma, phi, delta, q = check_parameters(H, b, gamma, phi, delta, q)
+    delta_stable = check_range("delta_stable", delta_stable, phi=phi)
+    return (*np.broadcast_arrays(H, b, gamma, phi, delta, q, delta_stable),)
+
+
+def _resultant(H, gamma, s: _State) -> EarthPressure:
     upper_force = s.K * s.upper_integral
     upper_moment = s.wedge_height * upper_force + s.K * s.upper_moment_about_h
     p = -s.b0
@@ -146,10 +172,13 @@ def vertical_stress(z, H, b, gamma, phi, delta, q=0.0) -> np.ndarray:
     it vanishes at the heel like r^p.
     """
     H, b, gamma, phi, delta, q = check_parameters(H, b, gamma, phi, delta, q)
+    return _vertical_stress(z, H, gamma, q, _state(H, b, gamma, phi, delta, q))
+
+
+def _vertical_stress(z, H, gamma, q, s: _State) -> np.ndarray:
     z = np.asarray(z, dtype=float)
     if np.any((z < 0) | (z > H) | np.isnan(z)):
         raise ValueError("z must lie on the wall, 0 <= z <= H (m)")
-    s = _state(H, b, gamma, phi, delta, q)
     upper = arching_vertical_stress(np.minimum(z, s.h), gamma, q, s.decay)
     p = -s.b0
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -165,3 +194,10 @@ def vertical_stress(z, H, b, gamma, phi, delta, q=0.0) -> np.ndarray:
 def lateral_stress(z, H, b, gamma, phi, delta, q=0.0) -> np.ndarray:
     """sigma_x(z) = K sigma_z(z) in kPa on the retaining wall (equations 10 and 14)."""
     return lateral_coefficient(phi, delta) * vertical_stress(z, H, b, gamma, phi, delta, q)
+
+
+def lateral_stress_two_walls(z, H, b, gamma, phi, delta, delta_stable, q=0.0) -> np.ndarray:
+    """sigma_x(z) in kPa on the retaining wall of the two-wall method (solve_two_walls)."""
+    H, b, gamma, phi, delta, q, delta_stable = _check_two_walls(H, b, gamma, phi, delta, q, delta_stable)
+    s = _state(H, b, gamma, phi, delta, q, delta_stable)
+    return s.K * _vertical_stress(z, H, gamma, q, s)

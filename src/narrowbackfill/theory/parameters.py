@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-# name: (lower, upper, lower_open, upper_open, unit). delta's upper bound (None) is phi:
+# name: (lower, upper, lower_open, upper_open, unit). A wall friction's upper bound (None) is phi:
 # beyond it equation 5 has no real root (the Mohr circle cannot reach the wall's obliquity).
 RANGES = {
     "H": (0.0, np.inf, True, True, "m"),
@@ -15,6 +15,7 @@ RANGES = {
     "gamma": (0.0, np.inf, True, True, "kN/m3"),
     "phi": (0.0, 90.0, True, True, "deg"),
     "delta": (0.0, None, False, False, "deg"),
+    "delta_stable": (0.0, None, False, False, "deg"),
     "q": (0.0, np.inf, False, True, "kPa"),
 }
 
