@@ -8,6 +8,10 @@ SHELL := /bin/bash
 VENV := .venv
 PYTHON := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+# The calculator's command (pyproject.toml's [project.scripts]), written by make setup.
+CONSOLE_SCRIPT := $(VENV)/bin/narrowbackfill
+# The published values make check compares with, e.g. make check PAPER=my-copy.yaml
+PAPER ?= config/paper.yaml
 DEBIAN_PINS := $(shell sed -n 's/^\# debian: //p' environment.lock)
 DEBIAN_TEST_PACKAGES := $(shell sed -n 's/^\# debian-test: //p' environment.lock)
 DEBIAN_SLURM_PACKAGES := $(shell sed -n 's/^\# debian-slurm: //p' environment.lock)
@@ -42,7 +46,14 @@ format: setup
 	$(VENV)/bin/ruff format .
 	$(VENV)/bin/snakefmt .
 
-setup: debian-packages $(STAMP)
+setup: debian-packages $(STAMP) $(CONSOLE_SCRIPT)
+
+# The analytical regression checks of $(PAPER) (Table 2, Figure 14, the limits) in about a second,
+# without YADE or Snakemake; a failed strict check fails it. It needs only the Python environment,
+# not setup's Debian packages (YADE). The DEM checks stay in make report.
+.PHONY: check
+check: $(CONSOLE_SCRIPT)
+	$(CONSOLE_SCRIPT) check --paper $(PAPER)
 
 # Installs the pinned Debian packages only when a pin is not already satisfied, so a
 # set-up that is already done costs one dpkg query per package.
@@ -80,6 +91,14 @@ $(STAMP): environment.lock pyproject.toml
 	@# The package is used in place from src/ (a .pth file): no build step, nothing unpinned fetched.
 	$(PYTHON) -c 'import pathlib, sysconfig; pathlib.Path(sysconfig.get_paths()["purelib"], "narrowbackfill.pth").write_text(str(pathlib.Path("src").resolve()) + "\n")'
 	@touch $@
+
+# pip writes a console script when it installs a package; this one is used in place (the .pth
+# file above), so the wrapper pip would write is written here: no build, no network, the same
+# content every time. A changed Makefile rewrites it.
+$(CONSOLE_SCRIPT): $(STAMP) Makefile
+	@printf '#!%s\n# narrowbackfill.cli:main (pyproject.toml [project.scripts]), written by make setup\nimport sys\n\nfrom narrowbackfill.cli import main\n\nsys.exit(main())\n' \
+	  "$(abspath $(PYTHON))" > $@.part
+	@chmod +x $@.part && mv $@.part $@
 
 # The SLURM test (issue 8, a few minutes): a one-node cluster on loopback runs a smoke build
 # through workflow/profiles/slurm and compares it with a local run (tests/slurm/). It needs

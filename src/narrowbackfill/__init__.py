@@ -4,4 +4,4 @@ Kept import-light: the DEM helpers in narrowbackfill.dem are imported by scripts
 Debian's python3 next to YADE, where only numpy is available.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
