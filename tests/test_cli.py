@@ -70,6 +70,12 @@ def test_undefined_fields_are_null_in_json(capsys):
     assert output["theta_deg"] is None and output["b0"] is None
 
 
+def test_an_infinite_width_is_strict_json(capsys):
+    assert main(["solve", "--H", "8.5", "--b", "inf", "--gamma", "18", "--phi", "30", "--delta", "20", "--json"]) == 0
+    output = json.loads(capsys.readouterr().out, parse_constant=pytest.fail)
+    assert output["b_m"] == "inf" and output["h_m"] == 0.0
+
+
 def test_undefined_fields_are_empty_in_csv(capsys):
     assert main(ARGS + ["--method", "arching", "--csv"]) == 0
     (row,) = read_csv(capsys.readouterr().out)

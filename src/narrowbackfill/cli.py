@@ -332,8 +332,19 @@ def format_csv(rows: list[dict]) -> str:
     return buffer.getvalue()
 
 
+def _strict_json(value):
+    """JSON has no infinity (b = inf is a backfill without a stable face): written as the string "inf"."""
+    if isinstance(value, dict):
+        return {key: _strict_json(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_strict_json(item) for item in value]
+    if isinstance(value, float) and math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return value
+
+
 def format_json(rows: list[dict], one_object: bool) -> str:
-    return json.dumps(rows[0] if one_object else rows) + "\n"
+    return json.dumps(_strict_json(rows[0] if one_object else rows), allow_nan=False) + "\n"
 
 
 def _number_text(value) -> str:
