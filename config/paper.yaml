@@ -84,16 +84,34 @@ checks:
      parameters: {H: 8.5, phi: 30.0, delta: 20.0}, published: 5.889, tolerance: 0.02,
      strict: false, source: "Section 3 (the wall friction behind this value is not stated)"}
 
-# Published values the DEM stages are compared with (reported, not strict: the DEM of this
-# project is a different code, 2-D discs at other fidelities).
+# Published values and claims the DEM stages are compared with (reported, not strict: the DEM of
+# this project is a different code, 2-D discs at other fidelities).
+#
+# The decision rule, fixed before the runs (src/narrowbackfill/runs/decision.py): a DEM check
+# "agrees" when the 90 % interval of its estimate lies inside claim +- margin (two one-sided
+# tests), "differs" when the 95 % interval lies beyond the margin, and is "undecided" otherwise;
+# only "agrees" passes. Each margin is what the figures resolve and what a design engineer would
+# notice, about 5 % of a design force or moment:
+# - E_h_ratio 0.05: the DEM's E_h within 5 % of the method's. 5 % is what the fidelity study's
+#   figures resolve (study.statistics.FIGURES_FRAC) and less than the spread of the classic
+#   theories at these widths (Rankine to Coulomb is about 10 %).
+# - h0_over_H 0.02: a shift of 0.02 H moves the overturning moment by 0.02 / 0.38, about 5 %,
+#   the same share as the force's margin (Table 2 prints h0/H to 0.01).
+# - theta_deg 3.0: the slip-surface figures resolve a few degrees (the band's half-width at the
+#   default radii); 3 deg moves the wedge's top width by about 10 % at theta = 60 deg.
+# - theta_width_change_deg 3.0: "independent of b" means theta changes by less than the angle's
+#   own margin over the widths of Figure 5.
+# - q_over_p 0.02: 0.02 in sin(phi) is 1.4 deg of phi at 36 deg, about 5 % in K_a.
+# Directional claims (E_h rises with b; h0/H above 1/3) are decided by their one-sided bound with
+# margin 0: the paper states a direction, not a size. The report counts the checks and also gives
+# each one's Holm-corrected verdict over the family of DEM checks.
 dem_checks:
-  biaxial_q_over_p: {mu_s: 1.5, published: 0.588, tolerance: 0.03,
+  margins: {E_h_ratio: 0.05, h0_over_H: 0.02, theta_deg: 3.0, theta_width_change_deg: 3.0, q_over_p: 0.02}
+  biaxial_q_over_p: {mu_s: 1.5, published: 0.588,
                      source: "Section 2.3, equation 2: q/p' = sin(phi) = 0.588 at mu_s = 1.5"}
-  slip_angle_tolerance_deg: 3.0
-  # The paper calls its method close to the DEM without a number: the DEM's E_h within 15 % of
-  # the method's and h0/H within 0.03 are this project's reading, checked on the seed ensemble's
-  # 95 % interval at both stops.
-  method_against_dem: {stops: [paper, plateau], E_h_ratio_tolerance: 0.15, h0_over_H_tolerance: 0.03}
+  # The paper calls its method close to the DEM without a number: the margins above decide it,
+  # at both stops, for the method as published and with each wall's mobilised friction.
+  method_against_dem: {stops: [paper, plateau]}
 
 # The DEM model as the paper describes it (section 2, Table 1), for the report's list of what
 # this reproduction does differently. Not compared numerically: the report sets each beside

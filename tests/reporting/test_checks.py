@@ -60,26 +60,3 @@ def test_minimum_widths_of_section_3():
     assert reproduce(by_name["Section 3: minimum width for a full Coulomb wedge (m)"]) == pytest.approx(
         5.7368, abs=1e-4
     )
-
-
-def test_a_dem_slip_check_without_any_surface_reports_no_number():
-    import pandas as pd
-
-    from narrowbackfill.reporting.checks import slip_checks
-
-    row = {
-        "scene": "b6",
-        "stop": "plateau",
-        "b_m": 6.0,
-        "n_seeds": 3,
-        "n_surface": 0,
-        "n_band": 0,
-        "theta_deg_n": 0,
-        "theta_deg_mean": float("nan"),
-        "theta_deg_low": float("nan"),
-        "theta_deg_high": float("nan"),
-        "theta_deg_se": float("nan"),
-    }
-    (check,) = slip_checks(pd.DataFrame([row]), {"b6": 30.0}, ["b6"], 3.0)
-    assert "0 surface(s), 0 diffuse band(s), 3 neither, of 3 seeds" in check["check"]
-    assert check["reproduced"] != check["reproduced"] and not check["passed"] and check["verdict"] == "no value"

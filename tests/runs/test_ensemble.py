@@ -6,7 +6,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from narrowbackfill.reporting import checks
 from narrowbackfill.runs import ensemble
 
 
@@ -52,6 +51,7 @@ def summary(seeds=(1, 2, 3)):
                         "E_relaxed_kN_per_m": 100.0 + 10 * seed + b,
                         "h0_over_H_relaxed": 0.40 + 0.01 * seed,
                         "mobilised_friction_retaining": math.tan(math.radians(20.0 + seed)),
+                        "mobilised_friction_stable": math.tan(math.radians(2.0 * seed)),
                         "plateau_onset_m": 0.01 * seed if stop == "plateau" else float("nan"),
                         "plateau_reached": stop == "plateau",
                         "E_end_of_motion_kN_per_m": 90.0,
@@ -117,58 +117,10 @@ def test_profile_ensemble_averages_each_zone_over_the_seeds():
     assert table["sigma_x_kPa_se"].tolist() == pytest.approx([0.5, 0.5, 0.5])
 
 
-def test_an_ensemble_check_decides_on_the_interval():
-    near = checks.ensemble_check("near", {"mean": 61.0, "low": 59.0, "high": 63.0, "n": 3}, 60.0, 3.0, "s")
-    assert near["passed"] and near["verdict"] == "consistent"
-    off = checks.ensemble_check("off", {"mean": 70.0, "low": 68.0, "high": 72.0, "n": 3}, 60.0, 3.0, "s")
-    assert not off["passed"] and off["verdict"] == "excludes"
-    # biased beyond the claim but within the tolerance: passes, and says the interval excludes the claim
-    close = checks.ensemble_check("close", {"mean": 62.0, "low": 61.0, "high": 63.0, "n": 3}, 60.0, 3.0, "s")
-    assert close["passed"] and close["verdict"] == "excludes"
-    one = checks.ensemble_check("one", {"mean": 61.0, "low": math.nan, "high": math.nan, "n": 1}, 60.0, 3.0, "s")
-    assert one["passed"] and one["verdict"] == "undecided"
-    missing = checks.ensemble_check(
-        "none", {"mean": math.nan, "low": math.nan, "high": math.nan, "n": 0}, 60.0, 3.0, "s"
-    )
-    assert not missing["passed"] and missing["verdict"] == "no value"
-    assert set(near) == set(checks.COLUMNS)
-
-
-def test_slip_checks_on_the_ensemble_and_the_slope_against_the_width():
-    table = ensemble.scene_ensemble(summary(), slips())
-    rows = checks.slip_checks(table, {"b2": 30.0, "b4": 30.0}, ["b2", "b4"], 3.0)
-    names = [row["check"] for row in rows]
-    assert any(
-        "b2 at the plateau stop" in name and "1 surface(s), 1 diffuse band(s), 1 neither, of 3 seeds" in name
-        for name in names
-    )
-    theta = next(row for row in rows if row["scene"] == "b2" and row["stop"] == "plateau")
-    assert theta["published"] == 60.0 and theta["reproduced"] == pytest.approx(62.0) and theta["n"] == 2
-    assert theta["claim"] == "slip_angle"
-    # two widths are too few for a slope: none is reported
-    assert not any(row["claim"] == "slip_angle_width" for row in rows)
-
-
-def test_the_width_slope_of_theta_is_found_with_its_interval():
-    rows = []
-    for b, theta in ((2.0, 60.0), (4.0, 62.0), (6.0, 64.0), (8.0, 66.0)):
-        rows.append(
-            {
-                "scene": f"b{b:g}",
-                "stop": "plateau",
-                "b_m": b,
-                "n_seeds": 3,
-                "n_surface": 3,
-                "n_band": 0,
-                "theta_deg_mean": theta,
-                "theta_deg_se": 0.5,
-                "theta_deg_n": 3,
-                "theta_deg_low": theta - 2,
-                "theta_deg_high": theta + 2,
-            }
-        )
-    table = pd.DataFrame(rows)
-    result = checks.slip_checks(table, {row["scene"]: 30.0 for row in rows}, table["scene"], 3.0)
-    slope = next(row for row in result if row["claim"] == "slip_angle_width")
-    assert slope["reproduced"] == pytest.approx(6.0)  # 1 deg/m over 6 m
-    assert slope["verdict"] == "excludes" and not slope["passed"]
+def test_the_run_table_gives_each_run_its_slip_angle_and_both_walls_friction():
+    runs = ensemble.run_table(summary(), slips())
+    assert list(runs.columns) == list(ensemble.RUN_TABLE_COLUMNS) and len(runs) == 12
+    first = runs[(runs["scene"] == "b2") & (runs["stop"] == "plateau")].set_index("seed")
+    assert first["theta_kind"].tolist() == ["surface", "band", "none"]
+    assert first.loc[2, "theta_deg"] == 64.0 and math.isnan(first.loc[3, "theta_deg"])
+    assert first["delta_stable_deg"].tolist() == pytest.approx([2.0, 4.0, 6.0])

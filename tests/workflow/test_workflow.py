@@ -292,6 +292,20 @@ def test_slip_surfaces_of_the_smoke_runs_are_reported(built):
     assert checks["check"].str.contains("Biaxial q/p' at the peak, mu_s = 1.5").any()
 
 
+def test_every_dem_check_has_a_verdict_and_passes_only_when_it_agrees(built):
+    checks = pd.read_csv(built / "results/checks.csv")
+    dem = checks[checks["claim"].notna()]
+    assert len(dem) > 20 and set(dem["verdict"]) <= {"agrees", "differs", "undecided"}
+    assert (dem["passed"] == (dem["verdict"] == "agrees")).all()
+    assert dem["margin"].notna().all() and {"interval90_low", "seeds_needed", "p_agrees_holm"} <= set(dem.columns)
+    # both methods against the DEM, and the paper's conclusions
+    assert {"method_E_h", "method_two_walls_E_h", "width_trend", "h0_above_third"} <= set(dem["claim"])
+    runs = pd.read_csv(built / "results/dem/smoke/runs.csv")
+    assert {"theta_deg", "theta_kind", "delta_stable_deg"} <= set(runs.columns)
+    html = (built / "results/report/index.html").read_text()
+    assert re.search(r"The \d+ DEM checks are decided by the rule of", html)
+
+
 def test_snakemake_report_collects_every_figure(built):
     snakemake(built, *SMOKE, "--report", "snakemake-report.html")
     html = (built / "snakemake-report.html").read_text()

@@ -5,8 +5,8 @@ rule checks:
     input:
         paper="config/paper.yaml",
         solver=SOLVER_SOURCES,
-        code=["src/narrowbackfill/reporting/checks.py", "src/narrowbackfill/runs/ensemble.py"],
-        ensemble=contracts.ENSEMBLE.format(fidelity=FIDELITY),
+        code=["src/narrowbackfill/reporting/checks.py", "src/narrowbackfill/runs/decision.py"],
+        runs=contracts.RUN_TABLE.format(fidelity=FIDELITY),
         angles=contracts.SCENE_ANGLES.format(fidelity=FIDELITY),
         calibration=contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY),
     output:

@@ -81,6 +81,7 @@ rule dem_ensemble:
     output:
         scenes="results/dem/{fidelity}/ensemble.csv",
         profiles="results/dem/{fidelity}/ensemble_profiles.csv",
+        runs="results/dem/{fidelity}/runs.csv",
     log:
         "logs/dem/{fidelity}/ensemble.log",
     benchmark:

@@ -6,26 +6,30 @@ import pandas as pd
 import yaml
 
 from narrowbackfill.io import write_csv
-from narrowbackfill.reporting.checks import COLUMNS, calibration_check, method_checks, run_checks, slip_checks
+from narrowbackfill.reporting.checks import (
+    COLUMNS,
+    calibration_check,
+    conclusion_checks,
+    decide_family,
+    method_checks,
+    run_checks,
+    slip_checks,
+)
 
 with open(snakemake.input.paper) as stream:
     paper = yaml.safe_load(stream)
 checks, dem_checks = paper["checks"], paper["dem_checks"]
+margins = dem_checks["margins"]
 angles = pd.read_csv(snakemake.input.angles)
 scene_phi = {row.scene: (None if pd.isna(row.phi_deg) else row.phi_deg) for row in angles.itertuples()}
-ensemble = pd.read_csv(snakemake.input.ensemble)
-rows = run_checks(checks) + [
-    calibration_check(pd.read_csv(snakemake.input.calibration), dem_checks["biaxial_q_over_p"])
-]
-rows += slip_checks(ensemble, scene_phi, snakemake.params.width_scenes, dem_checks["slip_angle_tolerance_deg"])
-method = dem_checks["method_against_dem"]
-for stop in method["stops"]:
-    rows += method_checks(
-        ensemble,
-        scene_phi,
-        snakemake.params.width_scenes,
-        stop,
-        method["E_h_ratio_tolerance"],
-        method["h0_over_H_tolerance"],
-    )
-write_csv(pd.DataFrame(rows, columns=COLUMNS), snakemake.output[0])
+scene_phi_se = dict(zip(angles["scene"], angles["phi_se_deg"]))
+runs = pd.read_csv(snakemake.input.runs)
+width_scenes = snakemake.params.width_scenes
+stops = dem_checks["method_against_dem"]["stops"]
+calibration = pd.read_csv(snakemake.input.calibration)
+rows = run_checks(checks) + [calibration_check(calibration, dem_checks["biaxial_q_over_p"], margins["q_over_p"])]
+rows += slip_checks(runs, scene_phi, width_scenes, margins["theta_deg"], margins["theta_width_change_deg"])
+rows += conclusion_checks(runs, scene_phi, width_scenes, stops)
+for stop in stops:
+    rows += method_checks(runs, scene_phi, scene_phi_se, width_scenes, stop, margins)
+write_csv(pd.DataFrame(decide_family(rows), columns=COLUMNS), snakemake.output[0])

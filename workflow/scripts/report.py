@@ -88,9 +88,7 @@ dem_cost = cost_rows(
 )
 angles = pd.read_csv(snakemake.input.scene_angles)
 scene_table = report.scene_rows(config, angles)
-claims = report.claim_sentences(
-    checks, config["dem"]["figures"]["width_scenes"], config["dem"]["figures"]["phi_scenes"]
-)
+claims = report.claim_sentences(checks)
 calibration_table = pd.read_csv(snakemake.input.calibration_table)
 differences = report.differences_from_paper(config, paper["dem_model"], angles, dem_runs, calibration_table)
 fidelity = {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]}
@@ -134,6 +132,7 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     fidelity=fidelity,
     ensemble=ensemble,
     claims=claims,
+    verdicts=report.verdict_counts(checks),
     total_seconds=float(runtimes["seconds"].sum()),
     packages=report.locked_packages("environment.lock"),
     debian=report.debian_pins("environment.lock"),

@@ -10,6 +10,7 @@ import re
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 
@@ -427,81 +428,82 @@ def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _verdict_counts(rows: pd.DataFrame) -> str:
-    counts = rows["verdict"].value_counts()
-    parts = [f"excludes the claim for {counts.get('excludes', 0)}", f"contains it for {counts.get('consistent', 0)}"]
-    if counts.get("undecided", 0):
-        parts.append(f"cannot tell for {counts['undecided']} (one seed)")
-    if counts.get("no value", 0):
-        parts.append(f"{counts['no value']} with no surface or band in any seed")
-    return ", ".join(parts)
+def verdict_counts(rows: pd.DataFrame) -> dict:
+    """How many DEM checks agree, differ or are undecided, and how many agree after Holm's correction."""
+    dem = rows[rows["claim"].fillna("") != ""]
+    counts = dem["verdict"].value_counts()
+    return {
+        "total": int(len(dem)),
+        **{verdict: int(counts.get(verdict, 0)) for verdict in ("agrees", "differs", "undecided")},
+        "agrees_in_family": int(dem["agrees_in_family"].astype(bool).sum()),
+    }
 
 
-def claim_sentences(checks: pd.DataFrame, width_scenes, phi_scenes) -> list[dict]:
-    """Per claim of the paper the DEM ensemble tests, one sentence with numbers, from the checks'
-    intervals (checks.CLAIMS; the checks table's claim, scene and stop columns)."""
+def _count_phrase(rows: pd.DataFrame) -> str:
+    counts = verdict_counts(rows)
+    return f"{counts['agrees']} agree, {counts['differs']} differ, {counts['undecided']} undecided of {counts['total']}"
+
+
+def _needed(rows: pd.DataFrame) -> str:
+    """What the undecided rows would need: a range of seeds per scene, and how many would never
+    decide at their estimates (inf) or have no scatter to project from (one seed)."""
+    needed = rows.loc[rows["verdict"] == "undecided", "seeds_needed"].astype(float)
+    if not len(needed):
+        return ""
+    finite = needed[np.isfinite(needed)]
+    parts = []
+    if len(finite):
+        low, high = int(finite.min()), int(finite.max())
+        parts.append(f"the undecided would need {low if low == high else f'{low}-{high}'} seeds per scene")
+    if (needed == np.inf).any():
+        parts.append(f"{int((needed == np.inf).sum())} would not decide with any number, at their estimates")
+    if needed.isna().any():
+        parts.append(f"{int(needed.isna().sum())} with one seed have no scatter to project from")
+    return "; " + "; ".join(parts)
+
+
+#: What a claim's rows do not show by themselves, said with its sentence.
+CLAIM_CAVEATS = {
+    "slip_angle_width": " The widths are resolved with different numbers of discs across, and a coarser resolution "
+    "steepens theta (the fidelity study): a trend here may be the resolution, and no control ensemble at fixed "
+    "resolution was run, so the report does not say that the width changes the angle.",
+    "method_E_h": " The published method puts the retaining wall's mobilised friction on both walls.",
+    "method_two_walls_E_h": " Each wall carries the friction it mobilised in the DEM (the stable wall much less).",
+}
+
+
+def claim_sentences(checks: pd.DataFrame) -> list[dict]:
+    """Per claim of the paper the DEM checks test (checks.CLAIMS, in its order), one sentence per
+    claim: per stop, how many of its checks agree, differ or are undecided, the verdict of the
+    claim over every width at once where there is one, and the seeds the undecided would need."""
     from narrowbackfill.reporting.checks import CLAIMS
 
     out = []
     checks = checks.fillna({"claim": "", "scene": "", "stop": ""})
-    for stop in sorted(stop for stop in checks["stop"].unique() if stop):
-        at_stop = checks[checks["stop"] == stop]
-        for group, figure in (
-            (width_scenes, "the widths of Figure 5"),
-            (phi_scenes, "the friction angles of Figure 6"),
-        ):
-            rows = at_stop[(at_stop["claim"] == "slip_angle") & at_stop["scene"].isin(list(group))]
-            found = rows[rows["reproduced"].notna()]
-            if len(rows) and len(found):
-                out.append(
-                    {
-                        "claim": CLAIMS["slip_angle"],
-                        "sentence": f"At the {stop} stop, over {figure}, the seed-mean theta lies at "
-                        f"{_span(found['reproduced'], '.1f')} deg against {_span(found['published'], '.1f')} deg; "
-                        f"its 95 % interval {_verdict_counts(rows)} of {len(rows)} scenes.",
-                    }
+    for tag, claim in CLAIMS.items():
+        rows = checks[checks["claim"] == tag]
+        if not len(rows):
+            continue
+        parts = []
+        for stop, at_stop in rows.groupby("stop", sort=True):
+            where = f"at the {stop} stop" if stop else "in the calibration"
+            single = at_stop[at_stop["scene"] != "every width"]
+            text = f"{where}, {_count_phrase(single)}"
+            if len(single) == 1:
+                row = single.iloc[0]
+                interval = (
+                    f"90 % interval {row['interval90_low']:.4g} to {row['interval90_high']:.4g}"
+                    if np.isfinite(row["interval90_low"])
+                    else "no interval"
                 )
-        slope = at_stop[at_stop["claim"] == "slip_angle_width"]
-        for row in slope.itertuples():
-            out.append(
-                {
-                    "claim": CLAIMS["slip_angle_width"],
-                    "sentence": f"At the {stop} stop theta changes by {row.reproduced:+.1f} deg over the widths of "
-                    f"Figure 5 (95 % interval {row.interval_low:+.1f} to {row.interval_high:+.1f} deg): the interval "
-                    f"{'excludes' if row.verdict == 'excludes' else 'contains'} no change.",
-                }
-            )
-        for tag, what in (
-            ("method_E_h", "the DEM's E_h is {lo:.2f}-{hi:.2f} x the method's"),
-            ("method_h0", "the DEM's h0/H exceeds the method's by {lo:+.3f} to {hi:+.3f}"),
-        ):
-            rows = at_stop[at_stop["claim"] == tag]
-            if not len(rows):
-                continue
-            values = rows["reproduced"] - (0.0 if tag == "method_E_h" else rows["published"])
-            out.append(
-                {
-                    "claim": CLAIMS[tag],
-                    "sentence": f"At the {stop} stop, over {len(rows)} widths, "
-                    f"{what.format(lo=values.min(), hi=values.max())}; the 95 % interval "
-                    f"{_verdict_counts(rows)} (equality with the method).",
-                }
-            )
-    for row in checks[checks["claim"] == "calibration"].itertuples():
-        if row.verdict == "undecided":
-            judged = f"({int(row.n)} seed: no interval) against the published {row.published:.3f}."
-        else:
-            judged = (
-                f"(95 % interval {row.interval_low:.3f}-{row.interval_high:.3f}, {int(row.n)} seeds) against the "
-                f"published {row.published:.3f}: the interval "
-                f"{'contains' if row.verdict == 'consistent' else 'excludes'} it."
-            )
-        out.append(
-            {
-                "claim": CLAIMS["calibration"],
-                "sentence": f"The calibration gives q/p' = {row.reproduced:.3f} at mu_s = 1.5 {judged}",
-            }
-        )
+                text = f"{where}, {row['verdict']}: {row['reproduced']:.4g} ({interval}, n = {int(row['n'])}) "
+                text += f"against {row['published']:.4g}"
+                text += f" +- {row['margin']:g}" if row["direction"] == "equal" else " (one-sided)"
+            for row in at_stop[at_stop["scene"] == "every width"].itertuples():
+                text += f"; at every width at once {row.verdict} (mean over the widths {row.reproduced:.4g})"
+            parts.append(text + _needed(at_stop))
+        sentence = "; ".join(parts)
+        out.append({"claim": claim, "sentence": sentence[0].upper() + sentence[1:] + "." + CLAIM_CAVEATS.get(tag, "")})
     return out
 
 

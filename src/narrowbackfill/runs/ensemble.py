@@ -53,6 +53,7 @@ RUN_QUANTITIES = {
     "E_relaxed_kN_per_m": "relaxed wall force E_h (kN/m)",
     "h0_over_H_relaxed": "resultant height h0/H of the relaxed wall force",
     "delta_mobilised_deg": "mobilised wall friction atan(shear / normal) on the retaining wall (deg)",
+    "delta_stable_deg": "mobilised wall friction atan(shear / normal) on the stable wall (deg; downward drag positive)",
     "plateau_onset_over_H": "wall displacement where the active plateau starts, over H",
     "E_end_of_motion_kN_per_m": "wall force at the end of the motion (kN/m)",
     "gamma_kN_m3": "measured unit weight of the deposit (kN/m3)",
@@ -63,12 +64,39 @@ RUN_QUANTITIES = {
 
 
 def run_quantities(summary) -> pandas.DataFrame:  # noqa: F821
-    """The per-run table with the derived columns of RUN_QUANTITIES (mobilised delta in deg,
-    plateau onset over H)."""
+    """The per-run table with the derived columns of RUN_QUANTITIES (mobilised delta of both walls
+    in deg, plateau onset over H)."""
     runs = summary.copy()
     runs["delta_mobilised_deg"] = np.degrees(np.arctan(runs["mobilised_friction_retaining"].astype(float)))
+    runs["delta_stable_deg"] = np.degrees(np.arctan(runs["mobilised_friction_stable"].astype(float)))
     runs["plateau_onset_over_H"] = runs["plateau_onset_m"].astype(float) / runs["H_m"].astype(float)
     return runs
+
+
+#: Columns of runs.csv: one row per wall run, what the checks decide on (the seed is the unit).
+RUN_TABLE_COLUMNS = (
+    "scene",
+    "seed",
+    "stop",
+    "b_m",
+    "H_m",
+    "mu_s",
+    *RUN_QUANTITIES,
+    "plateau_reached",
+    "theta_deg",
+    "theta_kind",
+)
+
+
+def run_table(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
+    """One row per wall run (RUN_TABLE_COLUMNS): run_quantities and the run's slip angle (theta of a
+    surface or of a band's centre line, theta_kind surface, band or none). summary: summary.csv's
+    table with a seed column; slips: (scene, seed, stop) -> slip.json (read by runs.records.slip)."""
+    runs = run_quantities(summary)
+    angles = [records.slip(slips[(row.scene, int(row.seed), row.stop)]) for row in runs.itertuples()]
+    runs["theta_deg"] = [angle["theta_deg"] for angle in angles]
+    runs["theta_kind"] = [angle["theta_kind"] for angle in angles]
+    return runs[list(RUN_TABLE_COLUMNS)]
 
 
 def scene_ensemble(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
@@ -77,7 +105,7 @@ def scene_ensemble(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
     table with a seed column; slips: (scene, seed, stop) -> slip.json (read by runs.records.slip)."""
     import pandas as pd
 
-    runs = run_quantities(summary)
+    runs = run_table(summary, slips)
     rows = []
     for (scene, stop), group in runs.groupby(["scene", "stop"], sort=False):
         row = {
@@ -92,10 +120,9 @@ def scene_ensemble(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
         for column in RUN_QUANTITIES:
             for key, value in seed_statistics(group[column]).items():
                 row[f"{column}_{key}"] = value
-        angles = [records.slip(slips[(scene, int(seed), stop)]) for seed in group["seed"]]
-        kinds = [angle["theta_kind"] for angle in angles]
+        kinds = list(group["theta_kind"])
         row.update({"n_surface": kinds.count("surface"), "n_band": kinds.count("band"), "n_none": kinds.count("none")})
-        for key, value in seed_statistics([angle["theta_deg"] for angle in angles]).items():
+        for key, value in seed_statistics(group["theta_deg"]).items():
             row[f"theta_deg_{key}"] = value
         row["plateau_reached"] = int(group["plateau_reached"].astype(bool).sum())
         rows.append(row)
@@ -123,11 +150,3 @@ def profile_ensemble(profiles) -> pandas.DataFrame:  # noqa: F821
                 row[f"{column}_{name}"] = value
         rows.append(row)
     return pd.DataFrame(rows)
-
-
-def interval_verdict(low: float, high: float, claim: float) -> str:
-    """Whether a 95 % interval of the mean contains a claimed value: 'consistent', 'excludes', or
-    'undecided' (no interval: one seed, or no value)."""
-    if not (math.isfinite(low) and math.isfinite(high)):
-        return "undecided"
-    return "consistent" if low <= claim <= high else "excludes"

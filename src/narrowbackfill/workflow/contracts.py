@@ -23,6 +23,7 @@ CALIBRATION_TABLE = "results/calibration/{fidelity}/phi_of_mu.csv"
 SCENE_ANGLES = "results/dem/{fidelity}/scene_angles.csv"
 SUMMARY = "results/dem/{fidelity}/summary.csv"
 ENSEMBLE = "results/dem/{fidelity}/ensemble.csv"
+RUN_TABLE = "results/dem/{fidelity}/runs.csv"
 ENSEMBLE_PROFILES = "results/dem/{fidelity}/ensemble_profiles.csv"
 
 #: The benchmark TSV of each rule (run time and memory), by the rule's wildcards.
