@@ -108,6 +108,8 @@ def study_row(point, seed, E_h, particle_steps, n_particles=1000, **changes):
         "E_relaxed_kN_per_m": E_h,
         "h0_over_H_relaxed": 0.4,
         "theta_surface_deg": 60.0,
+        "delta_retaining_deg": 20.0,
+        "delta_stable_deg": 3.0,
         "particle_steps": particle_steps,
         "wall_s": 1.0,
         "cpu_s": 1.0,
@@ -154,6 +156,8 @@ def test_run_errors_exact_values():
             "E_relaxed_kN_per_m": [100.0, 110.0, 120.0],
             "h0_over_H_relaxed": [0.4, 0.5, 0.3],
             "theta_surface_deg": [60.0, np.nan, 50.0],
+            "delta_retaining_deg": [20.0, 22.0, 25.0],
+            "delta_stable_deg": [3.0, 1.0, 2.0],
         }
     )
     profiles = np.array([[1.0, 3.0], [3.0, 5.0], [5.0, 4.0]])
@@ -163,6 +167,8 @@ def test_run_errors_exact_values():
     assert errors["error_E_relaxed_kN_per_m"].tolist() == pytest.approx([-10.0, 10.0, 15.0])
     assert errors["error_E_relaxed_frac"].tolist() == pytest.approx([-10 / 110, 10 / 100, 15 / 105])
     assert errors["error_h0_over_H_relaxed"].tolist() == pytest.approx([-0.1, 0.1, -0.15])
+    assert errors["error_delta_retaining_deg"].tolist() == pytest.approx([-2.0, 2.0, 4.0])
+    assert errors["error_delta_stable_deg"].tolist() == pytest.approx([2.0, -2.0, 0.0])
     theta = errors["error_theta_surface_deg"].to_numpy()
     assert np.isnan(theta[0]) and np.isnan(theta[1]) and theta[2] == pytest.approx(-10.0)
     # p: mean reference profile (2, 4): difference (3, 0) -> RMS sqrt(4.5)
@@ -363,3 +369,12 @@ def test_a_study_row_takes_the_records_quantities_and_the_profiles_contacts():
     assert np.isnan(row["theta_surface_deg"]) and not row["resumed"]
     assert (row["contacts_per_zone_mean"], row["contacts_per_zone_min"]) == (3.0, 2)
     assert set(tables.RUN_QUANTITIES) <= set(row)
+
+
+def test_a_point_biased_only_in_the_wall_friction_is_not_within_noise():
+    table, profiles, rankine = _synthetic()
+    biased = table["point"] == "biased"
+    table.loc[biased, "delta_retaining_deg"] += 3.0 + 0.1 * table.loc[biased, "seed"]
+    points = statistics.point_summary(table, profiles, "ref", rankine).set_index("point")
+    assert not points.loc["biased", "within_noise"] and points.loc["same", "within_noise"]
+    assert points.loc["biased", "error_delta_retaining_deg"] == pytest.approx(3.2)

@@ -18,6 +18,10 @@ METRICS = {
     "E_relaxed_kN_per_m": ("E_h", "kN/m"),
     "h0_over_H_relaxed": ("h0/H", "-"),
     "theta_surface_deg": ("theta", "deg"),
+    # The wall friction each wall mobilises: what the method is given (the wall speed moves it
+    # more than the relaxed force, so a fidelity must get it right too).
+    "delta_retaining_deg": ("wall friction, retaining", "deg"),
+    "delta_stable_deg": ("wall friction, stable", "deg"),
 }
 # A point agrees with the reference when every error is at most NOISE_K noise floors (about a
 # 95 % band for normally distributed seed scatter).

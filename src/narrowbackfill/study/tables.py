@@ -50,6 +50,8 @@ def run_row(run: dict, profile: pd.DataFrame) -> dict:
     retaining = profile[profile["wall"] == "retaining"]
     return {
         **{key: run[key] for key in RUN_QUANTITIES},
+        "delta_retaining_deg": float(np.degrees(np.arctan(run["mobilised_friction_retaining"]))),
+        "delta_stable_deg": float(np.degrees(np.arctan(run["mobilised_friction_stable"]))),
         "resumed": bool(run["deposit_resumed"] or run["translate_resumed"]),
         "contacts_per_zone_mean": float(retaining["contacts"].mean()),
         "contacts_per_zone_min": int(retaining["contacts"].min()),
