@@ -25,7 +25,9 @@ fig04:
     Scene {{ config.dem.figures.profile_scene }} (b = {{ config.dem.scenes[config.dem.figures.profile_scene].b }} m) at
     fidelity "{{ config.fidelity }}": the DEM stress on the retaining wall after relaxation, at the paper's stop and at
     the plateau stop, as the mean over n = {{ seeds | length }} seeds (deposits) with a band of one standard error of
-    that mean; the arching solution (equation 6) and the presented approach with phi =
+    that mean, neighbouring measurement zones merged until each holds at least 10 contacts on average (a zone of
+    H / {{ config.dem.loading.zones }} holds two or three at the default radii, and its stress is the noise of a
+    force chain or two); the arching solution (equation 6) and the presented approach with phi =
     {{ config.dem.figures.profile_phi }} deg and delta = {{ config.dem.figures.profile_delta }} deg (the centrifuge
     tests' interface), and the presented approach with the wall friction the DEM mobilised (its seed mean). gamma is the
     first seed's measured unit weight. {{ measured_note }}
@@ -136,5 +138,5 @@ figS2:
   caption: >-
     Relaxed DEM stress on the retaining wall at fidelity "{{ config.fidelity }}" (circles: paper's stop; squares: plateau
     stop) for the scenes of Figure 5, the mean over n = {{ seeds | length }} seeds with bars of one standard error of
-    that mean, with the presented approach and Coulomb at the measured unit weight (seed mean), the scene's calibrated
+    that mean, over merged zones of at least 10 contacts on average (as Figure 4), with the presented approach and Coulomb at the measured unit weight (seed mean), the scene's calibrated
     phi and the wall friction angle mobilised in the DEM (seed mean, capped at phi). Beyond the paper.

@@ -93,10 +93,10 @@ def test_scene_ensemble_averages_each_scene_and_stop_and_counts_surfaces_and_ban
     assert row["plateau_reached"] == 3 and table.loc[("b2", "paper"), "plateau_reached"] == 0
 
 
-def test_profile_ensemble_averages_each_zone_over_the_seeds():
+def profile_rows(contacts=20, zones=3, seeds=(1, 2)):
     rows = []
-    for seed in (1, 2):
-        for zone in range(3):
+    for seed in seeds:
+        for zone in range(zones):
             rows.append(
                 {
                     "scene": "b2",
@@ -109,12 +109,32 @@ def test_profile_ensemble_averages_each_zone_over_the_seeds():
                     "z_centre_m": zone + 0.5,
                     "sigma_x_kPa": 10.0 * (zone + 1) + seed,
                     "tau_kPa": 1.0,
+                    "contacts": contacts,
                 }
             )
-    table = ensemble.profile_ensemble(pd.DataFrame(rows))
+    return pd.DataFrame(rows)
+
+
+def test_profile_ensemble_averages_each_zone_over_the_seeds():
+    table = ensemble.profile_ensemble(profile_rows())
     assert len(table) == 3 and table["sigma_x_kPa_n"].tolist() == [2, 2, 2]
     assert table["sigma_x_kPa_mean"].tolist() == pytest.approx([11.5, 21.5, 31.5])
     assert table["sigma_x_kPa_se"].tolist() == pytest.approx([0.5, 0.5, 0.5])
+    assert set(table["zones_merged"]) == {1}
+
+
+def test_zones_with_few_contacts_are_merged_until_each_holds_enough():
+    # 6 zones of 3 contacts: merged in pairs gives 6 (< 10), in threes 9, in sixes 18
+    table = ensemble.profile_ensemble(profile_rows(contacts=3, zones=6))
+    assert len(table) == 1 and table["zones_merged"].iloc[0] == 6
+    assert table["z_top_m"].iloc[0] == 0 and table["z_bottom_m"].iloc[0] == 6 and table["z_centre_m"].iloc[0] == 3
+    assert table["contacts_mean"].iloc[0] == 18
+    # the merged zone's stress is the mean of its equally high zones: (10 + ... + 60) / 6 + seed
+    assert table["sigma_x_kPa_mean"].iloc[0] == pytest.approx(35.0 + 1.5)
+    table = ensemble.profile_ensemble(profile_rows(contacts=4, zones=6))
+    assert table["zones_merged"].tolist() == [3, 3] and table["sigma_x_kPa_mean"].tolist() == pytest.approx(
+        [21.5, 51.5]
+    )
 
 
 def test_the_run_table_gives_each_run_its_slip_angle_and_both_walls_friction():

@@ -215,7 +215,13 @@ def test_dem_rules_write_every_documented_output(built):
     assert len(scenes) == 2 * len(config["dem"]["scenes"]) and set(scenes["n_seeds"]) == {len(seeds)}
     assert scenes["E_relaxed_kN_per_m_se"].notna().all()
     profiles = pd.read_csv(built / "results/dem/smoke/ensemble_profiles.csv")
-    assert len(profiles) == 2 * len(config["dem"]["scenes"]) * 2 * config["dem"]["loading"]["zones"]
+    zones = config["dem"]["loading"]["zones"]
+    merged = profiles.groupby(["scene", "stop", "wall"])["zones_merged"].agg(["first", "size"])
+    assert len(merged) == 2 * len(config["dem"]["scenes"]) * 2
+    assert (zones % merged["first"] == 0).all() and (merged["size"] * merged["first"] == zones).all()
+    # a merged zone holds enough contacts to be more than the noise of a force chain or two
+    single = profiles[profiles["zones_merged"] < zones]
+    assert (single.groupby(["scene", "stop", "wall"])["contacts_mean"].mean() >= 10).all()
 
 
 def test_a_dem_scene_too_narrow_for_its_particles_fails_before_any_job(tmp_path):

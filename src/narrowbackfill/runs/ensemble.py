@@ -129,20 +129,60 @@ def scene_ensemble(summary, slips: Mapping) -> pandas.DataFrame:  # noqa: F821
     return pd.DataFrame(rows)
 
 
-def profile_ensemble(profiles) -> pandas.DataFrame:  # noqa: F821
-    """Per scene, stop, wall and zone: the seed statistics of sigma_x and tau (kPa). profiles:
-    the runs' profile.csv rows with scene, stop and seed columns."""
+#: The wall's zones are merged until a merged zone holds at least this many contacts on average:
+#: at the default radii a zone of H/20 holds about 2.3, and its stress is then mostly the noise of
+#: two or three force chains.
+MIN_CONTACTS_PER_ZONE = 10.0
+
+
+def merge_zones(profiles, min_contacts: float = MIN_CONTACTS_PER_ZONE) -> pandas.DataFrame:  # noqa: F821
+    """The runs' profile.csv rows with neighbouring zones merged, per scene, stop and wall, by the
+    smallest divisor of the zone count that gives at least ``min_contacts`` contacts per merged zone
+    (mean over that group's runs and zones; every zone in one zone when none does). Zones are
+    equally high, so a merged zone's sigma_x and tau are the means of its zones' and its contacts
+    the sum; zones_merged says by how much."""
+    import pandas as pd
+
+    out = []
+    for _, group in profiles.groupby(["scene", "stop", "wall"], sort=False):
+        n_zones = int(group["zone"].nunique())
+        mean_contacts = float(group["contacts"].mean())
+        factor = next(
+            (f for f in range(1, n_zones + 1) if n_zones % f == 0 and f * mean_contacts >= min_contacts), n_zones
+        )
+        merged = group.assign(zone=group["zone"] // factor)
+        keys = ["scene", "stop", "wall", "seed", "zone"]
+        coarse = merged.groupby(keys, sort=False).agg(
+            z_top_m=("z_top_m", "min"),
+            z_bottom_m=("z_bottom_m", "max"),
+            sigma_x_kPa=("sigma_x_kPa", "mean"),
+            tau_kPa=("tau_kPa", "mean"),
+            contacts=("contacts", "sum"),
+        )
+        coarse = coarse.reset_index()
+        coarse["z_centre_m"] = 0.5 * (coarse["z_top_m"] + coarse["z_bottom_m"])
+        coarse["zones_merged"] = factor
+        out.append(coarse)
+    return pd.concat(out, ignore_index=True)
+
+
+def profile_ensemble(profiles, min_contacts: float = MIN_CONTACTS_PER_ZONE) -> pandas.DataFrame:  # noqa: F821
+    """Per scene, stop, wall and (merged: merge_zones) zone: the seed statistics of sigma_x and tau
+    (kPa), the mean contacts of a merged zone and how many zones it merges. profiles: the runs'
+    profile.csv rows with scene, stop and seed columns."""
     import pandas as pd
 
     rows = []
     keys = ["scene", "stop", "wall", "zone"]
-    for key, group in profiles.groupby(keys, sort=False):
+    for key, group in merge_zones(profiles, min_contacts).groupby(keys, sort=False):
         row = dict(zip(keys, key))
         row.update(
             {
                 "z_top_m": float(group["z_top_m"].iloc[0]),
                 "z_bottom_m": float(group["z_bottom_m"].iloc[0]),
                 "z_centre_m": float(group["z_centre_m"].iloc[0]),
+                "zones_merged": int(group["zones_merged"].iloc[0]),
+                "contacts_mean": float(group["contacts"].mean()),
             }
         )
         for column in ("sigma_x_kPa", "tau_kPa"):
