@@ -77,3 +77,33 @@ def test_a_legend_over_a_data_point_is_found_but_not_over_a_bare_line(kind):
     ax.legend(loc="center")  # over the bare line only
     assert plotting.layout_problems(fig) == []
     plt.close(fig)
+
+
+def _unreadable_figure():
+    fig, ax = plt.subplots(figsize=(3, 3))
+    ax.plot([0, 1], [0, 1])
+    ax.text(-0.1, 0.5, "half out of the axes", ha="center")
+    return fig
+
+
+def test_a_build_saves_a_figure_with_a_layout_problem_and_the_report_can_read_the_warning(tmp_path, monkeypatch):
+    monkeypatch.delenv(plotting.STRICT_LAYOUT_VARIABLE, raising=False)
+    fig = _unreadable_figure()
+    plotting.save_figure(fig, tmp_path / "f.png", tmp_path / "f.pdf")
+    plt.close(fig)
+    assert (tmp_path / "f.pdf").stat().st_size > 0
+    assert "'half out of the axes' is cut by the axes' frame" in plotting.layout_warning(tmp_path / "f.png")
+    clean, ax = plt.subplots(figsize=(3, 3))
+    ax.plot([0, 1], [0, 1])
+    plotting.save_figure(clean, tmp_path / "g.png", tmp_path / "g.pdf")
+    plt.close(clean)
+    assert plotting.layout_warning(tmp_path / "g.png") == ""
+
+
+def test_the_tests_refuse_a_figure_with_a_layout_problem(tmp_path):
+    # tests/conftest.py sets NARROWBACKFILL_STRICT_LAYOUT=1 for every test and the builds they run
+    fig = _unreadable_figure()
+    with pytest.raises(ValueError, match="layout problem"):
+        plotting.save_figure(fig, tmp_path / "f.png", tmp_path / "f.pdf")
+    plt.close(fig)
+    assert not (tmp_path / "f.png").exists()

@@ -107,7 +107,12 @@ def test_end_to_end_build_of_the_analytical_slice(built):
 def test_report_is_self_contained_with_every_figure_and_check(built):
     html = (built / "results/report/index.html").read_text()
     assert html.count('src="data:image/png;base64,') == len(FIGURES)
-    assert html.count('href="data:text/csv;base64,') == len(FIGURES)
+    # each figure's data, the checks and Table 2
+    assert html.count('href="data:text/csv;base64,') == len(FIGURES) + 2
+    assert 'download="checks.csv"' in html and 'download="table2.csv"' in html
+    # a figure index, and the long provenance tables folded
+    assert html.count('<li><a href="#fig') == len(FIGURES) and html.count("<details>") >= 4
+    assert "narrowbackfill version</td>" in html and not re.search(r"issue \d", html)
     assert 'DEM wall runs (YADE, fidelity "smoke")' in html
     assert "Table 2" in html and "Provenance" in html and "snakemake" in html
     assert "No measured points were supplied" in html
@@ -317,6 +322,7 @@ def test_snakemake_report_collects_every_figure(built):
     html = (built / "snakemake-report.html").read_text()
     for figure in FIGURES:
         assert f"{figure}.png" in html
+    assert "checks.csv" in html and "table2.csv" in html
 
 
 def test_a_dry_run_refuses_a_phi_beyond_the_built_calibration_table(built):

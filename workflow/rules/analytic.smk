@@ -61,7 +61,7 @@ rule analytic_table2:
     input:
         solver=SOLVER_SOURCES,
     output:
-        "results/analytic/table2.csv",
+        report("results/analytic/table2.csv", caption="../../report/table2.rst", category="Tables"),
     log:
         "logs/analytic/table2.log",
     benchmark:

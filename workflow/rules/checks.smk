@@ -10,7 +10,7 @@ rule checks:
         angles=contracts.SCENE_ANGLES.format(fidelity=FIDELITY),
         calibration=contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY),
     output:
-        "results/checks.csv",
+        report("results/checks.csv", caption="../../report/checks.rst", category="Tables"),
     log:
         "logs/checks.log",
     benchmark:

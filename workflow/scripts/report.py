@@ -9,9 +9,11 @@ import jinja2
 import pandas as pd
 import yaml
 
+import narrowbackfill
 from narrowbackfill.io import write_text
 from narrowbackfill.reporting import report
 from narrowbackfill.reporting.build_clock import build_clock
+from narrowbackfill.reporting.plotting import layout_warning
 from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, cost_floor, cost_rows, yade_throughput
 from narrowbackfill.workflow.contracts import YADE_RULES
 from narrowbackfill.workflow.figures import registry as figure_registry
@@ -55,6 +57,7 @@ for png, csv in zip(snakemake.input.figures, snakemake.input.figure_data):
             "image": report.data_uri(png, "image/png"),
             "csv": report.data_uri(csv, "text/csv"),
             "csv_name": Path(csv).name,
+            "layout_warning": layout_warning(png),
         }
     )
 
@@ -124,6 +127,9 @@ html = environment.get_template(Path(snakemake.input.template).name).render(
     config_yaml=yaml.safe_dump(config, sort_keys=False),
     figures=figures,
     checks=checks.to_dict("records"),
+    checks_csv=report.data_uri(snakemake.input.checks, "text/csv"),
+    table2_csv=report.table_uri(table2),
+    version=narrowbackfill.__version__,
     strict_failed=int(((~checks["passed"]) & checks["strict"]).sum()),
     table2=table2,
     resultants=resultants,

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import sys
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -168,18 +171,38 @@ def _boxes_cross(text_box, arrow_box, margin_px: float = 1.0) -> bool:
     return dx > margin_px and dy > margin_px
 
 
+#: Set to 1 (the test suite does) to refuse a figure with layout problems instead of saving it.
+STRICT_LAYOUT_VARIABLE = "NARROWBACKFILL_STRICT_LAYOUT"
+#: The PNG text field that carries a saved figure's layout problems to the report.
+LAYOUT_FIELD = "Layout problems"
+
+
 def save_figure(fig, png_path, pdf_path) -> None:
     """Save PNG and PDF atomically, without time stamps, so a rerun gives identical bytes. A
-    figure with layout problems (layout_problems) is refused: it would be saved unreadable."""
+    figure with layout problems (layout_problems) is refused where NARROWBACKFILL_STRICT_LAYOUT
+    is 1 (the tests); in a build it is saved with the problems in the PNG's text field, and the
+    report shows them as a warning: one unreadable legend should not cost a multi-hour build."""
     problems = layout_problems(fig)
+    message = f"figure {png_path} has {len(problems)} layout problem(s): " + "; ".join(problems)
+    if problems and os.environ.get(STRICT_LAYOUT_VARIABLE) == "1":
+        raise ValueError(message)
     if problems:
-        raise ValueError(f"figure {png_path} has {len(problems)} layout problem(s): " + "; ".join(problems))
+        print(f"warning: {message}", file=sys.stderr)
+    metadata = {"Software": None, **({LAYOUT_FIELD: "; ".join(problems)} if problems else {})}
     with atomic_path(png_path) as temporary:
-        fig.savefig(temporary, format="png", metadata={"Software": None})
+        fig.savefig(temporary, format="png", metadata=metadata)
     with atomic_path(pdf_path) as temporary:
         fig.savefig(
             temporary, format="pdf", metadata={"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None}
         )
+
+
+def layout_warning(png_path) -> str:
+    """The layout problems a saved figure was written with ('' for none): save_figure's PNG field."""
+    from PIL import Image
+
+    with Image.open(png_path) as image:
+        return image.text.get(LAYOUT_FIELD, "")
 
 
 def force_arrow(ax, tail, head, label="", label_offset=(0.0, 0.0), color="k", **text) -> None:

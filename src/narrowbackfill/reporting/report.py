@@ -16,7 +16,16 @@ import pandas as pd
 
 def data_uri(path, mime: str) -> str:
     """The file as a data: URI, so the report needs no file beside it."""
-    return f"data:{mime};base64,{base64.b64encode(Path(path).read_bytes()).decode('ascii')}"
+    return _bytes_uri(Path(path).read_bytes(), mime)
+
+
+def table_uri(frame: pd.DataFrame) -> str:
+    """A table as a CSV data: URI, for a download link inside the report."""
+    return _bytes_uri(frame.to_csv(index=False).encode("utf-8"), "text/csv")
+
+
+def _bytes_uri(data: bytes, mime: str) -> str:
+    return f"data:{mime};base64,{base64.b64encode(data).decode('ascii')}"
 
 
 def locked_packages(lock_path) -> list[dict]:
