@@ -465,9 +465,9 @@ def _needed(rows: pd.DataFrame) -> str:
         low, high = int(finite.min()), int(finite.max())
         parts.append(f"the undecided would need {low if low == high else f'{low}-{high}'} seeds per scene")
     if (needed == np.inf).any():
-        parts.append(f"{int((needed == np.inf).sum())} would not decide with any number, at their estimates")
+        parts.append(f"{int((needed == np.inf).sum())} would stay undecided with any number, at their estimates")
     if needed.isna().any():
-        parts.append(f"{int(needed.isna().sum())} with one seed have no scatter to project from")
+        parts.append(f"{int(needed.isna().sum())} have fewer than two values: no scatter to project from")
     return "; " + "; ".join(parts)
 
 
