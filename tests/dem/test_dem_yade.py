@@ -304,6 +304,41 @@ def test_resume_after_kill_and_no_listening_socket(deposit_copy, tmp_path):
     assert not list(out.glob("checkpoint*"))
 
 
+def kill_after_first_checkpoint(spec, deposit, out):
+    proc = start_translate(spec, deposit, out)
+    deadline = time.monotonic() + 120
+    try:
+        while not (out / "checkpoint.json").exists():
+            assert proc.poll() is None, f"finished before a checkpoint:\n{proc.stderr.read()}"
+            assert time.monotonic() < deadline, "no checkpoint within 120 s"
+            time.sleep(0.05)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.communicate()
+
+
+@pytest.mark.parametrize("damage", ["truncated", "emptied"])
+def test_a_damaged_checkpoint_is_discarded_and_the_run_gives_the_same_bytes(deposit_copy, tmp_path, damage):
+    spec = write_spec(
+        tmp_path / "slow.json", SMOKE_TRANSLATE, wall_speed_m_s=0.001, history_every_m=0.0002, checkpoint_every_s=0.3
+    )
+    reference, out = tmp_path / "reference", tmp_path / "translate"
+    run_script("translate.py", "--spec", spec, "--deposit", deposit_copy, "--out", reference)
+    kill_after_first_checkpoint(spec, deposit_copy, out)
+    record = load_json(out / "checkpoint.json")
+    assert len(record["state_sha256"]) == 64
+    state = out / record["state"]
+    # a power cut during the write: the state file is cut short, or its data never reached the disk
+    state.write_bytes(state.read_bytes()[: state.stat().st_size // 2] if damage == "truncated" else b"")
+    rerun = run_script("translate.py", "--spec", spec, "--deposit", deposit_copy, "--out", out)
+    assert "discarding a damaged checkpoint" in rerun.stderr and "resumed from checkpoint" not in rerun.stderr
+    # started again from the deposit, the run is the uninterrupted one, byte for byte
+    for name in ("profile.csv", "history.csv", "field.npz"):
+        assert (reference / name).read_bytes() == (out / name).read_bytes(), name
+    assert strip_timing(load_json(reference / "meta.json")) == strip_timing(load_json(out / "meta.json"))
+    assert load_json(out / "meta.json")["timing"]["resumed"] == 0
+
+
 def test_layers_before_the_last_two_settle_to_layer_tolerance(smoke_deposit, tmp_path):
     strict = load_json(Path(smoke_deposit["dir"]) / "sample.json")
     spec = write_spec(tmp_path / "loose_layers.json", SMOKE_DEPOSIT, layer_tolerance=0.01)

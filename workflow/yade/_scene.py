@@ -309,8 +309,11 @@ class Guard:
 
 class Checkpointer:
     """O.save into DIR/checkpoint-<iter>.yade.gz plus DIR/checkpoint.json (written last,
-    atomically, naming the state file); older state files are removed afterwards, so the
-    JSON always names a complete file."""
+    atomically, naming the state file and its sha256); older state files are removed afterwards,
+    so the JSON always names a complete file. The state file is flushed to disk before it is
+    renamed into place, and a state file that does not match its recorded digest or does not load
+    (a power cut mid-write, a full disk) is discarded with a log line: the run starts again from
+    the beginning instead of failing on every retry."""
 
     def __init__(self, directory, every_s, spec_hash):
         self.dir = Path(directory)
@@ -326,9 +329,14 @@ class Checkpointer:
         state_name = f"checkpoint-{O.iter:012d}.yade.gz"
         tmp = self.dir / f".tmp-{state_name}"
         O.save(str(tmp))
+        with open(tmp, "rb") as handle:
+            os.fsync(handle.fileno())
+        digest = file_sha256(tmp)
         os.replace(tmp, self.dir / state_name)
+        _fsync_directory(self.dir)
         runtime.atomic_write_json(
-            self.json_path, {"spec_hash": self.hash, "state": state_name, "iter": O.iter, "progress": progress}
+            self.json_path,
+            {"spec_hash": self.hash, "state": state_name, "state_sha256": digest, "iter": O.iter, "progress": progress},
         )
         for old in glob.glob(str(self.dir / "checkpoint-*.yade.gz")):
             if Path(old).name != state_name:
@@ -337,7 +345,7 @@ class Checkpointer:
         log(f"[checkpoint] saved {state_name} at step {O.iter}")
 
     def load(self):
-        """Progress dict of a matching checkpoint after O.load, or None."""
+        """Progress dict of a matching checkpoint after O.load, or None (start from the beginning)."""
         if not self.json_path.exists():
             return None
         try:
@@ -354,17 +362,48 @@ class Checkpointer:
         if not state.exists():
             log(f"[checkpoint] ignoring {self.json_path}: {state.name} missing")
             return None
-        O.load(str(state))
+        recorded = info.get("state_sha256")
+        if recorded is not None and file_sha256(state) != recorded:
+            return self._discard(f"{state.name} does not match the digest recorded when it was saved")
+        try:
+            O.load(str(state))
+        except Exception as error:  # YADE raises RuntimeError or boost's archive errors
+            return self._discard(f"{state.name} does not load ({type(error).__name__}: {error})")
         if O.iter != info["iter"]:
-            raise RunError(f"checkpoint {state.name} is at step {O.iter}, json says {info['iter']}")
+            return self._discard(f"{state.name} is at step {O.iter}, its record says {info['iter']}")
         log(f"[checkpoint] resumed from {state.name} at step {O.iter}")
         return info["progress"]
+
+    def _discard(self, reason: str):
+        log(f"[checkpoint] discarding a damaged checkpoint: {reason}; starting from the beginning")
+        O.reset()
+        self.remove()
+        return None
 
     def remove(self):
         for old in glob.glob(str(self.dir / "checkpoint-*.yade.gz")) + glob.glob(str(self.dir / ".tmp-checkpoint-*")):
             os.unlink(old)
         if self.json_path.exists():
             self.json_path.unlink()
+
+
+def file_sha256(path) -> str:
+    import hashlib
+
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _fsync_directory(directory) -> None:
+    """Make a rename inside directory durable (POSIX: the directory entry is data of its own)."""
+    descriptor = os.open(directory, os.O_RDONLY)
+    try:
+        os.fsync(descriptor)
+    finally:
+        os.close(descriptor)
 
 
 def state_digest() -> str:
