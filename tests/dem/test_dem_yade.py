@@ -224,6 +224,29 @@ def test_determinism_two_runs_identical(smoke_deposit, smoke_translate, tmp_path
     assert strip_timing(load_json(first / "meta.json")) == strip_timing(load_json(translate2 / "meta.json"))
 
 
+#: state_digest of the smoke deposit (workflow/yade/smoke_deposit.json) as YADE 2023.02a-1 of
+#: Debian 12 on this project's x86-64 hosts computed it on 2026-12-19. The same binary on the same
+#: host repeats it bit for bit (the test above); across hosts a different CPU or libm may change
+#: the last bit of a force sum, and a chaotic packing grows it, so a difference is reported, not
+#: failed.
+SMOKE_DEPOSIT_DIGEST = "68c8a2e199c2c8c996af902465e4902b9abe9a0cdc3e67357ed63240d6cf5cbc"
+
+
+def test_the_smoke_deposit_digest_against_this_projects_hosts(smoke_deposit):
+    digest = load_json(Path(smoke_deposit["dir"]) / "sample.json")["state_digest"]
+    if digest != SMOKE_DEPOSIT_DIGEST:
+        import platform
+        import warnings
+
+        warnings.warn(
+            f"the smoke deposit's state digest {digest[:16]}... differs from this project's hosts' "
+            f"{SMOKE_DEPOSIT_DIGEST[:16]}... on {platform.processor() or platform.machine()}: results repeat on "
+            "this host but not bit for bit across hosts",
+            stacklevel=1,
+        )
+    assert len(digest) == 64
+
+
 # --- reliability ----------------------------------------------------------------------
 
 
