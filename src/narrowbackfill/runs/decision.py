@@ -66,6 +66,13 @@ def _verdict(low90, high90, low95, high95, claim: float, margin: float, directio
     return "undecided"
 
 
+def _judged(estimate, se, dof, claim, margin, direction):
+    """(verdict, 90 % interval, 95 % interval) of one estimate."""
+    agree = _interval(estimate, se, dof, AGREE_CONFIDENCE)
+    differ = _interval(estimate, se, dof, DIFFER_CONFIDENCE)
+    return _verdict(*agree, *differ, claim, margin, direction), agree, differ
+
+
 def p_agrees(estimate: float, se: float, dof: float, claim: float, margin: float, direction: str = "equal") -> float:
     """p-value of the agreement test (TOST: the larger of the two one-sided p-values; one-sided
     for a directional claim); nan without an interval."""
@@ -94,9 +101,7 @@ def decide(
     and degrees of freedom against claim +- margin, its intervals, the agreement p-value, whether
     the 95 % interval excludes the claimed value itself, and the seeds (per scene; ``seeds`` now,
     ``groups`` scenes in the estimate) a decision would need at this estimate and scatter."""
-    low90, high90 = _interval(estimate, se, dof, AGREE_CONFIDENCE)
-    low95, high95 = _interval(estimate, se, dof, DIFFER_CONFIDENCE)
-    verdict = _verdict(low90, high90, low95, high95, claim, margin, direction)
+    verdict, (low90, high90), (low95, high95) = _judged(estimate, se, dof, claim, margin, direction)
     excludes = bool(math.isfinite(low95) and not (low95 <= claim <= high95))
     needed = seeds_needed(estimate, se, dof, claim, margin, direction, seeds, groups) if seeds else math.nan
     return {
@@ -133,9 +138,7 @@ def seeds_needed(
     for n in range(max(int(seeds), 2), MAX_SEEDS + 1):
         scaled = se * math.sqrt(seeds / n)
         more = dof + groups * (n - seeds)
-        low90, high90 = _interval(estimate, scaled, more, AGREE_CONFIDENCE)
-        low95, high95 = _interval(estimate, scaled, more, DIFFER_CONFIDENCE)
-        if _verdict(low90, high90, low95, high95, claim, margin, direction) != "undecided":
+        if _judged(estimate, scaled, more, claim, margin, direction)[0] != "undecided":
             return float(n)
     return math.inf
 
