@@ -144,15 +144,12 @@ def seeds_needed(
 
 
 def mean_and_se(values: Sequence[float]) -> tuple[float, float, float, int]:
-    """(mean, standard error, degrees of freedom n - 1, n) of the finite values."""
-    array = np.asarray(values, dtype=float)
-    array = array[np.isfinite(array)]
-    n = int(array.size)
-    if n == 0:
-        return math.nan, math.nan, 0.0, 0
-    if n == 1:
-        return float(array[0]), math.nan, 0.0, 1
-    return float(array.mean()), float(array.std(ddof=1) / math.sqrt(n)), float(n - 1), n
+    """(mean, standard error, degrees of freedom n - 1, n) of the finite values (ensemble's
+    seed_statistics: nan where undefined)."""
+    from narrowbackfill.runs.ensemble import seed_statistics
+
+    stats = seed_statistics(values)
+    return stats["mean"], stats["se"], float(max(stats["n"] - 1, 0)), stats["n"]
 
 
 def scene_model(values: Sequence[float], scenes: Sequence) -> dict:
