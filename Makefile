@@ -132,3 +132,15 @@ unlock: setup
 
 clean:
 	rm -rf results logs .snakemake
+
+# The container image (docs/container.md): a Debian root filesystem made by mmdebstrap with the
+# pinned YADE and the project at HEAD set up by its own make setup, tested in a chroot, then saved
+# as build/image/rootfs.tar and OCI and docker archives. Needs root and Debian; 23 min here.
+.PHONY: image image-test
+image:
+	container/build.sh
+
+# The image's chroot tests alone (make check, the theory and CLI tests, one YADE test) on
+# build/image/rootfs.tar, in a fresh extraction of it.
+image-test:
+	container/test.sh
