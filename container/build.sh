@@ -88,7 +88,8 @@ say "building $ROOTFS: Debian bookworm with ${PACKAGES[*]}, the project at $COMM
 start=$SECONDS
 rm -f "$ROOTFS"
 # --variant=apt: the essential packages and apt, then only what --include pulls in (no
-# recommends): a small base. The mirrors are Debian's own, with the security updates.
+# recommends): a small base. No mirror named: mmdebstrap takes Debian's default one for a Debian
+# suite, with its -updates and -security suites (checked with --simulate).
 "${NICE[@]}" mmdebstrap --mode=root --variant=apt --include="$INCLUDE" \
   "${CACHE_HOOKS[@]}" \
   --customize-hook="mkdir -p \"\$1/opt/narrowbackfill\" && tar -C \"\$1/opt/narrowbackfill\" -xf $SOURCE" \
@@ -98,10 +99,7 @@ rm -f "$ROOTFS"
   --customize-hook="mkdir -p \"\$1/opt/narrowbackfill/results\" \"\$1/opt/narrowbackfill/logs\" \"\$1/opt/narrowbackfill/.snakemake\"" \
   --customize-hook="printf 'narrowbackfill %s\ncommit %s\nbuilt %s\n' $VERSION $COMMIT \"\$(date -u +%Y-%m-%dT%H:%M:%SZ)\" > \"\$1/opt/narrowbackfill/IMAGE\"" \
   --customize-hook="rm -rf \"\$1/root/.cache\" && : > \"\$1/etc/resolv.conf\" && echo narrowbackfill > \"\$1/etc/hostname\"" \
-  bookworm "$ROOTFS" \
-  "deb http://deb.debian.org/debian bookworm main" \
-  "deb http://deb.debian.org/debian bookworm-updates main" \
-  "deb http://deb.debian.org/debian-security bookworm-security main"
+  bookworm "$ROOTFS"
 say "root filesystem built in $((SECONDS - start)) s: $(du -h "$ROOTFS" | cut -f1)"
 rm -f "$SOURCE"
 
