@@ -514,9 +514,3 @@ def claim_sentences(checks: pd.DataFrame) -> list[dict]:
         sentence = "; ".join(parts)
         out.append({"claim": claim, "sentence": sentence[0].upper() + sentence[1:] + "." + CLAIM_CAVEATS.get(tag, "")})
     return out
-
-
-def _span(values, fmt: str) -> str:
-    """'a-b' of a column's range, or 'a' when it is one value."""
-    low, high = format(float(values.min()), fmt), format(float(values.max()), fmt)
-    return low if low == high else f"{low}-{high}"
