@@ -57,7 +57,7 @@ def main():
         wall_speed_m_s=args.speed,
         displacement_m=args.displacement,
         history_every_m=args.history_every,
-        checkpoint_every_s=1e6,
+        sync_every_particle_steps=1e13,
         max_steps=10**9,
     )
     spec_path = work / "translate.json"

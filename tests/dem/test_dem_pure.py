@@ -29,7 +29,7 @@ DEPOSIT_OK = {
     "damping": 0.7,
     "dt_safety": 0.8,
     "tolerance": 1e-3,
-    "checkpoint_every_s": 60,
+    "sync_every_particle_steps": 2e8,
     "max_steps": 1000000,
 }
 TRANSLATE_OK = {
@@ -42,7 +42,7 @@ TRANSLATE_OK = {
     "damping": 0.7,
     "dt_safety": 0.8,
     "tolerance": 1e-3,
-    "checkpoint_every_s": 60,
+    "sync_every_particle_steps": 2e8,
     "max_steps": 1000000,
 }
 

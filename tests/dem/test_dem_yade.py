@@ -277,6 +277,10 @@ def process_socket_inodes(pid):
     return inodes
 
 
+#: Sync points every 2,000 steps of the 262-disc smoke scene: a run of a few seconds syncs often.
+SYNC_OFTEN = 262 * 2000
+
+
 def start_translate(spec_path, deposit, out):
     return subprocess.Popen(
         [
@@ -297,7 +301,11 @@ def start_translate(spec_path, deposit, out):
 
 def test_resume_after_kill_and_no_listening_socket(deposit_copy, tmp_path):
     spec = write_spec(
-        tmp_path / "slow.json", SMOKE_TRANSLATE, wall_speed_m_s=0.001, history_every_m=0.0002, checkpoint_every_s=0.3
+        tmp_path / "slow.json",
+        SMOKE_TRANSLATE,
+        wall_speed_m_s=0.001,
+        history_every_m=0.0002,
+        sync_every_particle_steps=SYNC_OFTEN,
     )
     out = tmp_path / "translate"
     proc = start_translate(spec, deposit_copy, out)
@@ -343,7 +351,11 @@ def kill_after_first_checkpoint(spec, deposit, out):
 @pytest.mark.parametrize("damage", ["truncated", "emptied"])
 def test_a_damaged_checkpoint_is_discarded_and_the_run_gives_the_same_bytes(deposit_copy, tmp_path, damage):
     spec = write_spec(
-        tmp_path / "slow.json", SMOKE_TRANSLATE, wall_speed_m_s=0.001, history_every_m=0.0002, checkpoint_every_s=0.3
+        tmp_path / "slow.json",
+        SMOKE_TRANSLATE,
+        wall_speed_m_s=0.001,
+        history_every_m=0.0002,
+        sync_every_particle_steps=SYNC_OFTEN,
     )
     reference, out = tmp_path / "reference", tmp_path / "translate"
     run_script("translate.py", "--spec", spec, "--deposit", deposit_copy, "--out", reference)

@@ -308,41 +308,81 @@ class Guard:
 
 
 class Checkpointer:
-    """O.save into DIR/checkpoint-<iter>.yade.gz plus DIR/checkpoint.json (written last,
-    atomically, naming the state file and its sha256); older state files are removed afterwards,
-    so the JSON always names a complete file. The state file is flushed to disk before it is
-    renamed into place, and a state file that does not match its recorded digest or does not load
-    (a power cut mid-write, a full disk) is discarded with a log line: the run starts again from
-    the beginning instead of failing on every retry."""
+    """Sync points: steps fixed by the spec (every sync_every_particle_steps particle-steps, counted
+    in discs x time steps from the last one) at which every run, interrupted or not, saves its
+    state and continues from what it has just saved. A resumed run starts at the last sync point
+    from the same file the uninterrupted run reloaded there, with the same Python-side state (the
+    caller's state dict, saved beside it): the two give the same bytes. A save alone would not do:
+    YADE saves the real interactions only, so a reload rebuilds the collider's potential contacts in
+    another order and the force sums change in their last bit.
 
-    def __init__(self, directory, every_s, spec_hash):
+    The state goes to DIR/checkpoint-<iter>.yade.gz, the caller's state and the file's sha256 and
+    state digest to DIR/checkpoint.json (written last, atomically); older state files are removed
+    afterwards, so the JSON always names a complete file. The state file is flushed to disk before
+    it is renamed into place, and one that does not match its recorded sha256, does not load or
+    loads to another state digest (a power cut mid-write, a full disk) is discarded with a log
+    line: the run starts again from the beginning instead of failing on every retry."""
+
+    def __init__(self, directory, every_particle_steps, spec_hash):
         self.dir = Path(directory)
-        self.every = every_s
+        self.every = every_particle_steps
         self.hash = spec_hash
-        self.last = time.monotonic()
         self.json_path = self.dir / "checkpoint.json"
+        self.syncs = 0
+        self.sync_wall_clock_s = 0.0
 
-    def due(self) -> bool:
-        return time.monotonic() - self.last >= self.every
+    def steps_between(self) -> int:
+        """Time steps from one sync point to the next at the scene's present number of bodies."""
+        return max(1, math.ceil(self.every / max(1, len(O.bodies))))
 
-    def save(self, progress: dict):
+    def due(self, state: dict) -> bool:
+        """Whether the run stands at a sync point; state["sync_iter"] is the last one (or the
+        step at which the caller first asked)."""
+        last = state.setdefault("sync_iter", O.iter)
+        return O.iter - last >= self.steps_between()
+
+    def sync(self, state: dict) -> None:
+        """Save the scene and state, then continue from the saved file (O.load): the caller must
+        fetch engines and bodies again afterwards, never keep them across this call."""
+        started = time.monotonic()
+        state["sync_iter"] = O.iter
+        path, digest = self._save(state)
+        O.load(str(path))
+        if state_digest() != digest:
+            raise RunError(f"{path.name}: the reloaded state differs from the one saved (YADE lost bits)")
+        self.syncs += 1
+        self.sync_wall_clock_s += time.monotonic() - started
+        log(f"[checkpoint] sync point at step {O.iter}: saved {path.name} and continued from it")
+
+    def timing(self) -> dict:
+        """What the sync points of this process cost (timing fields: they vary between runs)."""
+        return {"sync_points_this_run": self.syncs, "sync_wall_clock_s_this_run": self.sync_wall_clock_s}
+
+    def _save(self, progress: dict):
         state_name = f"checkpoint-{O.iter:012d}.yade.gz"
         tmp = self.dir / f".tmp-{state_name}"
+        digest = state_digest()
         O.save(str(tmp))
         with open(tmp, "rb") as handle:
             os.fsync(handle.fileno())
-        digest = file_sha256(tmp)
+        sha256 = file_sha256(tmp)
         os.replace(tmp, self.dir / state_name)
         _fsync_directory(self.dir)
         runtime.atomic_write_json(
             self.json_path,
-            {"spec_hash": self.hash, "state": state_name, "state_sha256": digest, "iter": O.iter, "progress": progress},
+            {
+                "spec_hash": self.hash,
+                "state": state_name,
+                "state_sha256": sha256,
+                "state_digest": digest,
+                "iter": O.iter,
+                "progress": progress,
+            },
         )
         for old in glob.glob(str(self.dir / "checkpoint-*.yade.gz")):
             if Path(old).name != state_name:
                 os.unlink(old)
-        self.last = time.monotonic()
-        log(f"[checkpoint] saved {state_name} at step {O.iter}")
+        return self.dir / state_name, digest
 
     def load(self):
         """Progress dict of a matching checkpoint after O.load, or None (start from the beginning)."""
@@ -371,6 +411,8 @@ class Checkpointer:
             return self._discard(f"{state.name} does not load ({type(error).__name__}: {error})")
         if O.iter != info["iter"]:
             return self._discard(f"{state.name} is at step {O.iter}, its record says {info['iter']}")
+        if info.get("state_digest") not in (None, state_digest()):
+            return self._discard(f"{state.name} loads to another state than the one saved")
         log(f"[checkpoint] resumed from {state.name} at step {O.iter}")
         return info["progress"]
 

@@ -411,9 +411,9 @@ def equilibrate(spec, state, guard, checkpointer, progress, label, elapsed):
             and unbalanced <= spec["tolerance"]
         ):
             return O.iter - info["start_iter"], unbalanced, error
-        if checkpointer.due():
+        if checkpointer.due(state):
             state["wall_clock_s"] = elapsed()
-            checkpointer.save(state)
+            checkpointer.sync(state)
 
 
 def curve_row(state, step0, time0):
@@ -484,7 +484,7 @@ class Test:
             if self.sample
             else self.spec_hash
         )
-        self.checkpointer = _scene.Checkpointer(self.out, self.spec["checkpoint_every_s"], run_hash)
+        self.checkpointer = _scene.Checkpointer(self.out, self.spec["sync_every_particle_steps"], run_hash)
         self.p = self.spec["confining_kPa"]
         self.rate = None if args.compress_only else biaxial.strain_rate_of(self.spec)
         self.state = self.checkpointer.load()
@@ -645,13 +645,19 @@ class Test:
         O, spec, state = _scene.O, self.spec, self.state
         targets, every = info["targets"], spec["check_every_steps"]
         start = info["start_iter"]
-        last_check = O.iter
+        # the last check's step is in the state, so that a resumed test checks (and syncs) at the
+        # steps the uninterrupted one does
+        info.setdefault("last_check_iter", O.iter)
         sample_every = spec["sigma_3_sample_steps"]
         sigma_3 = Sigma3Record(info["sigma_3"], self.p, spec["sigma_3_tolerance"])
         info.setdefault("ended_after_peak", False)
         while info["next"] < len(targets) and not info["ended_after_peak"]:
             done = O.iter - start
-            chunk = min(every - (O.iter - last_check), targets[info["next"]] - done, sample_every - done % sample_every)
+            chunk = min(
+                every - (O.iter - info["last_check_iter"]),
+                targets[info["next"]] - done,
+                sample_every - done % sample_every,
+            )
             step_n(max(chunk, 0), "loading")
             if (O.iter - start) % sample_every == 0:
                 sigma_3.sample(stresses_kPa()[0], lateral_rate_at_cap(), O.iter)
@@ -669,8 +675,8 @@ class Test:
                     f"{state['rows'][-1][COLUMN['axial_strain']]:.4f} lies {spec['peak_hold_strain']:g} "
                     f"beyond it (peak_hold_strain), q/p {spec['peak_drop']:g} below it (peak_drop)"
                 )
-            if O.iter - last_check >= every or info["next"] == len(targets) or info["ended_after_peak"]:
-                last_check = O.iter
+            if O.iter - info["last_check_iter"] >= every or info["next"] == len(targets) or info["ended_after_peak"]:
+                info["last_check_iter"] = O.iter
                 self.guard.check("loading")
                 if O.iter >= spec["max_steps"]:
                     raise RunError(
@@ -683,9 +689,9 @@ class Test:
                     f"step {O.iter} axial strain {row[COLUMN['axial_strain']]:.4f} "
                     f"q/p {row[COLUMN['q_over_p']]:.3f} sigma_3 {row[COLUMN['sigma_3_kPa']]:.4g} kPa",
                 )
-                if self.checkpointer.due():
+                if self.checkpointer.due(state):
                     state["wall_clock_s"] = self.elapsed()
-                    self.checkpointer.save(state)
+                    self.checkpointer.sync(state)
         return {
             "steps": O.iter - start,
             "dt_s": info["dt_s"],
@@ -805,6 +811,7 @@ class Test:
                 * (steps_total - state["first_iter"])
                 / max(wall_clock, 1e-9),
                 "resumed": state["resumed"],
+                **self.checkpointer.timing(),
                 "phases": {
                     k: {
                         "wall_clock_s": phases[k]["wall_clock_s"],

@@ -95,6 +95,7 @@ class Cut:
         self.top = top
         self.guard = _scene.Guard(spec["b_m"], r_max, 1.5 * top + 10 * r_max)
         self.guard.reset_energy()
+        self.guard.energy_cap = state.get("energy_cap", self.guard.energy_cap)  # the phase's own, where resumed
         self.progress = runtime.Progress("cut", log, step_fraction=0.05, max_silence_s=30.0)
 
     def settle(self, label, fraction, record_as):
@@ -127,6 +128,7 @@ class Cut:
         )
         self.guard.y_max = max(self.guard.y_max, cloud_top + 4 * r_max)
         state.update({"phase": "top-up", "added": added, "layer_counts": [*state["layer_counts"], added]})
+        state["layer_of"] = {str(key): value for key, value in self.layer_of.items() if value == spec["n_layers"]}
         self.guard.reset_energy()
         log(
             f"[cut] settled top at {surface:.4g} m ({state['slump_m']:.3g} m below the fill top): "
@@ -147,6 +149,7 @@ class Cut:
             O.bodies.erase(body_id)
             self.layer_of.pop(body_id, None)
         state["trimmed"] = len(doomed)
+        state["layer_of"] = {str(key): value for key, value in self.layer_of.items() if value == spec["n_layers"]}
         porosity = deposit.measured_porosity(spec, spec["cushion_m"], top)
         density = analysis.density_for_unit_weight(spec["gamma_target_kN_m3"], porosity)
         for body in _scene.discs():
@@ -191,7 +194,7 @@ def main(argv):
 
     wall_start = time.time()
     spec_hash = specmod.spec_hash({"spec": spec, "source_spec_hash": source["spec_hash"]})
-    checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
+    checkpointer = _scene.Checkpointer(out, spec["sync_every_particle_steps"], spec_hash)
     layers = np.load(Path(args.source) / "layers.npz")
     layer_of = dict(zip(layers["id"].tolist(), layers["layer"].tolist()))
     state = checkpointer.load()
@@ -200,6 +203,7 @@ def main(argv):
     else:
         state["resumed"] += 1
     layer_of = {key: value for key, value in layer_of.items() if key in {body.id for body in _scene.discs()}}
+    layer_of.update({int(key): value for key, value in state.get("layer_of", {}).items()})  # top-up, where resumed
     run_start, clock_base = time.time(), state["wall_clock_s"]
 
     def elapsed():
@@ -213,7 +217,15 @@ def main(argv):
     if state["phase"] == "rescale":
         cut.rescale()
     deposit.save_deposit(
-        out, spec, spec_hash, state, layer_of, wall_start, elapsed, extra={"cut_from": cut_record(args, source, state)}
+        out,
+        spec,
+        spec_hash,
+        state,
+        layer_of,
+        wall_start,
+        elapsed,
+        extra={"cut_from": cut_record(args, source, state)},
+        sync_timing=checkpointer.timing(),
     )
     checkpointer.remove()
 

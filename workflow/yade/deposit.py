@@ -97,9 +97,11 @@ def phase_tolerance(spec, kind, k):
 
 
 def settle(spec, tolerance, guard, checkpointer, progress, state, label, phase_fraction, elapsed):
-    """Run to unbalancedForce() <= tolerance; checks, checkpoints, progress lines."""
+    """Run to unbalancedForce() <= tolerance; checks, sync points, progress lines. The settle's
+    first step is in the state, so that a run resumed inside it counts its checks as the
+    uninterrupted run does."""
     O = _scene.O
-    start = O.iter
+    start = state.setdefault("settle_start_iter", O.iter)
     every = spec["check_every_steps"]
     while True:
         _scene.run_steps(every)
@@ -112,11 +114,12 @@ def settle(spec, tolerance, guard, checkpointer, progress, state, label, phase_f
         unbalanced = _scene.U.unbalancedForce()
         progress.update(phase_fraction, f"{label} step {O.iter} dt {O.dt:.3g}s unbalanced {unbalanced:.3g}")
         if O.iter - start >= 2 * every and unbalanced <= tolerance:
+            del state["settle_start_iter"]
             return O.iter - start, unbalanced
-        if checkpointer.due():
+        if checkpointer.due(state):
             state["wall_clock_s"] = elapsed()
-            state["y_cap"] = guard.y_max
-            checkpointer.save(state)
+            state["y_cap"], state["energy_cap"] = guard.y_max, guard.energy_cap
+            checkpointer.sync(state)
 
 
 def start_state(spec, spec_hash):
@@ -212,7 +215,7 @@ def main(argv):
 
     wall_start = time.time()
     spec_hash = specmod.spec_hash(spec)
-    checkpointer = _scene.Checkpointer(out, spec["checkpoint_every_s"], spec_hash)
+    checkpointer = _scene.Checkpointer(out, spec["sync_every_particle_steps"], spec_hash)
     tops = layer_targets(spec)
     programme = phases(spec)
     y_cap = 3.0 * (spec["H_m"] + spec["cushion_m"]) + 10 * spec["radius_max_m"]  # clouds stand ~2.5 layers high
@@ -226,6 +229,7 @@ def main(argv):
     layer_of = {int(k): v for k, v in state["layer_of"].items()}
     guard = _scene.Guard(spec["b_m"], spec["radius_max_m"], state.get("y_cap", y_cap))
     guard.reset_energy()
+    guard.energy_cap = state.get("energy_cap", guard.energy_cap)  # the phase's own, where resumed
     progress = runtime.Progress("deposit", log, step_fraction=0.05, max_silence_s=30.0)
     run_start, clock_base = time.time(), state["wall_clock_s"]
 
@@ -256,11 +260,11 @@ def main(argv):
             (state["phase"]) / len(programme), f"{label} settled in {steps} steps, unbalanced {unbalanced:.3g}"
         )
 
-    save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed)
+    save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, sync_timing=checkpointer.timing())
     checkpointer.remove()
 
 
-def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, extra=None):
+def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, extra=None, sync_timing=None):
     """Measure the settled sample and write DIR/state.yade.gz, DIR/layers.npz and, last,
     DIR/sample.json (the completion marker); extra keys go into sample.json (a cut deposit's
     source). Shared with cut.py."""
@@ -300,6 +304,7 @@ def save_deposit(out, spec, spec_hash, state, layer_of, wall_start, elapsed, ext
             "wall_clock_s": wall_clock,
             "particle_steps_per_s": len(ids) * steps_total / max(wall_clock, 1e-9),
             "resumed": state["resumed"],
+            **(sync_timing or {}),
             "total_wall_clock_s_this_run": time.time() - wall_start,
         },
     }

@@ -116,9 +116,9 @@ def relax(spec, guard, checkpointer, state, label, on_chunk, elapsed):
         if O.iter - start >= 2 * every and unbalanced <= spec["tolerance"]:
             state["relax_start_iter"] = None
             return O.iter - start, unbalanced
-        if checkpointer.due():
-            state["wall_clock_s"] = elapsed()
-            checkpointer.save(state)
+        if checkpointer.due(state):
+            state["wall_clock_s"], state["energy_cap"] = elapsed(), guard.energy_cap
+            checkpointer.sync(state)
 
 
 class Run:
@@ -137,7 +137,7 @@ class Run:
         _scene.import_yade()
         self.run_start = time.time()
         self.inputs_hash = specmod.spec_hash({"spec": self.spec, "deposit_spec_hash": self.sample["spec_hash"]})
-        self.checkpointer = _scene.Checkpointer(self.out, self.spec["checkpoint_every_s"], self.inputs_hash)
+        self.checkpointer = _scene.Checkpointer(self.out, self.spec["sync_every_particle_steps"], self.inputs_hash)
         self.recorder = Recorder(self.sample, self.spec["n_zones"])
         import numpy as np
 
@@ -147,10 +147,7 @@ class Run:
             self.state = self.start_state()
         else:
             self.state["resumed"] += 1
-            log(
-                f"[translate] resumed in phase {self.state['phase']} "
-                "(resumed runs are not bit-identical to uninterrupted ones)"
-            )
+            log(f"[translate] resumed in phase {self.state['phase']}")
         self.clock_base = self.state["wall_clock_s"]
         self.phase_start = time.time()
         top = self.sample["cushion_m"] + self.sample["H_m"]
@@ -161,6 +158,7 @@ class Run:
             x_min_m=-self.spec["displacement_m"],
         )
         self.guard.reset_energy()
+        self.guard.energy_cap = self.state.get("energy_cap", self.guard.energy_cap)  # the phase's own, where resumed
         self.x0 = self.state["x0"]
         self.n_particles = len(_scene.discs())
 
@@ -275,9 +273,9 @@ class Run:
             )
             if O.iter - state["stage_start_iter"] >= spec["max_steps"]:
                 raise RunError(f"moving: reached max_steps = {spec['max_steps']}")
-            if self.checkpointer.due() and done < n_move:
-                state["wall_clock_s"] = self.elapsed()
-                self.checkpointer.save(state)
+            if self.checkpointer.due(state) and done < n_move:
+                state["wall_clock_s"], state["energy_cap"] = self.elapsed(), self.guard.energy_cap
+                self.checkpointer.sync(state)
         O.bodies[RETAINING].state.vel = (0.0, 0.0, 0.0)
         state["end_of_motion"] = wall_summary(self.recorder.walls(), self.sample["gamma_kN_m3"], self.sample["H_m"])
         state["unbalanced"]["end_of_motion"] = _scene.U.unbalancedForce()
@@ -289,12 +287,13 @@ class Run:
         O = _scene.O
         spec, state = self.spec, self.state
         progress = runtime.Progress("translate relaxing", log, max_silence_s=30.0)
-        rows_every = max(1, int(round(state["steps_per_row"] / spec["check_every_steps"])))
-        counter = {"n": 0}
+        every = spec["check_every_steps"]
+        rows_every = max(1, int(round(state["steps_per_row"] / every)))
 
         def relax_chunk(unbalanced):
-            counter["n"] += 1
-            if counter["n"] % rows_every == 0:
+            # counted from the relaxation's first step (in the state), so that a resumed run
+            # records its rows where the uninterrupted run does
+            if ((O.iter - state["relax_start_iter"]) // every) % rows_every == 0:
                 self.add_row("relaxing")
             progress.update(
                 min(1.0, spec["tolerance"] / max(unbalanced, 1e-300)), f"step {O.iter} unbalanced {unbalanced:.3g}"
@@ -384,7 +383,12 @@ class Run:
         )
 
     def timing(self):
-        timing = {"wall_clock_s": self.elapsed(), "resumed": self.state["resumed"], "phases": {}}
+        timing = {
+            "wall_clock_s": self.elapsed(),
+            "resumed": self.state["resumed"],
+            **self.checkpointer.timing(),
+            "phases": {},
+        }
         for name in ("at_rest", "moving", "relaxing"):
             seconds = self.state["wall_clock"].get(name, 0.0)
             steps = self.state["steps"].get(name, 0)

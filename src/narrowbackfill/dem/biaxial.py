@@ -235,8 +235,9 @@ LOADING_KEYS = (
 )
 #: Keys of the spec of a compressed sample.
 BIAXIAL_SAMPLE = {key: param for key, param in BIAXIAL.items() if key not in LOADING_KEYS}
-#: Sample keys that change no result (a test may differ from its sample in them).
-SAMPLE_KEYS_WITHOUT_EFFECT = ("checkpoint_every_s",)
+#: Sample keys that change no result (a test may differ from its sample in them): none, since
+#: the sync interval, the last such key, changes the trajectory in its last bits.
+SAMPLE_KEYS_WITHOUT_EFFECT = ()
 
 
 def _check_geometry(out: dict, name: str) -> None:

@@ -15,8 +15,9 @@ from typing import NamedTuple
 REQUIRED = object()
 
 #: Keys of a deposit spec in which a fill cut from a wider deposit may differ from its source
-#: (workflow/yade/cut.py): the width, and the checkpoint interval, which changes no result.
-CUT_KEYS = ("b_m", "checkpoint_every_s")
+#: (workflow/yade/cut.py): the width, and the sync interval (the source ran with its own, the
+#: cut's settles use the cut's; both are in the cut's hash).
+CUT_KEYS = ("b_m", "sync_every_particle_steps")
 
 
 class SpecError(ValueError):
@@ -59,7 +60,15 @@ RUN_CONTROL = {
         doc="equilibrium criterion: YADE unbalancedForce() (mean residual force "
         "over mean contact force) at or below this value",
     ),
-    "checkpoint_every_s": param(float, 0.0, 1e6, lower_open=True, doc="wall-clock seconds between checkpoints"),
+    "sync_every_particle_steps": param(
+        float,
+        1.0,
+        1e13,
+        doc="particle-steps (discs x time steps) between sync points, at which every run saves its "
+        "state and continues from the saved file, so that a resumed run gives the bytes of an "
+        "uninterrupted one; checkpoints exist only there. It changes the trajectory in its last bits "
+        "(a reload reorders the contacts), so it is part of the result",
+    ),
     "max_steps": param(
         int, 1, 1e10, doc="safety cap on the total number of time steps of the run; reaching it is an error"
     ),

@@ -12,7 +12,11 @@ from narrowbackfill.dem.spec import CUT_KEYS
 from narrowbackfill.theory import analytic
 from narrowbackfill.workflow.contracts import deposit_name
 
-CHECKPOINT_EVERY_S = 60.0
+#: Particle-steps between the DEM runs' sync points (workflow/yade/_scene.Checkpointer): about
+#: 3 min of YADE at the build's rate of 1e6 particle-steps/s per process, so a killed job loses at
+#: most that, and a deposit of 4e8 particle-steps syncs twice. The save, the reload and the two state
+#: digests cost about a second at 5,000 discs (docs/dem.md, "Checkpoints and sync points").
+SYNC_EVERY_PARTICLE_STEPS = 2e8
 
 
 def cut_source(dem: dict, fidelity: dict, b_m: float, seed: int, widths) -> str | None:
@@ -67,7 +71,7 @@ def deposit_spec(dem: dict, fidelity: dict, b_m: float, seed: int) -> dict:
         "dt_safety": fidelity["dt_safety"],
         "tolerance": fidelity["tolerance"],
         **{key: fidelity[key] for key in ("layer_tolerance", "cloud_solid_fraction") if fidelity.get(key) is not None},
-        "checkpoint_every_s": CHECKPOINT_EVERY_S,
+        "sync_every_particle_steps": SYNC_EVERY_PARTICLE_STEPS,
         "max_steps": fidelity["max_steps"],
     }
 
@@ -87,7 +91,7 @@ def translate_settings(dem: dict, fidelity: dict, scene: dict, stop: str) -> dic
         "damping": fidelity["damping"],
         "dt_safety": fidelity["dt_safety"],
         "tolerance": fidelity["tolerance"],
-        "checkpoint_every_s": CHECKPOINT_EVERY_S,
+        "sync_every_particle_steps": SYNC_EVERY_PARTICLE_STEPS,
         "max_steps": fidelity["max_steps"],
         "wall_speed": fidelity.get("wall_speed"),
         "inertial_number": fidelity.get("inertial_number"),
@@ -181,7 +185,7 @@ def biaxial_spec(dem: dict, fidelity: dict, mu_s: float, pressure_kPa: float, se
         "damping": fidelity["damping"],
         "dt_safety": fidelity["dt_safety"],
         "tolerance": fidelity["tolerance"],
-        "checkpoint_every_s": CHECKPOINT_EVERY_S,
+        "sync_every_particle_steps": SYNC_EVERY_PARTICLE_STEPS,
         "max_steps": fidelity["max_steps"],
         "output_points": biaxial["output_points"],
         **{
