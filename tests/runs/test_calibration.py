@@ -421,6 +421,22 @@ def test_scene_angles_give_the_calibrated_phi_of_mu_s_with_its_standard_error(tm
         cal.scene_angle_rows({"x": {"b": 2.0, "phi": 40.0}}, table, "peak")
 
 
+def test_a_wall_scene_reads_its_mu_s_from_the_scene_angle_table_as_written(tmp_path):
+    import pandas as pd
+
+    from narrowbackfill.io import write_csv
+
+    table, _ = built_table(tmp_path)
+    rows = cal.scene_angle_rows({"a": {"b": 2.0, "phi": 30.0}, "c": {"b": 3.0, "mu_s": 0.5}}, table, "peak")
+    path = tmp_path / "scene_angles.csv"
+    write_csv(pd.DataFrame(rows, columns=cal.SCENE_ANGLE_COLUMNS), path)
+    # the value the CSV holds (15 significant digits), so that the wall run's spec and the report agree
+    assert cal.scene_mu_s(path, "a") == float(f"{rows[0]['mu_s']:.15g}")
+    assert cal.scene_mu_s(path, "c") == 0.5
+    with pytest.raises(KeyError, match="'b' is not in"):
+        cal.scene_mu_s(path, "b")
+
+
 def test_a_built_table_refuses_unreachable_scenes_of_its_own_grid_only(tmp_path):
     _, path = built_table(tmp_path)
     table = cal.read_table(path)

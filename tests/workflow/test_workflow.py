@@ -143,11 +143,23 @@ def test_changing_one_parameter_reruns_exactly_what_depends_on_it(built):
     assert jobs == {"analytic_case": 1, "figure": 1, "report": 1, "regression": 1, "all": 1}
 
 
-def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
-    config = yaml.safe_load((built / "config/config.yaml").read_text())
+def built_copy(built, destination):
+    """A copy of the built project (times kept), for a test that runs jobs in it."""
+    shutil.copytree(built, destination, symlinks=True)
+    return destination
+
+
+SCENE_ANGLES = "results/dem/smoke/scene_angles.csv"
+
+
+def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built, tmp_path):
+    directory = built_copy(built, tmp_path / "project")
+    config = yaml.safe_load((directory / "config/config.yaml").read_text())
     config["dem"]["scenes"]["fig4_b1"]["phi"] = 35.0
-    (built / "changed_scene.yaml").write_text(yaml.safe_dump(config))
-    jobs = planned_jobs(built, "--configfile", "changed_scene.yaml", *SMOKE)
+    (directory / "changed_scene.yaml").write_text(yaml.safe_dump(config))
+    # the scene-angle checkpoint first: until it has run, a dry run cannot know which mu_s moved
+    snakemake(directory, SCENE_ANGLES, "--configfile", "changed_scene.yaml", *SMOKE)
+    jobs = planned_jobs(directory, "--configfile", "changed_scene.yaml", *SMOKE)
     # The friction angle changes that scene's translations (its mu_s from the calibration),
     # not its deposit, not the calibration, not the other scenes and not the analytical stage.
     seeds = config["dem"]["fidelities"]["smoke"]["seeds"]
@@ -162,6 +174,26 @@ def test_changing_a_scene_reruns_its_dem_jobs_and_no_analytical_one(built):
         "analytic_location",
         "analytic_table2",
     } & set(jobs)
+
+
+def test_changing_one_calibration_point_reruns_only_the_wall_runs_whose_mu_s_moved(built, tmp_path):
+    directory = built_copy(built, tmp_path / "project")
+    before = pd.read_csv(directory / SCENE_ANGLES).set_index("scene")["mu_s"]
+    config = yaml.safe_load((directory / "config/config.yaml").read_text())
+    grid = config["calibration"]["mu_s"]
+    grid[-1] = round(0.9 * grid[-1], 6)  # the stiffest grain-friction point moved: the scenes near it move
+    (directory / "calibration.yaml").write_text(yaml.safe_dump(config))
+    snakemake(directory, SCENE_ANGLES, "--configfile", "calibration.yaml", *SMOKE)
+    after = pd.read_csv(directory / SCENE_ANGLES).set_index("scene")["mu_s"]
+    moved = sorted(scene for scene in before.index if before[scene] != after[scene])
+    assert moved and len(moved) < len(before), f"mu_s moved in {moved} of {list(before.index)}"
+    output = snakemake(directory, "--configfile", "calibration.yaml", *SMOKE, "-n").stdout
+    planned = set(re.findall(r"rule dem_translate:.*?wildcards: fidelity=smoke, scene=(\w+),", output, re.S))
+    assert sorted(planned) == moved
+    jobs = planned_jobs(directory, "--configfile", "calibration.yaml", *SMOKE)
+    seeds, stops = config["dem"]["fidelities"]["smoke"]["seeds"], config["dem"]["loading"]["stops"]
+    assert jobs["dem_translate"] == len(moved) * len(seeds) * len(stops)
+    assert not {"dem_deposit", "dem_cut", "calibration_sample", "calibration_biaxial"} & set(jobs)
 
 
 def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path):

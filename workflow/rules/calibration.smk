@@ -67,8 +67,10 @@ rule calibration_table:
         "../scripts/calibration_table.py"
 
 
-# The friction angle of every wall scene: declared, or from the calibration at its mu_s.
-rule scene_angles:
+# The friction angle of every wall scene: declared, or from the calibration at its mu_s. A
+# checkpoint: the wall runs take their scene's mu_s from it as a parameter once it is built, so
+# that a new calibration reruns only the wall runs whose mu_s moved (common.smk, translate_inputs).
+checkpoint scene_angles:
     input:
         table="results/calibration/{fidelity}/phi_of_mu.csv",
         code="src/narrowbackfill/runs/calibration.py",

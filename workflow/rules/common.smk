@@ -341,8 +341,20 @@ def translate_inputs(wildcards):
         "sample": f"{deposit}/sample.json",
     }
     if "phi" in SCENES[wildcards.scene]:
-        inputs["calibration"] = contracts.CALIBRATION_TABLE.format(fidelity=wildcards.fidelity)
+        # Waits for the checkpoint; ancient: a rewritten table reruns a wall run only where its
+        # scene's mu_s (translate_mu_s, a parameter) changed. Until the checkpoint has run, a dry
+        # run lists every such wall run, since their mu_s are not known yet.
+        angles = checkpoints.scene_angles.get(fidelity=wildcards.fidelity).output[0]
+        inputs["scene_angles"] = ancient(angles)
     return inputs
+
+
+def translate_mu_s(wildcards):
+    """A phi-declared scene's mu_s from scene_angles.csv (built: translate_inputs waited for it);
+    None where the scene declares mu_s (in the settings)."""
+    if "phi" not in SCENES[wildcards.scene]:
+        return None
+    return calibration.scene_mu_s(contracts.SCENE_ANGLES.format(fidelity=wildcards.fidelity), wildcards.scene)
 
 
 def translate_settings_of(wildcards):

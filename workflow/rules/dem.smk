@@ -50,7 +50,7 @@ rule dem_translate:
         mem_mb=dem_mem_mb("dem_translate"),
     params:
         settings=translate_settings_of,
-        calibration_basis=CALIBRATION["basis"],
+        mu_s=translate_mu_s,
         yade_python=YADE_PYTHON,
     script:
         "../scripts/dem_translate.py"

@@ -14,18 +14,10 @@ with open(snakemake.input.deposit_spec) as stream:
     deposit = json.load(stream)
 with open(snakemake.input.sample) as stream:
     sample = json.load(stream)
-mu_s = None
-if snakemake.params.settings["phi"] is not None:
-    import pandas as pd
-
-    from narrowbackfill.runs.calibration import mu_for_phi
-
-    mu_s = mu_for_phi(
-        pd.read_csv(snakemake.input.calibration), snakemake.params.settings["phi"], snakemake.params.calibration_basis
-    )
+mu_s = snakemake.params.mu_s  # a phi-declared scene's, from scene_angles.csv; None: the settings'
+if mu_s is not None:
     print(
-        f"phi = {snakemake.params.settings['phi']:g} deg -> mu_s = {mu_s:.4g} (calibration, "
-        f"{snakemake.params.calibration_basis})",
+        f"phi = {snakemake.params.settings['phi']:g} deg -> mu_s = {mu_s:.15g} (scene_angles.csv)",
         file=sys.stderr,
         flush=True,
     )

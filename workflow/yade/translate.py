@@ -458,6 +458,7 @@ class Run:
             "wall_force_end_of_motion_kN_per_m": state["end_of_motion"]["retaining"]["normal_force_kN_per_m"],
             "wall_force_relaxed_kN_per_m": relaxed["retaining"]["normal_force_kN_per_m"],
             "mobilised_wall_friction": {name: relaxed[name]["mobilised_friction"] for name, _ in WALLS},
+            "state_digest": _scene.state_digest(),
             "timing": self.timing(),
         }
 

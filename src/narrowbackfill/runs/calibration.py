@@ -401,6 +401,20 @@ def scene_angle_rows(scenes: Mapping, table, basis: str) -> list[dict]:
     return rows
 
 
+def scene_mu_s(path, scene: str) -> float:
+    """The grain friction mu_s of a wall scene from a scene-angle table (SCENE_ANGLE_COLUMNS,
+    scene_angles.csv): the one value the scene's wall runs take and the report shows. Read
+    without pandas (Snakemake reads it for every wall run while it builds the DAG). A scene the
+    table does not hold raises KeyError naming it and the table."""
+    import csv
+
+    with open(path, newline="") as handle:
+        for row in csv.DictReader(handle):
+            if row["scene"] == scene:
+                return float(row["mu_s"])
+    raise KeyError(f"scene {scene!r} is not in {path}")
+
+
 def table_matches_calibration(table, calibration: Mapping) -> bool:
     """Whether a built phi(mu_s) table is the one the calibration config asks for (its mu_s grid,
     pressures and seed count): only then may a dry run judge the scenes by it."""
