@@ -128,7 +128,7 @@ def test_study_points_are_checked_like_fidelities():
 
 # Time-step safety factor. GlobalStiffnessTimeStepper's factor is 0.8 in every level and the
 # config refuses more than 1 (schema); the spec accepts up to 100 so the edge can be probed.
-# Measured on the smoke scene (262 discs, tests/benchmarks scan in the README): 1.0 runs; from
+# Measured on the smoke scene (262 discs, benchmarks scan in the README): 1.0 runs; from
 # 1.05 to 2.0 the run never reaches equilibrium (at rest or relaxed; unbalanced force 0.005 to
 # 0.7, an instability the damping bounds: no blow-up, max_steps stops it and says so); from 2.25
 # the blow-up guard stops it (after 18,600 steps at 2.25, within 1,400 from 2.5: kinetic energy

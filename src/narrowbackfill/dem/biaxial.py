@@ -39,7 +39,7 @@ PEAK_DEFINITION = (
 )
 #: The fastest inertial number whose seed-mean peak phi lies within 0.5 deg of the peak at an
 #: eight times slower rate, at mu_s 0.3 and 1.0 (three seeds, 20 kPa, the default sample;
-#: tests/benchmarks/bench_biaxial_rate.py, the table in workflow/yade/BIAXIAL.md). At 1.0 the peak
+#: benchmarks/bench_biaxial_rate.py, the table in workflow/yade/BIAXIAL.md). At 1.0 the peak
 #: falls by 0.3-0.5 deg per halving above it.
 CONVERGED_INERTIAL_NUMBER = 6.25e-5
 INERTIAL_NUMBER_DEFINITION = (

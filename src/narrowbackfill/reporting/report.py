@@ -383,7 +383,7 @@ def fill_friction_row(
     if rate is not None and rate <= CONVERGED_INERTIAL_NUMBER * (1 + 1e-9):
         why += (
             f"; its inertial number {rate:g} is at or below {CONVERGED_INERTIAL_NUMBER:g}, the rate whose seed-mean "
-            "peak lies within 0.5 deg of an eight times slower test's (tests/benchmarks/bench_biaxial_rate.py)"
+            "peak lies within 0.5 deg of an eight times slower test's (benchmarks/bench_biaxial_rate.py)"
         )
     elif rate is not None:
         why += (

@@ -2,7 +2,7 @@
 stage, against the one-seed build before issue 15 (5.28e9 particle-steps: 1.37e9 biaxial tests,
 0.24e9 compressed samples, 3.05e9 deposition, 0.61e9 wall runs; measured at commit 53409c6).
 
-    .venv/bin/python tests/benchmarks/bench_build_cost.py [--results results] [--fidelity default]
+    .venv/bin/python benchmarks/bench_build_cost.py [--results results] [--fidelity default]
         [--throughput PARTICLE_STEPS_PER_S]
 
 Reads every sample.json and meta.json of the build (the ones the report's cost table reads) and
@@ -10,7 +10,7 @@ prints particle-steps per stage, the ratio to the one-seed build, the floor that
 serving every width from one packing per seed and particle size goes below (dem_cost.cost_floor: the
 calibration and wall runs as built, the widest deposits), and the CPU time this host
 would need at its measured YADE throughput (--throughput, e.g. from
-`/usr/bin/python3 tests/benchmarks/bench_dem.py`; default: the build's own median).
+`/usr/bin/python3 benchmarks/bench_dem.py`; default: the build's own median).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import yaml
 from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, ONE_SEED_BUILD, cost_floor, cost_rows, yade_throughput
 from narrowbackfill.workflow import contracts, scenes
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 
 
 def main():

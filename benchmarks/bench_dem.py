@@ -1,6 +1,6 @@
 """Benchmark (prints, not a test): cost of the translate stage's recording and checks.
 
-    /usr/bin/python3 tests/benchmarks/bench_dem.py [--deposit DIR] [--speed M_S]
+    /usr/bin/python3 benchmarks/bench_dem.py [--deposit DIR] [--speed M_S]
         [--displacement M] [--history-every M] [--repeat N]
 
 Runs workflow/yade/translate.py on a deposit (default: a fresh smoke deposit in a temporary
@@ -22,7 +22,7 @@ import tempfile
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 YADE_DIR = REPO / "workflow" / "yade"
 sys.path.insert(0, str(YADE_DIR))
 

@@ -2,7 +2,7 @@
 measured on a calibration whose tests ran to axial_strain_max: ending each test after its peak
 (the biaxial key peak_hold_strain) and dropping confining pressures.
 
-    .venv/bin/python tests/benchmarks/bench_calibration_economy.py [--results results]
+    .venv/bin/python benchmarks/bench_calibration_economy.py [--results results]
         [--fidelity default] [--hold 0 0.005 0.01 0.015] [--drop 0 0.1] [--pressures 20,40,80 40,80]
 
 A test that ends after its peak records the rows of the full test up to there, byte for byte
@@ -30,7 +30,7 @@ from narrowbackfill.dem import biaxial
 from narrowbackfill.runs import calibration as cal
 from narrowbackfill.runs.dem_cost import run_particle_steps, sample_particle_steps
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 
 
 def read_tests(folder: Path) -> list[dict]:

@@ -1,6 +1,6 @@
 """Benchmark (prints, not a test): the DEM stage with --cores 2 against --cores 1.
 
-    .venv/bin/python tests/benchmarks/bench_cores.py [--fidelity smoke] [--scenes fig4_b1 b2_phi30 ...]
+    .venv/bin/python benchmarks/bench_cores.py [--fidelity smoke] [--scenes fig4_b1 b2_phi30 ...]
         [--stop plateau] [--keep]
 
 Default scenes: every wall scene of config/config.yaml (eleven, eight deposits); with fewer,
@@ -28,7 +28,7 @@ from pathlib import Path
 
 import yaml
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = REPO / ".venv" / "bin" / "snakemake"
 IGNORED = {"results", "logs", ".snakemake", ".venv", ".git", "test-artifacts", "__pycache__", ".pytest_cache"}
 

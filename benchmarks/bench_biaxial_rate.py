@@ -1,7 +1,7 @@
 """Benchmark (prints, not a test): the calibration's friction angle against the strain rate and
 the confining pressure, over seeds, with what the lateral servo held.
 
-    .venv/bin/python tests/benchmarks/bench_biaxial_rate.py [--fidelity default]
+    .venv/bin/python benchmarks/bench_biaxial_rate.py [--fidelity default]
         [--mu-s 0.3 1.0] [--inertial-number 2.5e-4 1.25e-4 6.25e-5 3.125e-5]
         [--pressure 20] [--seeds 1 2 3] [--set KEY=VALUE ...] [--jobs 2] [--out DIR]
 
@@ -36,7 +36,7 @@ from narrowbackfill.dem import biaxial
 from narrowbackfill.workflow import contracts, scenes
 from narrowbackfill.workflow.dem_jobs import yade_environment
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 ENGINE = REPO / "workflow" / "yade" / "biaxial.py"
 
 

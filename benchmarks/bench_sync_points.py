@@ -1,6 +1,6 @@
 """Benchmark (prints, not a test): what the DEM runs' sync points cost.
 
-    /usr/bin/python3 tests/benchmarks/bench_sync_points.py [--deposit DIR] [--every PS]
+    /usr/bin/python3 benchmarks/bench_sync_points.py [--deposit DIR] [--every PS]
         [--displacement M] [--speed M_S]
 
 Runs workflow/yade/translate.py twice on one deposit (default: a fresh smoke deposit in a
@@ -21,7 +21,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 YADE_DIR = REPO / "workflow" / "yade"
 sys.path.insert(0, str(REPO / "src"))
 

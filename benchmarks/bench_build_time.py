@@ -1,7 +1,7 @@
 """Benchmark (prints, not a test): where a build's time went, per rule, and the build's wall-clock,
 both from Snakemake's benchmark files.
 
-    .venv/bin/python tests/benchmarks/bench_build_time.py [--results results] [--cores 2]
+    .venv/bin/python benchmarks/bench_build_time.py [--results results] [--cores 2]
         [--speed-up F]
 
 Prints, per rule, the jobs, their summed and longest run time (s) and the share of the whole; the
@@ -25,7 +25,7 @@ from narrowbackfill.reporting.build_clock import build_clock, scaled_wall_clock_
 from narrowbackfill.reporting.report import runtime_rows
 from narrowbackfill.workflow.contracts import YADE_RULES
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 
 
 def main():

@@ -2,7 +2,7 @@
 synthetic block fields of 1,500 to 48,000 particles, with and without the uncertainty
 (bootstrap and threshold refits).
 
-    .venv/bin/python tests/benchmarks/bench_slip.py
+    .venv/bin/python benchmarks/bench_slip.py
 """
 
 import math

@@ -1,7 +1,7 @@
 """Benchmark (prints, asserts nothing): closed form against quadrature of equations 15-16,
 and the vectorised throughput of narrowbackfill.theory.analytic.solve.
 
-    .venv/bin/python tests/benchmarks/bench_analytic.py
+    .venv/bin/python benchmarks/bench_analytic.py
 """
 
 import time

@@ -2,7 +2,7 @@
 the fidelity study's noise floors: is a lever (another deposition route, wall speed, ...) within
 the seed scatter of the route it would replace?
 
-    .venv/bin/python tests/benchmarks/compare_ensembles.py REFERENCE OTHER
+    .venv/bin/python tools/compare_ensembles.py REFERENCE OTHER
         [--stops plateau paper] [--scenes b2_phi30 b5_phi30 ...]
 
 REFERENCE and OTHER are results/dem/{fidelity}/ensemble.csv files (per scene and stop: means,

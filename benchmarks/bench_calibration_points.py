@@ -2,7 +2,7 @@
 would change and save: the scenes' mu_s, their friction angle by the full table at that mu_s (in
 degrees and in the table's standard errors there) and the calibration's particle-steps.
 
-    .venv/bin/python tests/benchmarks/bench_calibration_points.py [--results results]
+    .venv/bin/python benchmarks/bench_calibration_points.py [--results results]
         [--fidelity default] [--without 0 0,0.1 ...]
 
 Each --without is a comma-separated set of mu_s left out (default: the smallest, then the
@@ -23,7 +23,7 @@ from bench_calibration_economy import scene_mu_s, scene_phis
 from narrowbackfill.runs import calibration as cal
 from narrowbackfill.runs.dem_cost import run_particle_steps, sample_particle_steps
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 
 
 def main():

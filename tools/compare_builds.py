@@ -1,6 +1,6 @@
 """Benchmark (prints, not a test): the DEM results of two builds side by side, scene by scene.
 
-    .venv/bin/python tests/benchmarks/compare_builds.py BEFORE_RESULTS AFTER_RESULTS
+    .venv/bin/python tools/compare_builds.py BEFORE_RESULTS AFTER_RESULTS
         [--fidelity default] [--stops paper plateau]
 
 Reads each build's results/dem/{fidelity}/summary.csv, scene_angles.csv and the slip.json of
