@@ -460,6 +460,19 @@ def residual_text(residual):
     return f"residual q/p {residual['q_over_p']:.4f} (phi {residual['phi_deg']:.2f} deg)"
 
 
+def sigma_3_of_rows(sigma_3_kPa, p_kPa):
+    """What the curve rows after the start row say of the lateral stress (kPa)."""
+    import numpy as np
+
+    return {
+        "mean": float(np.mean(sigma_3_kPa)),
+        "min": float(np.min(sigma_3_kPa)),
+        "max": float(np.max(sigma_3_kPa)),
+        "max_rel_deviation": float(np.max(np.abs(sigma_3_kPa / p_kPa - 1))),
+        "of": "the curve rows after the start row",
+    }
+
+
 class Test:
     """One biaxial job: a compression to a sample (--compress-only), or a test from a sample or a
     cloud. self.state is the checkpointed state; each phase of PHASES runs once, in order."""
@@ -729,12 +742,22 @@ class Test:
             f"{runtime.format_duration(meta['timing']['wall_clock_s'])}"
         )
 
-    def meta(self, columns, summary):
-        import numpy as np
+    def timing(self, steps_total):
+        """meta.json's timing (the only fields that vary between runs of a spec)."""
+        state, wall_clock = self.state, self.elapsed()
+        return {
+            "wall_clock_s": wall_clock,
+            "particle_steps_per_s": state["n_particles"] * (steps_total - state["first_iter"]) / max(wall_clock, 1e-9),
+            "resumed": state["resumed"],
+            **self.checkpointer.timing(),
+            "phases": {
+                k: {key: state["phases"][k][key] for key in ("wall_clock_s", "particle_steps_per_s")} for k in PHASES
+            },
+            "total_wall_clock_s_this_run": time.time() - self.wall_start,
+        }
 
+    def meta(self, columns, summary):
         spec, state, sample, p, rate = self.spec, self.state, self.sample, self.p, self.rate
-        sigma3 = columns["sigma_3_kPa"][1:]
-        wall_clock = self.elapsed()
         steps_total = _scene.O.iter
         phases = state["phases"]
         d = spec["radius_min_m"] + spec["radius_max_m"]
@@ -784,13 +807,7 @@ class Test:
                 if sample
                 else None
             ),
-            "sigma_3_during_loading_kPa": {
-                "mean": float(np.mean(sigma3)),
-                "min": float(np.min(sigma3)),
-                "max": float(np.max(sigma3)),
-                "max_rel_deviation": float(np.max(np.abs(sigma3 / p - 1))),
-                "of": "the curve rows after the start row",
-            },
+            "sigma_3_during_loading_kPa": sigma_3_of_rows(columns["sigma_3_kPa"][1:], p),
             "sigma_3_held": phases["loading"]["sigma_3"],
             "peak": summary["peak"],
             "residual": summary["residual"],
@@ -805,22 +822,7 @@ class Test:
             "(s1 + s3)/2; axial_strain = 1 - Ly/Ly0, volumetric_strain = 1 - V/V0 "
             "(dilation negative), from the start of loading",
             "curve_columns": CURVE_COLUMNS,
-            "timing": {
-                "wall_clock_s": wall_clock,
-                "particle_steps_per_s": state["n_particles"]
-                * (steps_total - state["first_iter"])
-                / max(wall_clock, 1e-9),
-                "resumed": state["resumed"],
-                **self.checkpointer.timing(),
-                "phases": {
-                    k: {
-                        "wall_clock_s": phases[k]["wall_clock_s"],
-                        "particle_steps_per_s": phases[k]["particle_steps_per_s"],
-                    }
-                    for k in PHASES
-                },
-                "total_wall_clock_s_this_run": time.time() - self.wall_start,
-            },
+            "timing": self.timing(steps_total),
         }
         for k in PHASES:  # timing lives only under "timing" (the rest is deterministic)
             meta["phases"][k] = {

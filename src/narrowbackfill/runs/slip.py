@@ -724,11 +724,7 @@ def extract_slip_surface(
     lengths = _derived_lengths(sel["diameter_m"], config)
     x, z, s, s_f = sel["x_m"], sel["z_m"], sel["s"], sel["s_filtered"]
     moving = s_f >= config.threshold
-    counts = dict(sel["counts"])
-    counts["moving"] = int(moving.sum())
-    counts["stationary"] = int((~moving).sum())
-    counts["excluded"] = int(counts["total"] - counts["used"])
-    counts["trimmed"] = None
+    counts = _selection_counts(sel["counts"], moving)
     result = _empty_result(sel, counts, lengths, config, b_m, H_m, cushion_m)
 
     refusal, need = _class_size_refusal(counts, config)
@@ -749,10 +745,7 @@ def extract_slip_surface(
     result["quality"] = scores
 
     failures = _criterion_failures(theta_deg, converged, scores, lengths["halfwidth"], config)
-    result["checks"] = {
-        name: all(name != failed for failed, _ in failures)
-        for name in ("converged", "theta_range", "accuracy", "contrast")
-    }
+    result["checks"] = _criteria_held(failures)
     result["classification"] = "surface" if not failures else "none"
     diffuse = None
     if failures:
@@ -773,6 +766,23 @@ def extract_slip_surface(
         return result
     result.update({"found": True, "reason": "ok", **surface})
     return result
+
+
+def _selection_counts(selected: Mapping, moving: np.ndarray) -> dict:
+    """The particle counts of a selection with the moving and stationary classes added (trimmed:
+    None until the robust fit has run)."""
+    counts = dict(selected)
+    counts["moving"] = int(moving.sum())
+    counts["stationary"] = int((~moving).sum())
+    counts["excluded"] = int(counts["total"] - counts["used"])
+    counts["trimmed"] = None
+    return counts
+
+
+def _criteria_held(failures) -> dict:
+    """Per criterion of a surface, whether it held (failures: (name, message) pairs)."""
+    failed = {name for name, _ in failures}
+    return {name: name not in failed for name in ("converged", "theta_range", "accuracy", "contrast")}
 
 
 def _derived_lengths(diameter: float, config: SlipSettings) -> dict:
