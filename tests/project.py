@@ -13,6 +13,7 @@ PROJECT_FILES = ("Snakefile", "config", "workflow", "profiles", "notebooks", "re
 
 
 def copy_project(destination: Path) -> Path:
+    destination.mkdir(parents=True, exist_ok=True)
     for name in PROJECT_FILES:
         source = ROOT / name
         if source.is_dir():

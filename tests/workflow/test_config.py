@@ -52,6 +52,11 @@ def test_default_config_is_valid_and_defaults_are_filled():
             lambda c: c["dem"]["fidelities"]["default"]["biaxial"].update(peak_hold_strain=0.7),
             "dem.fidelities.default.biaxial.peak_hold_strain = 0.7",
         ),
+        # a sync point every few steps would spend the run saving and reloading its state
+        (
+            lambda c: c["dem"]["fidelities"]["smoke"].update(sync_every_particle_steps=10),
+            "dem.fidelities.smoke.sync_every_particle_steps = 10: allowed range [1000, 10000000000000] particle-steps",
+        ),
     ],
 )
 def test_bad_config_gives_one_line_naming_the_key(change, message):

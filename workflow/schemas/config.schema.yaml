@@ -44,6 +44,7 @@ $defs:
       cloud_solid_fraction: {type: number, minimum: 0.05, maximum: 0.5, description: "(-)"}
       history_points: {type: integer, minimum: 2, maximum: 100000}
       max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
+      sync_every_particle_steps: {type: number, minimum: 1000, maximum: 10000000000000, description: "particle-steps"}
       seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}, description: "deposit seeds of every wall scene at this level (default: dem.seeds)"}
       deposit_cut: {type: boolean, default: false, description: "cut the narrower fills of a seed from its widest deposit of the same particles"}
       biaxial:

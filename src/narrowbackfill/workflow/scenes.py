@@ -19,6 +19,13 @@ from narrowbackfill.workflow.contracts import deposit_name
 SYNC_EVERY_PARTICLE_STEPS = 2e8
 
 
+def sync_every_particle_steps(fidelity: dict) -> float:
+    """The fidelity's particle-steps between sync points (its key sync_every_particle_steps, else
+    SYNC_EVERY_PARTICLE_STEPS). A sync point reloads the state, which perturbs the trajectory in
+    its last bits: the interval is part of what a result depends on, like the time step."""
+    return float(fidelity.get("sync_every_particle_steps") or SYNC_EVERY_PARTICLE_STEPS)
+
+
 def cut_source(dem: dict, fidelity: dict, b_m: float, seed: int, widths) -> str | None:
     """The deposit a fill of width b_m (configured, unscaled) at this seed is cut from when the
     fidelity sets deposit_cut: the widest of widths whose deposit spec equals this one's but for
@@ -71,7 +78,7 @@ def deposit_spec(dem: dict, fidelity: dict, b_m: float, seed: int) -> dict:
         "dt_safety": fidelity["dt_safety"],
         "tolerance": fidelity["tolerance"],
         **{key: fidelity[key] for key in ("layer_tolerance", "cloud_solid_fraction") if fidelity.get(key) is not None},
-        "sync_every_particle_steps": SYNC_EVERY_PARTICLE_STEPS,
+        "sync_every_particle_steps": sync_every_particle_steps(fidelity),
         "max_steps": fidelity["max_steps"],
     }
 
@@ -91,7 +98,7 @@ def translate_settings(dem: dict, fidelity: dict, scene: dict, stop: str) -> dic
         "damping": fidelity["damping"],
         "dt_safety": fidelity["dt_safety"],
         "tolerance": fidelity["tolerance"],
-        "sync_every_particle_steps": SYNC_EVERY_PARTICLE_STEPS,
+        "sync_every_particle_steps": sync_every_particle_steps(fidelity),
         "max_steps": fidelity["max_steps"],
         "wall_speed": fidelity.get("wall_speed"),
         "inertial_number": fidelity.get("inertial_number"),
@@ -185,7 +192,7 @@ def biaxial_spec(dem: dict, fidelity: dict, mu_s: float, pressure_kPa: float, se
         "damping": fidelity["damping"],
         "dt_safety": fidelity["dt_safety"],
         "tolerance": fidelity["tolerance"],
-        "sync_every_particle_steps": SYNC_EVERY_PARTICLE_STEPS,
+        "sync_every_particle_steps": sync_every_particle_steps(fidelity),
         "max_steps": fidelity["max_steps"],
         "output_points": biaxial["output_points"],
         **{
