@@ -72,6 +72,26 @@ def test_the_speed_from_the_inertial_number_is_the_one_of_the_translate_spec():
     assert slower == pytest.approx(0.3 * resources.wall_speed(spec, settings), rel=1e-12)
 
 
+def test_the_spec_the_estimate_and_the_config_check_share_one_wall_speed():
+    """scenes.wall_motion is the wall speed's one home: given the density the estimate assumes, the
+    translate spec has the scheduler's speed and the config check's inertial number."""
+    from narrowbackfill.workflow import config
+
+    spec, settings = deposit("default", 8.0), translate("default", 8.0)
+    gamma = spec["gamma_target_kN_m3"]
+    sample = {"density_kg_m3": resources.fill_density(gamma), "gamma_kN_m3": gamma}
+    translate_spec, choice = scenes.translate_spec(dict(settings, phi=30.0), spec, sample, mu_s=0.5)
+    assert translate_spec["wall_speed_m_s"] == resources.wall_speed(spec, dict(settings, phi=30.0))
+    level = {"inertial_number": settings["inertial_number"]}
+    assert config.estimated_inertial_number(spec, level, gamma, 30.0) == pytest.approx(choice["inertial_number"])
+    assert choice["shear_length_from"].startswith("H cot theta")
+    fixed = {"wall_speed": 1e-3}
+    estimated = config.estimated_inertial_number(spec, fixed, gamma, 30.0)
+    assert scenes.wall_motion(dict(settings, **fixed, phi=30.0), spec, sample["density_kg_m3"], gamma)[
+        "inertial_number"
+    ] == pytest.approx(estimated, rel=1e-12)
+
+
 def test_bad_input_is_refused_with_its_value():
     with pytest.raises(ValueError, match="radii"):
         resources.mean_disc_area(0.05, 0.03)
@@ -321,3 +341,11 @@ def test_the_dem_rules_ask_for_the_estimates(tmp_path):
         assert (runtime, mem_mb) == (expected["runtime"], expected["mem_mb"]), block
         seen.add(name)
     assert seen == {"dem_deposit", "dem_translate", "calibration_biaxial", "calibration_sample"}
+
+
+def test_every_dem_spec_takes_its_fidelitys_sync_interval_or_the_workflows(monkeypatch):
+    """The interval changes a trajectory in its last bits, so it is in every spec a run hashes."""
+    specs = lambda level: (deposit(level, 2.0), translate(level, 2.0), biaxial(level))  # noqa: E731
+    assert {spec["sync_every_particle_steps"] for spec in specs("default")} == {scenes.SYNC_EVERY_PARTICLE_STEPS}
+    monkeypatch.setitem(DEM["fidelities"]["smoke"], "sync_every_particle_steps", 6e5)
+    assert {spec["sync_every_particle_steps"] for spec in specs("smoke")} == {6e5}

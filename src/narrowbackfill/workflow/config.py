@@ -189,26 +189,13 @@ MIN_DIAMETERS_ACROSS = 5.0
 
 
 def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float, phi_deg: float | None = None) -> float:
-    """Inertial number of a wall run before the deposit exists: the level's, or that of its
-    wall_speed over the run's shear length (scenes.translate_shear_length_m at the scene's phi)
-    with the particle density of the deposits' measured solid fraction (resources.fill_density)
-    and p = gamma H / 2."""
-    if level.get("inertial_number") is not None:
-        return float(level["inertial_number"])
-    from narrowbackfill.dem import analysis
+    """Inertial number of a wall run before the deposit exists: scenes.wall_motion of the level's
+    wall_speed or inertial_number at the scene's phi, with the particle density of the deposits'
+    measured solid fraction (resources.fill_density)."""
     from narrowbackfill.workflow import resources, scenes
 
-    density = resources.fill_density(gamma_kN_m3)
-    length, _ = scenes.translate_shear_length_m({"phi": phi_deg}, deposit)
-    return float(
-        analysis.inertial_number(
-            level["wall_speed"],
-            length,
-            deposit["radius_min_m"] + deposit["radius_max_m"],
-            density,
-            0.5 * gamma_kN_m3 * deposit["H_m"],
-        )
-    )
+    settings = {"phi": phi_deg, "wall_speed": level.get("wall_speed"), "inertial_number": level.get("inertial_number")}
+    return scenes.wall_motion(settings, deposit, resources.fill_density(gamma_kN_m3), gamma_kN_m3)["inertial_number"]
 
 
 def _check_scale(deposit: dict, level: dict, dem: dict, phi_deg: float | None) -> None:

@@ -103,7 +103,7 @@ def biaxial_particles(spec: dict) -> int:
 
 def fill_density(gamma_kN_m3: float) -> float:
     """Particle density (kg/m3) that gives the unit weight gamma at the deposit's solid fraction."""
-    return gamma_kN_m3 * 1000.0 / (analysis.G_M_S2 * DEPOSIT_SOLID_FRACTION)
+    return analysis.density_for_unit_weight(gamma_kN_m3, 1.0 - DEPOSIT_SOLID_FRACTION)
 
 
 def time_step(radius_min_m: float, density_kg_m3: float, kn_N_m: float, dt_safety: float) -> float:
@@ -119,21 +119,10 @@ def deposit_steps(spec: dict) -> int:
 
 
 def wall_speed(deposit: dict, settings: dict) -> float:
-    """The wall speed (m/s) of a translation: given, or from the inertial number
-    I = (v / L) d sqrt(rho / p) at p = gamma H / 2 over the shear length L of scenes.translate_spec."""
-    if settings.get("wall_speed") is not None:
-        return settings["wall_speed"]
+    """The wall speed (m/s) of a translation before its deposit exists: scenes.wall_motion at the
+    deposits' typical particle density (fill_density) and the target unit weight."""
     gamma = deposit["gamma_target_kN_m3"]
-    length, _ = scenes.translate_shear_length_m(settings, deposit)
-    return float(
-        analysis.speed_for_inertial_number(
-            settings["inertial_number"],
-            length,
-            deposit["radius_min_m"] + deposit["radius_max_m"],
-            fill_density(gamma),
-            0.5 * gamma * deposit["H_m"],
-        )
-    )
+    return scenes.wall_motion(settings, deposit, fill_density(gamma), gamma)["wall_speed_m_s"]
 
 
 def translate_steps(deposit: dict, settings: dict) -> int:

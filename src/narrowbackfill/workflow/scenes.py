@@ -119,37 +119,45 @@ def translate_shear_length_m(settings: dict, deposit: dict) -> tuple[float, str]
     return length, f"b (narrower than H cot theta, theta = 45 + phi/2 = {theta:g} deg)"
 
 
-def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | None = None) -> tuple[dict, dict]:
-    """The translate spec, and how its wall speed was chosen. mu_s (from the calibration)
-    replaces the settings' when the scene declares phi instead.
+def wall_motion(settings: dict, deposit: dict, density_kg_m3: float, gamma_kN_m3: float) -> dict:
+    """The wall speed (m/s) of a translation and the inertial number it gives, with how they were
+    chosen: the settings' wall_speed, or the speed I L / (d sqrt(rho / p)) of their
+    inertial_number I, with the shear rate v/L over the shear length L = min(b, H cot theta)
+    (translate_shear_length_m), the mean diameter d, the particle density rho (kg/m3) and p the
+    mean vertical stress gamma H / 2 of the fill (kPa). The one home of the wall speed: the spec
+    (with the sample's density and unit weight), the scheduler's estimate and the config check
+    (with the deposits' typical density, before the deposit exists) call it."""
+    diameter = deposit["radius_min_m"] + deposit["radius_max_m"]
+    pressure_kPa = 0.5 * gamma_kN_m3 * deposit["H_m"]
+    length, length_from = translate_shear_length_m(settings, deposit)
+    given = settings.get("wall_speed") is not None
+    if given:
+        speed = float(settings["wall_speed"])
+    else:
+        inertial = settings["inertial_number"]
+        speed = float(analysis.speed_for_inertial_number(inertial, length, diameter, density_kg_m3, pressure_kPa))
+    return {
+        "wall_speed_m_s": speed,
+        "inertial_number": float(analysis.inertial_number(speed, length, diameter, density_kg_m3, pressure_kPa)),
+        "chosen_by": "wall_speed" if given else "inertial_number",
+        "shear_length_m": length,
+        "shear_length_from": length_from,
+        "definition": analysis.INERTIAL_NUMBER_DEFINITION,
+    }
 
-    With an inertial number I the speed is I L / (d sqrt(rho / p)): shear rate v/L over the
-    shear length L = min(b, H cot theta) (translate_shear_length_m), mean diameter d, particle
-    density rho of the sample, and p the mean vertical stress gamma H / 2 of the fill (kPa -> Pa).
-    """
+
+def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | None = None) -> tuple[dict, dict]:
+    """The translate spec, and how its wall speed was chosen (wall_motion at the sample's particle
+    density and unit weight). mu_s (from the calibration) replaces the settings' when the scene
+    declares phi instead."""
     spec = {key: value for key, value in settings.items() if key not in ("wall_speed", "inertial_number", "phi")}
     if mu_s is not None:
         spec["mu_s"] = float(mu_s)
     if spec["mu_s"] is None:
         raise ValueError(f"the scene declares phi = {settings['phi']!r} deg: its mu_s comes from the calibration")
-    diameter = deposit["radius_min_m"] + deposit["radius_max_m"]
-    density = sample["density_kg_m3"]
-    pressure_kPa = 0.5 * sample["gamma_kN_m3"] * deposit["H_m"]
-    length, length_from = translate_shear_length_m(settings, deposit)
-    if settings["wall_speed"] is not None:
-        speed = settings["wall_speed"]
-    else:
-        speed = analysis.speed_for_inertial_number(settings["inertial_number"], length, diameter, density, pressure_kPa)
-    spec["wall_speed_m_s"] = float(speed)
-    spec["shear_length_m"] = length
-    choice = {
-        "wall_speed_m_s": float(speed),
-        "inertial_number": float(analysis.inertial_number(speed, length, diameter, density, pressure_kPa)),
-        "chosen_by": "wall_speed" if settings["wall_speed"] is not None else "inertial_number",
-        "shear_length_m": length,
-        "shear_length_from": length_from,
-        "definition": analysis.INERTIAL_NUMBER_DEFINITION,
-    }
+    choice = wall_motion(settings, deposit, sample["density_kg_m3"], sample["gamma_kN_m3"])
+    spec["wall_speed_m_s"] = choice["wall_speed_m_s"]
+    spec["shear_length_m"] = choice["shear_length_m"]
     return spec, choice
 
 
