@@ -202,11 +202,10 @@ def test_bad_spec_refused_fast(tmp_path, change, key):
     if not yade_available():
         pytest.skip("YADE (Debian package) not installed")
     spec = write(tmp_path / "spec.json", {**SMOKE_BIAXIAL, **change})
-    start = time.monotonic()
     proc = run_script("biaxial.py", "--spec", spec, "--out", tmp_path / "out", check=False)
     assert proc.returncode == 2
     assert f"'{key}'" in proc.stderr
-    assert time.monotonic() - start < 10
+    assert "Using python version" not in proc.stdout + proc.stderr  # refused before YADE is imported
     assert not (tmp_path / "out" / "meta.json").exists()
 
 

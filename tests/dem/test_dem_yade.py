@@ -72,7 +72,8 @@ def test_deposit_outputs(smoke_deposit):
     layers = np.load(out / "layers.npz")
     assert layers["id"].size == sample["n_particles"]
     assert set(layers["layer"].tolist()) == set(range(spec["n_layers"]))
-    assert smoke_deposit["seconds"] < 60
+    # the suite's budget in host-independent units: about a minute of YADE at 1e6 particle-steps/s
+    assert sample["steps"] * sample["n_particles"] < 6e7
     assert "[deposit]" in smoke_deposit["stderr"] and "ETA" in smoke_deposit["stderr"]
 
 
@@ -143,7 +144,7 @@ def test_translate_outputs(smoke_translate, smoke_deposit):
         assert meta["timing"]["phases"][phase]["particle_steps_per_s"] > 0
     assert meta["unbalanced_force"]["relaxed"] <= spec["tolerance"]
     assert isinstance(meta["plateau"]["reached"], bool)
-    assert smoke_translate["seconds"] < 30
+    assert meta["steps"]["total"] * meta["n_particles"] < 1e7  # seconds of YADE at 1e6 particle-steps/s
 
 
 def test_zone_forces_sum_to_wall_force(smoke_translate):
@@ -417,11 +418,9 @@ def test_bad_spec_refused_before_simulation(script, changes, words, smoke_deposi
     args = ["--spec", spec, "--out", out]
     if script == "translate.py":
         args += ["--deposit", smoke_deposit["dir"]]
-    start = time.monotonic()
     proc = run_script(script, *args, check=False, timeout=60)
     assert proc.returncode == 2
     for word in words:
         assert word in proc.stderr
     assert "Using python version" not in proc.stdout + proc.stderr  # YADE never imported
-    assert time.monotonic() - start < 5
     assert not out.exists() or not any(out.iterdir())
