@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from narrowbackfill.reporting import context  # noqa: E402
+from narrowbackfill.workflow.figures import Figure  # noqa: E402
 
 
 def test_a_figure_without_user_points_says_none_are_invented(tmp_path):
@@ -28,9 +27,12 @@ def test_a_figure_entry_renders_its_caption_with_its_case_and_carries_its_data(t
     plt.close(figure)
     csv.write_text("z_m,sigma_kPa\n0,0\n")
     config = {"analytic": {"cases": {"case1": {"phi": 30.0}}, "study": {}}}
-    captions = {"fig07": {"title": "Figure 7", "caption": "phi = {{ case.phi }} deg, seeds {{ seeds | length }}"}}
-    registry = {"fig07": SimpleNamespace(parameters={"case": "case1"}, measured=None)}
-    [entry] = context.figure_entries([str(png)], [str(csv)], config, captions, registry, seeds=[1, 2, 3])
+    caption = """
+        phi = {{ case.phi }} deg,
+        seeds {{ seeds | length }}
+    """
+    registry = {"fig07": Figure("fig_x", title="Figure 7", caption=caption, parameters={"case": "case1"})}
+    [entry] = context.figure_entries([str(png)], [str(csv)], config, registry, seeds=[1, 2, 3])
     assert entry["name"] == "fig07" and entry["title"] == "Figure 7"
     assert entry["caption"] == "phi = 30.0 deg, seeds 3"
     assert entry["image"].startswith("data:image/png;base64,") and entry["csv"].startswith("data:text/csv;base64,")

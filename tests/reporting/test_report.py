@@ -77,9 +77,10 @@ def test_differences_name_the_paper_widths_left_out_of_figure_5():
 
 
 def test_scene_rows_name_the_figures_that_show_each_scene():
+    """From the figure registry: the figures that draw a scene by name, and Table 2."""
     rows = report.scene_rows(CONFIG, ANGLES).set_index("scene")
     assert rows.loc["fig4_b1", "shown_in"] == "Figure 2, Figure 4"
     assert rows.loc["b3_phi20", "declared"] == "phi = 20 deg"
     assert rows.loc["b3_phi20", "seeds"] == ", ".join(str(seed) for seed in CONFIG["dem"]["seeds"])
     assert rows.loc["b3_phi20", "phi_se_deg"] == 0.1
-    assert rows.loc["b3_phi20", "shown_in"] == "Figure 6"
+    assert rows.loc["b3_phi20", "shown_in"] == "Figure 6, Figure 6b"

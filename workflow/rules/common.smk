@@ -89,7 +89,7 @@ wildcard_constraints:
     case="|".join(ANALYTIC["cases"]),
     sweep="|".join(figures.SWEEPS.values()),
     parameter="phi|delta",
-    figure="fig[0-9][0-9]b?|figS[0-9]+|figStudy",
+    figure="|".join(FIGURE_REGISTRY),
     fidelity="|".join(FIDELITIES),
     scene="|".join(SCENES) or "(?!)",
     stop="|".join(DEM_STOPS),
@@ -187,7 +187,8 @@ def report_inputs(wildcards):
         "biaxial_samples": [f"{biaxial_sample_folder(FIDELITY, sample)}/sample.json" for sample in biaxial_samples()],
         "benchmarks": benchmark_files(),
         "paper": "config/paper.yaml",
-        "captions": "report/captions.yaml",
+        # the figures' titles and captions
+        "figure_registry": "src/narrowbackfill/workflow/figures.py",
         "template": "report/template.html.j2",
         **study_report_inputs(),
     }

@@ -28,7 +28,7 @@ def measured_note(measured: str | None, directory: Path = MEASURED_DIR) -> str:
     )
 
 
-def figure_entries(pngs, csvs, config: dict, captions: dict, registry: Mapping, seeds) -> list[dict]:
+def figure_entries(pngs, csvs, config: dict, registry: Mapping, seeds) -> list[dict]:
     """One entry per figure (name, title, caption rendered with its case, the image and its data as
     data URIs, the layout warning the figure carries), in the order of pngs."""
     import jinja2
@@ -50,8 +50,8 @@ def figure_entries(pngs, csvs, config: dict, captions: dict, registry: Mapping, 
         entries.append(
             {
                 "name": name,
-                "title": captions[name]["title"],
-                "caption": jinja2.Template(captions[name]["caption"]).render(**variables),
+                "title": entry.title,
+                "caption": jinja2.Template(entry.caption_template).render(**variables),
                 "image": report.data_uri(png, "image/png"),
                 "csv": report.data_uri(csv, "text/csv"),
                 "csv_name": Path(csv).name,
@@ -106,12 +106,9 @@ def build_context(inputs: Mapping, config: dict) -> dict:
 
     with open(inputs["paper"]) as stream:
         paper = yaml.safe_load(stream)
-    with open(inputs["captions"]) as stream:
-        captions = yaml.safe_load(stream)
     seeds = wall_seeds(config["dem"], config["dem"]["fidelities"][config["fidelity"]])
-    figures = figure_entries(
-        inputs["figures"], inputs["figure_data"], config, captions, figure_registry(config["analytic"]["cases"]), seeds
-    )
+    registry = figure_registry(config["analytic"]["cases"])
+    figures = figure_entries(inputs["figures"], inputs["figure_data"], config, registry, seeds)
     checks = pd.read_csv(inputs["checks"])
     dem_runs = pd.read_csv(inputs["dem_summary"])
     ensemble = pd.read_csv(inputs["ensemble"])

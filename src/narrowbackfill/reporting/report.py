@@ -404,17 +404,18 @@ def fill_friction_row(
 
 def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
     """The wall scenes: width, what they declare, the mu_s they run at, the friction angle
-    that mu_s has by the calibration (with its standard error) and the figures that show them."""
-    from narrowbackfill.workflow import scenes
+    that mu_s has by the calibration (with its standard error) and the figures (from the figure
+    registry) and tables that show them."""
+    from narrowbackfill.workflow import figures, scenes
 
-    figures = config["dem"]["figures"]
+    groups = config["dem"]["figures"]
     fidelity = config["dem"]["fidelities"][config["fidelity"]]
     shown_in = {
-        "Figure 2": [figures["model_scene"]],
-        "Figure 4": [figures["profile_scene"]],
-        "Figures 5, S2, Table 2": figures["width_scenes"],
-        "Figure 6": figures["phi_scenes"],
+        entry.label: figures.scenes_shown(entry, groups)
+        for entry in figures.registry(config["analytic"]["cases"]).values()
+        if entry.in_report
     }
+    shown_in["Table 2"] = set(groups["width_scenes"])  # its DEM columns
     rows = []
     for row in angles.itertuples():
         scene = config["dem"]["scenes"][row.scene]
