@@ -13,7 +13,12 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from narrowbackfill.dem import spec
+from narrowbackfill.dem.spec import SpecError
+from narrowbackfill.runs.calibration import DISC_PHI_LIMIT_DEG
+from narrowbackfill.study import design
 from narrowbackfill.theory.parameters import check_parameters
+from narrowbackfill.workflow import resources, scenes
 
 
 class ConfigError(ValueError):
@@ -97,9 +102,6 @@ def _parameter_sets(config: dict):
 
 def _check_dem(config: dict, schema: dict) -> None:
     """Every DEM job's spec, at the selected fidelity, as the YADE scripts will check it."""
-    from narrowbackfill.dem import spec
-    from narrowbackfill.workflow import scenes
-
     dem, fidelity_name = config["dem"], config["fidelity"]
     levels = {**dem["fidelities"], **_study_levels(config, schema)}
     if fidelity_name not in levels:
@@ -148,8 +150,6 @@ def _check_dem(config: dict, schema: dict) -> None:
             f"dem.fidelities.{fidelity_name}.biaxial.peak_hold_strain = {hold!r} with calibration.basis = "
             "'residual': a test that ends after its peak measures no residual; allowed 0 with the residual basis"
         )
-    from narrowbackfill.runs.calibration import DISC_PHI_LIMIT_DEG
-
     for name, scene in dem["scenes"].items():
         if scene.get("phi") is not None and scene["phi"] > DISC_PHI_LIMIT_DEG:
             raise ConfigError(
@@ -192,16 +192,11 @@ def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float, ph
     """Inertial number of a wall run before the deposit exists: scenes.wall_motion of the level's
     wall_speed or inertial_number at the scene's phi, with the particle density of the deposits'
     measured solid fraction (resources.fill_density)."""
-    from narrowbackfill.workflow import resources, scenes
-
     settings = {"phi": phi_deg, "wall_speed": level.get("wall_speed"), "inertial_number": level.get("inertial_number")}
     return scenes.wall_motion(settings, deposit, resources.fill_density(gamma_kN_m3), gamma_kN_m3)["inertial_number"]
 
 
 def _check_scale(deposit: dict, level: dict, dem: dict, phi_deg: float | None) -> None:
-    from narrowbackfill.dem.spec import SpecError
-    from narrowbackfill.workflow import resources
-
     across = deposit["b_m"] / (deposit["radius_min_m"] + deposit["radius_max_m"])
     if across < MIN_DIAMETERS_ACROSS:
         raise SpecError(
@@ -232,8 +227,6 @@ def _study_levels(config: dict, schema: dict) -> dict:
     study = config.get("fidelity_study")
     if not study:
         return {}
-    from narrowbackfill.study import design
-
     dem = config["dem"]
     for point, entry in study["points"].items():
         if entry["base"] not in dem["fidelities"]:
@@ -257,8 +250,6 @@ def _study_levels(config: dict, schema: dict) -> dict:
 
 
 def _study_level_seeds(study: dict):
-    from narrowbackfill.study import design
-
     for point in sorted(study["points"]):
         yield design.fidelity_name(point), design.point_seeds(study, point)
 
