@@ -5,7 +5,7 @@ the confining pressure, over seeds, with what the lateral servo held.
         [--mu-s 0.3 1.0] [--inertial-number 2.5e-4 1.25e-4 6.25e-5 3.125e-5]
         [--pressure 20] [--seeds 1 2 3] [--set KEY=VALUE ...] [--jobs 2] [--out DIR]
 
-Every test is the workflow's own (the spec of narrowbackfill.workflow.scenes.biaxial_spec at the
+Every test is the workflow's own (the spec of narrowbackfill.plan.scenes.biaxial_spec at the
 fidelity of config/config.yaml) but for the inertial number, the pressure and the --set
 overrides (JSON values, e.g. --set lateral_servo_update_steps=5 lateral_servo_damping=0.25
 for the servo before issue 14). One compressed sample per pressure and seed is built in
@@ -33,8 +33,8 @@ from pathlib import Path
 import yaml
 
 from narrowbackfill.dem import biaxial
-from narrowbackfill.workflow import contracts, scenes
-from narrowbackfill.workflow.dem_jobs import yade_environment
+from narrowbackfill.plan import contracts, scenes
+from narrowbackfill.plan.dem_jobs import yade_environment
 
 REPO = Path(__file__).resolve().parents[1]
 ENGINE = REPO / "workflow" / "yade" / "biaxial.py"

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import yaml
 
+from narrowbackfill.plan import contracts, scenes
 from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, ONE_SEED_BUILD, cost_floor, cost_rows, yade_throughput
-from narrowbackfill.workflow import contracts, scenes
 
 REPO = Path(__file__).resolve().parents[1]
 

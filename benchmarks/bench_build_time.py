@@ -21,9 +21,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from narrowbackfill.plan.contracts import YADE_RULES
 from narrowbackfill.reporting.build_clock import build_clock, scaled_wall_clock_s
-from narrowbackfill.reporting.report import runtime_rows
-from narrowbackfill.workflow.contracts import YADE_RULES
+from narrowbackfill.reporting.report_parts import runtime_rows
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -1,4 +1,4 @@
-"""Benchmark (prints, asserts nothing): narrowbackfill.runs.slip.extract_slip_surface on
+"""Benchmark (prints, asserts nothing): narrowbackfill.runs.slip_surface.extract_slip_surface on
 synthetic block fields of 1,500 to 48,000 particles, with and without the uncertainty
 (bootstrap and threshold refits).
 
@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from narrowbackfill.runs import slip
+from narrowbackfill.runs import slip_surface
 
 H, CUSHION, WALL = 8.5, 0.5, 0.0085
 
@@ -55,11 +55,11 @@ def main():
     for b, scale in ((1.0, 1.0), (3.0, 1.0), (8.0, 1.0), (8.0, 2.0)):
         field = block_field(b, 60.0, scale)
         fit_only, _ = best_of(
-            lambda field=field, b=b: slip.extract_slip_surface(
+            lambda field=field, b=b: slip_surface.extract_slip_surface(
                 field, b, H, CUSHION, n_bootstrap=0, threshold_sensitivity=()
             )
         )
-        full, result = best_of(lambda field=field, b=b: slip.extract_slip_surface(field, b, H, CUSHION))
+        full, result = best_of(lambda field=field, b=b: slip_surface.extract_slip_surface(field, b, H, CUSHION))
         label = f"b = {b:g} m, r / {scale:g}"
         print(
             f"{label:>24} {len(field['radius']):>9} {fit_only:>10.3f} {full:>15.3f} "

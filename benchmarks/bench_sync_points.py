@@ -8,7 +8,7 @@ temporary directory) on the same host, back to back: with a sync point every --e
 particle-steps (default: about ten in the run) and with none (an interval of 1e13). Prints each
 run's particle-steps per second, the sync points passed, their mean cost in seconds (the save,
 the fsync, the reload and two state digests, timed inside the run) and what that cost is as a
-share of the YADE time at the workflow's interval (narrowbackfill.workflow.scenes
+share of the YADE time at the workflow's interval (narrowbackfill.plan.scenes
 .SYNC_EVERY_PARTICLE_STEPS) and this host's rate.
 """
 
@@ -25,7 +25,7 @@ REPO = Path(__file__).resolve().parents[1]
 YADE_DIR = REPO / "workflow" / "yade"
 sys.path.insert(0, str(REPO / "src"))
 
-from narrowbackfill.workflow.scenes import SYNC_EVERY_PARTICLE_STEPS  # noqa: E402
+from narrowbackfill.plan.scenes import SYNC_EVERY_PARTICLE_STEPS  # noqa: E402
 
 
 def run_translate(deposit: Path, out: Path, spec: dict) -> dict:

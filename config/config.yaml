@@ -189,7 +189,7 @@ dem:
       biaxial: {width: 1.0, height: 2.0, inertial_number: 1.0e-3, axial_strain_max: 0.03, output_points: 30,
                 sigma_3_tolerance: 0.02, seeds: [1], peak_hold_strain: 0.01, peak_drop: 0.1}
 
-# Slip surfaces read off the DEM displacement fields (narrowbackfill.runs.slip): a particle moves
+# Slip surfaces read off the DEM displacement fields (narrowbackfill.runs.slip_surface): a particle moves
 # when the median of |u| / u_wall over its neighbours reaches threshold; the uncertainty
 # combines a bootstrap of bootstrap refits with the spread over thresholds 0.3-0.7.
 slip:

@@ -450,7 +450,7 @@ def check_command(paper: Path) -> int:
     # Imported here: solve should not pay for yaml and the checks' statistics.
     import yaml
 
-    from narrowbackfill.reporting.checks import failed_strict, run_checks
+    from narrowbackfill.reporting.paper_checks import failed_strict, run_checks
 
     try:
         checks = yaml.safe_load(paper.read_text())["checks"]

@@ -13,7 +13,7 @@ import pytest
 import yaml
 from dem_helpers import SMOKE_TRANSLATE, run_script, write_spec
 
-from narrowbackfill.workflow.config import ConfigError, validate_config
+from narrowbackfill.plan.config import ConfigError, validate_config
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -72,7 +72,7 @@ def test_particle_cap_is_refused_with_a_message():
 
 def test_estimated_particle_count_matches_a_deposit():
     """The estimate against the default deposit at b = 2 m (1,202 discs, porosity 0.227)."""
-    from narrowbackfill.workflow import resources, scenes
+    from narrowbackfill.plan import resources, scenes
 
     spec = scenes.deposit_spec(DEFAULT["dem"], DEFAULT["dem"]["fidelities"]["default"], 2.0, 1)
     assert resources.deposit_particles(spec) == pytest.approx(1202, rel=0.1)

@@ -4,9 +4,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from narrowbackfill.plan.contracts import YADE_RULES
 from narrowbackfill.reporting.build_clock import build_clock, busy_periods, most_at_once, scaled_wall_clock_s
-from narrowbackfill.reporting.report import runtime_rows
-from narrowbackfill.workflow.contracts import YADE_RULES
+from narrowbackfill.reporting.report_parts import runtime_rows
 
 
 def jobs_frame(intervals, rules=None):

@@ -7,8 +7,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from narrowbackfill.plan.figures import Figure  # noqa: E402
 from narrowbackfill.reporting import context  # noqa: E402
-from narrowbackfill.workflow.figures import Figure  # noqa: E402
 
 
 def test_a_figure_without_user_points_says_none_are_invented(tmp_path):

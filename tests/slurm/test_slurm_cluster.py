@@ -38,7 +38,7 @@ import cluster  # noqa: E402
 from dem_helpers import yade_available  # noqa: E402
 from project import copy_project  # noqa: E402
 
-from narrowbackfill.workflow import contracts, resources, scenes  # noqa: E402
+from narrowbackfill.plan import contracts, resources, scenes  # noqa: E402
 
 REASON = cluster.unavailable_reason() or (None if yade_available() else "YADE (Debian package) not installed")
 pytestmark = [

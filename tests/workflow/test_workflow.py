@@ -10,10 +10,10 @@ import pytest
 import yaml
 from project import SNAKEMAKE, copy_project, planned_jobs, snakemake
 
-from narrowbackfill.workflow import figures
+from narrowbackfill.plan import figures
 
 ROOT = Path(__file__).resolve().parents[2]
-# The report's figures, from the registry (tests/workflow/test_figures.py checks the registry itself).
+# The report's figures, from the registry (tests/plan/test_figures.py checks the registry itself).
 FIGURES = tuple(figures.report_figures(yaml.safe_load((ROOT / "config/config.yaml").read_text())["analytic"]["cases"]))
 
 pytestmark = pytest.mark.workflow

@@ -5,7 +5,7 @@ rule checks:
     input:
         paper="config/paper.yaml",
         solver=SOLVER_SOURCES,
-        code=["src/narrowbackfill/reporting/checks.py", "src/narrowbackfill/runs/decision.py"],
+        code=["src/narrowbackfill/reporting/paper_checks.py", "src/narrowbackfill/runs/decision.py"],
         runs=contracts.RUN_TABLE.format(fidelity=FIDELITY),
         angles=contracts.SCENE_ANGLES.format(fidelity=FIDELITY),
         calibration=contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY),

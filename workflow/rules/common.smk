@@ -2,9 +2,9 @@
 from pathlib import Path
 
 from narrowbackfill.runs import calibration
-from narrowbackfill.workflow import contracts, figures, scenes
+from narrowbackfill.plan import contracts, figures, scenes
 from narrowbackfill.study import design as study_design
-from narrowbackfill.workflow.config import ConfigError, validate_config
+from narrowbackfill.plan.config import ConfigError, validate_config
 
 try:
     validate_config(config, workflow.source_path("../schemas/config.schema.yaml"))
@@ -80,7 +80,7 @@ STUDY_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/study").gl
 CALIBRATION = canonical(config["calibration"])
 DEM_STOPS = sorted(DEM["loading"]["stops"])
 SLIP = canonical(config["slip"])
-# The figures (the registry, narrowbackfill.workflow.figures): the report's and the study's.
+# The figures (the registry, narrowbackfill.plan.figures): the report's and the study's.
 FIGURE_REGISTRY = figures.registry(ANALYTIC["cases"])
 FIGURES = figures.report_figures(ANALYTIC["cases"])
 
@@ -118,7 +118,7 @@ def measured_points(case):
 
 
 def figure_input(what, figure):
-    """The path (or list of paths) of one input of a registry entry (narrowbackfill.workflow.figures)."""
+    """The path (or list of paths) of one input of a registry entry (narrowbackfill.plan.figures)."""
     if isinstance(what, figures.File):
         return what.template.format(fidelity=FIDELITY)
     if isinstance(what, figures.SceneFile):
@@ -188,7 +188,7 @@ def report_inputs(wildcards):
         "benchmarks": benchmark_files(),
         "paper": "config/paper.yaml",
         # the figures' titles and captions
-        "figure_registry": "src/narrowbackfill/workflow/figures.py",
+        "figure_registry": "src/narrowbackfill/plan/figures.py",
         "template": "report/template.html.j2",
         **study_report_inputs(),
     }
@@ -504,10 +504,10 @@ def calibration_inputs(wildcards):
 
 # Scheduler resources (issue 8)
 # Run time (minutes) and memory (MB) of each DEM job, for a cluster scheduler
-# (workflow/profiles/slurm): estimated from the job's spec by narrowbackfill.workflow.resources, so
+# (workflow/profiles/slurm): estimated from the job's spec by narrowbackfill.plan.resources, so
 # they follow the scene's particle count and the fidelity. A local run sets no --resources
 # limit on them: there they are hints that change no scheduling.
-from narrowbackfill.workflow import resources as scheduler_resources
+from narrowbackfill.plan import resources as scheduler_resources
 
 
 def deposit_job_resources(wildcards):

@@ -99,7 +99,7 @@ rule slip:
     input:
         field="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/field.npz",
         meta="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/meta.json",
-        code="src/narrowbackfill/runs/slip.py",
+        code="src/narrowbackfill/runs/slip_surface.py",
     output:
         "results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/slip.json",
     log:

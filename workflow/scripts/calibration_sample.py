@@ -6,7 +6,7 @@ from pathlib import Path
 
 from narrowbackfill.dem.runtime import json_text
 from narrowbackfill.io import write_text
-from narrowbackfill.workflow.dem_jobs import run_yade_stage
+from narrowbackfill.plan.dem_jobs import run_yade_stage
 
 write_text(json_text(snakemake.params.spec), snakemake.output.spec)
 run_yade_stage(

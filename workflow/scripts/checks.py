@@ -6,7 +6,7 @@ import pandas as pd
 import yaml
 
 from narrowbackfill.io import write_csv
-from narrowbackfill.reporting.checks import (
+from narrowbackfill.reporting.paper_checks import (
     COLUMNS,
     calibration_check,
     conclusion_checks,

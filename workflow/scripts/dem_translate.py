@@ -7,8 +7,8 @@ from pathlib import Path
 
 from narrowbackfill.dem.runtime import json_text
 from narrowbackfill.io import write_text
-from narrowbackfill.workflow import scenes
-from narrowbackfill.workflow.dem_jobs import run_yade_stage
+from narrowbackfill.plan import scenes
+from narrowbackfill.plan.dem_jobs import run_yade_stage
 
 with open(snakemake.input.deposit_spec) as stream:
     deposit = json.load(stream)

@@ -5,7 +5,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd
 
 from narrowbackfill.io import write_text
-from narrowbackfill.reporting.checks import failed_strict
+from narrowbackfill.reporting.paper_checks import failed_strict
 
 rows = pd.read_csv(snakemake.input.checks).to_dict("records")
 failures = failed_strict(rows)

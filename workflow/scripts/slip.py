@@ -6,7 +6,7 @@ import json
 
 from narrowbackfill.dem.runtime import json_text
 from narrowbackfill.io import write_text
-from narrowbackfill.runs.slip import extract_slip_surface, load_field
+from narrowbackfill.runs.slip_surface import extract_slip_surface, load_field
 
 with open(snakemake.input.meta) as stream:
     meta = json.load(stream)

@@ -33,7 +33,7 @@ def figure_entries(pngs, csvs, config: dict, registry: Mapping, seeds) -> list[d
     data URIs, the layout warning the figure carries), in the order of pngs."""
     import jinja2
 
-    from narrowbackfill.reporting import report
+    from narrowbackfill.reporting import report_parts
     from narrowbackfill.reporting.plotting import layout_warning
 
     entries = []
@@ -52,8 +52,8 @@ def figure_entries(pngs, csvs, config: dict, registry: Mapping, seeds) -> list[d
                 "name": name,
                 "title": entry.title,
                 "caption": jinja2.Template(entry.caption_template).render(**variables),
-                "image": report.data_uri(png, "image/png"),
-                "csv": report.data_uri(csv, "text/csv"),
+                "image": report_parts.data_uri(png, "image/png"),
+                "csv": report_parts.data_uri(csv, "text/csv"),
                 "csv_name": Path(csv).name,
                 "layout_warning": layout_warning(png),
             }
@@ -73,7 +73,7 @@ def study_section(inputs: Mapping, config: dict) -> dict | None:
     """The fidelity study's section where the report includes it (its inputs are there), or None."""
     if "study_points" not in inputs:
         return None
-    from narrowbackfill.reporting import report
+    from narrowbackfill.reporting import report_parts
     from narrowbackfill.study import prose
 
     points = pd.read_csv(inputs["study_points"], keep_default_na=False, na_values=[""])
@@ -88,8 +88,8 @@ def study_section(inputs: Mapping, config: dict) -> dict | None:
         "recommendations": prose.recommendation_text(points, recommendation),
         "noise_k": recommendation["noise_k"],
         "rankine_phi_deg": recommendation.get("rankine_phi_deg"),
-        "image": report.data_uri(inputs["study_figure"], "image/png"),
-        "csv": report.data_uri(inputs["study_figure_data"], "text/csv"),
+        "image": report_parts.data_uri(inputs["study_figure"], "image/png"),
+        "csv": report_parts.data_uri(inputs["study_figure_data"], "text/csv"),
     }
 
 
@@ -97,12 +97,12 @@ def build_context(inputs: Mapping, config: dict) -> dict:
     """Everything report/template.html.j2 is given, from the report rule's inputs (a mapping of
     input name to path or list of paths, as snakemake.input) and the report's config."""
     import narrowbackfill
-    from narrowbackfill.reporting import report
+    from narrowbackfill.plan.contracts import YADE_RULES
+    from narrowbackfill.plan.figures import registry as figure_registry
+    from narrowbackfill.plan.scenes import wall_seeds
+    from narrowbackfill.reporting import report_parts
     from narrowbackfill.reporting.build_clock import build_clock
     from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, cost_floor, cost_rows, yade_throughput
-    from narrowbackfill.workflow.contracts import YADE_RULES
-    from narrowbackfill.workflow.figures import registry as figure_registry
-    from narrowbackfill.workflow.scenes import wall_seeds
 
     with open(inputs["paper"]) as stream:
         paper = yaml.safe_load(stream)
@@ -113,14 +113,14 @@ def build_context(inputs: Mapping, config: dict) -> dict:
     dem_runs = pd.read_csv(inputs["dem_summary"])
     ensemble = pd.read_csv(inputs["ensemble"])
     width_scenes = {scene: config["dem"]["scenes"][scene]["b"] for scene in config["dem"]["figures"]["width_scenes"]}
-    table2 = report.table2_frame(
+    table2 = report_parts.table2_frame(
         pd.read_csv(inputs["table2"]), paper["table2"], ensemble, width_scenes, config["fidelity"]
     )
     resultants = pd.concat(
         [pd.read_csv(path).assign(case=Path(path).stem.replace("_resultants", "")) for path in inputs["resultants"]],
         ignore_index=True,
     )
-    runtimes = report.runtime_rows(inputs["benchmarks"])
+    runtimes = report_parts.runtime_rows(inputs["benchmarks"])
     samples = {
         Path(path).parent.name: record for path, record in zip(inputs["samples"], read_json_files(inputs["samples"]))
     }
@@ -134,8 +134,8 @@ def build_context(inputs: Mapping, config: dict) -> dict:
         "config_yaml": yaml.safe_dump(config, sort_keys=False),
         "figures": figures,
         "checks": checks.to_dict("records"),
-        "checks_csv": report.data_uri(inputs["checks"], "text/csv"),
-        "table2_csv": report.table_uri(table2),
+        "checks_csv": report_parts.data_uri(inputs["checks"], "text/csv"),
+        "table2_csv": report_parts.table_uri(table2),
         "version": narrowbackfill.__version__,
         "strict_failed": int(((~checks["passed"]) & checks["strict"]).sum()),
         "table2": table2,
@@ -144,13 +144,13 @@ def build_context(inputs: Mapping, config: dict) -> dict:
         "dem_runs": dem_runs,
         "fidelity": {"name": config["fidelity"], **config["dem"]["fidelities"][config["fidelity"]]},
         "ensemble": ensemble,
-        "claims": report.claim_sentences(checks),
-        "verdicts": report.verdict_counts(checks),
+        "claims": report_parts.claim_sentences(checks),
+        "verdicts": report_parts.verdict_counts(checks),
         "total_seconds": float(runtimes["seconds"].sum()),
-        "packages": report.locked_packages("environment.lock"),
-        "debian": report.debian_pins("environment.lock"),
-        "commit": report.git_commit(),
-        "environment": report.environment_summary(),
+        "packages": report_parts.locked_packages("environment.lock"),
+        "debian": report_parts.debian_pins("environment.lock"),
+        "commit": report_parts.git_commit(),
+        "environment": report_parts.environment_summary(),
         "study": study_section(inputs, config),
         "dem_cost": dem_cost,
         "cost_target_ratio": COST_TARGET_RATIO,
@@ -158,9 +158,11 @@ def build_context(inputs: Mapping, config: dict) -> dict:
         "throughput": yade_throughput(wall_metas, biaxial_metas),
         "build": build_clock(runtimes, YADE_RULES),
         "calibration": calibration_table,
-        "samples": report.sample_rows(samples),
-        "scene_table": report.scene_rows(config, angles),
-        "differences": report.differences_from_paper(config, paper["dem_model"], angles, dem_runs, calibration_table),
+        "samples": report_parts.sample_rows(samples),
+        "scene_table": report_parts.scene_rows(config, angles),
+        "differences": report_parts.differences_from_paper(
+            config, paper["dem_model"], angles, dem_runs, calibration_table
+        ),
     }
 
 

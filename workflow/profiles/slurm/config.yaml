@@ -12,7 +12,7 @@ executor: slurm
 jobs: 100
 # What a job asks for unless its rule says otherwise. The DEM rules (dem_deposit,
 # dem_translate, calibration_biaxial) set their own runtime and mem_mb from the scene's
-# particle count and the fidelity (narrowbackfill.workflow.resources, via workflow/rules/common.smk).
+# particle count and the fidelity (narrowbackfill.plan.resources, via workflow/rules/common.smk).
 default-resources:
   # The partition: $NARROWBACKFILL_SLURM_PARTITION; when that is unset or empty, the
   # cluster's default partition (the plugin asks sinfo for the one marked with *).

@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from narrowbackfill.workflow.config import ConfigError, validate_config
+from narrowbackfill.plan.config import ConfigError, validate_config
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -71,8 +71,8 @@ def test_the_quasi_static_check_judges_a_wide_fill_by_its_wedge():
     phi = 30 deg, not its whole width: the refusal estimates I over that length."""
     import math
 
-    from narrowbackfill.workflow import config as config_module
-    from narrowbackfill.workflow import scenes
+    from narrowbackfill.plan import config as config_module
+    from narrowbackfill.plan import scenes
 
     level = {"wall_speed": 1e-3}
     deposit = scenes.deposit_spec(DEFAULT["dem"], DEFAULT["dem"]["fidelities"]["paper"], 8.0, 1)

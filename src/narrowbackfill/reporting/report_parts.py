@@ -406,7 +406,7 @@ def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
     """The wall scenes: width, what they declare, the mu_s they run at, the friction angle
     that mu_s has by the calibration (with its standard error) and the figures (from the figure
     registry) and tables that show them."""
-    from narrowbackfill.workflow import figures, scenes
+    from narrowbackfill.plan import figures, scenes
 
     groups = config["dem"]["figures"]
     fidelity = config["dem"]["fidelities"][config["fidelity"]]
@@ -486,7 +486,7 @@ def claim_sentences(checks: pd.DataFrame) -> list[dict]:
     """Per claim of the paper the DEM checks test (checks.CLAIMS, in its order), one sentence per
     claim: per stop, how many of its checks agree, differ or are undecided, the verdict of the
     claim over every width at once where there is one, and the seeds the undecided would need."""
-    from narrowbackfill.reporting.checks import CLAIMS
+    from narrowbackfill.reporting.paper_checks import CLAIMS
 
     out = []
     checks = checks.fillna({"claim": "", "scene": "", "stop": ""})

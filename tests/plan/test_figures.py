@@ -1,4 +1,4 @@
-"""The figure registry (narrowbackfill.workflow.figures) against the notebooks and the config."""
+"""The figure registry (narrowbackfill.plan.figures) against the notebooks and the config."""
 
 import json
 from pathlib import Path
@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from narrowbackfill.workflow import figures
+from narrowbackfill.plan import figures
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
@@ -130,7 +130,7 @@ def test_a_figure_added_as_an_entry_and_a_notebook_reaches_the_report(tmp_path):
     from project import copy_project
 
     directory = copy_project(tmp_path)
-    registry = directory / "src/narrowbackfill/workflow/figures.py"
+    registry = directory / "src/narrowbackfill/plan/figures.py"
     registry.write_text(registry.read_text() + THROWAWAY_ENTRY)
     write_throwaway_notebook(directory / "notebooks/fig_throwaway.ipynb")
     environment = {**os.environ, "PYTHONPATH": str(directory / "src")}  # the copy's registry
@@ -160,7 +160,7 @@ def test_a_figure_added_as_an_entry_and_a_notebook_reaches_the_report(tmp_path):
             "-c",
             "import json, yaml\n"
             "from narrowbackfill.reporting import context\n"
-            "from narrowbackfill.workflow import figures\n"
+            "from narrowbackfill.plan import figures\n"
             "config = yaml.safe_load(open('config/config.yaml'))\n"
             "registry = figures.registry(config['analytic']['cases'])\n"
             "[entry] = context.figure_entries(['results/figures/figX1.png'], ['results/figures/figX1.csv'],"

@@ -1,4 +1,4 @@
-"""Scheduler resources of the DEM jobs (narrowbackfill.workflow.resources, issue 8): particle counts,
+"""Scheduler resources of the DEM jobs (narrowbackfill.plan.resources, issue 8): particle counts,
 steps, run time and memory from the specs the workflow builds, and their wiring into the
 rules."""
 
@@ -14,7 +14,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from project import copy_project
 
-from narrowbackfill.workflow import resources, scenes
+from narrowbackfill.plan import resources, scenes
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
@@ -75,7 +75,7 @@ def test_the_speed_from_the_inertial_number_is_the_one_of_the_translate_spec():
 def test_the_spec_the_estimate_and_the_config_check_share_one_wall_speed():
     """scenes.wall_motion is the wall speed's one home: given the density the estimate assumes, the
     translate spec has the scheduler's speed and the config check's inertial number."""
-    from narrowbackfill.workflow import config
+    from narrowbackfill.plan import config
 
     spec, settings = deposit("default", 8.0), translate("default", 8.0)
     gamma = spec["gamma_target_kN_m3"]

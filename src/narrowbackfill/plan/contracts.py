@@ -3,7 +3,7 @@
 Every rule, helper, benchmark script and test that names a result folder or parses a job name
 uses these, so a path changes in one place. Templates use Snakemake's wildcard syntax
 ({fidelity}, {scene}, ...) and are filled with str.format outside Snakemake. Each name has a
-format function and its inverse (tests/workflow/test_contracts.py checks the round trips).
+format function and its inverse (tests/plan/test_contracts.py checks the round trips).
 
 Numpy-free and standard-library only: Snakemake imports it to build the DAG, and the YADE
 side may too.

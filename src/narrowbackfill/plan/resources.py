@@ -36,7 +36,7 @@ set at the smoke fidelity (results/benchmarks/dem_*/ and the runs' meta.json / s
 
 The run time asked for is RUNTIME_SAFETY (3) x the estimate, rounded up to whole minutes
 and at least RUNTIME_FLOOR_MIN (5): every measured job got at least 2.3 times its run time
-(the slowest, a biaxial test at 10 kPa sharing the cores; tests/workflow/test_resources.py checks
+(the slowest, a biaxial test at 10 kPa sharing the cores; tests/plan/test_resources.py checks
 measured points). A scheduler kills a job at its
 time limit; a job killed there resumes from its last checkpoint (60 s of wall-clock) when
 rerun with --rerun-incomplete.
@@ -53,7 +53,7 @@ from __future__ import annotations
 import math
 
 from narrowbackfill.dem import analysis, biaxial
-from narrowbackfill.workflow import scenes
+from narrowbackfill.plan import scenes
 
 DEPOSIT_SOLID_FRACTION = 0.758
 BIAXIAL_FILL_FRACTION = 0.82

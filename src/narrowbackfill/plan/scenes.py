@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from narrowbackfill.dem import analysis, biaxial
 from narrowbackfill.dem.spec import CUT_KEYS
+from narrowbackfill.plan.contracts import deposit_name
 from narrowbackfill.theory import analytic
-from narrowbackfill.workflow.contracts import deposit_name
 
 #: Particle-steps between the DEM runs' sync points (workflow/yade/_scene.Checkpointer): about
 #: 3 min of YADE at the build's rate of 1e6 particle-steps/s per process, so a killed job loses at

@@ -1,4 +1,4 @@
-"""Tests of narrowbackfill.runs.slip on synthetic displacement fields.
+"""Tests of narrowbackfill.runs.slip_surface on synthetic displacement fields.
 
 Every field is generated here: disc centres uniformly at random in the box (a Poisson
 point set, radius 0.03-0.05 m, about 0.85 solid fraction worth of discs), H = 8.5 m over a
@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from narrowbackfill.runs import slip
+from narrowbackfill.runs import slip_surface
 
 H = 8.5
 CUSHION = 0.5
@@ -90,11 +90,11 @@ def make_field(
 
 def extract(field, b, **kwargs):
     kwargs.setdefault("n_bootstrap", 30)
-    return slip.extract_slip_surface(field, b, H, CUSHION, **kwargs)
+    return slip_surface.extract_slip_surface(field, b, H, CUSHION, **kwargs)
 
 
 def true_end(b, theta_deg, start):
-    return slip.line_geometry(theta_deg, start, b, H)
+    return slip_surface.line_geometry(theta_deg, start, b, H)
 
 
 # --- small functions ------------------------------------------------------------------
@@ -102,23 +102,23 @@ def true_end(b, theta_deg, start):
 
 def test_classify_moving_threshold_and_component():
     u = np.array([[-0.0085, 0.0], [-0.004, 0.0], [0.0, -0.005], [0.0, 0.0], [0.002, 0.0]])
-    assert slip.classify_moving(u, 0.0085).tolist() == [True, False, True, False, False]
-    assert slip.classify_moving(u, 0.0085, threshold=0.4).tolist() == [True, True, True, False, False]
+    assert slip_surface.classify_moving(u, 0.0085).tolist() == [True, False, True, False, False]
+    assert slip_surface.classify_moving(u, 0.0085, threshold=0.4).tolist() == [True, True, True, False, False]
     # towards the wall only: settling (-y) and motion away from the wall do not count
-    assert slip.classify_moving(u, 0.0085, component="x").tolist() == [True, False, False, False, False]
-    s = slip.normalised_displacement(u, 0.0085)
+    assert slip_surface.classify_moving(u, 0.0085, component="x").tolist() == [True, False, False, False, False]
+    s = slip_surface.normalised_displacement(u, 0.0085)
     assert s[0] == pytest.approx(1.0)
 
 
 @pytest.mark.parametrize("wall", [0.0, -1.0, float("nan")])
 def test_normalised_displacement_rejects_bad_wall(wall):
     with pytest.raises(ValueError, match="wall_displacement_m"):
-        slip.normalised_displacement(np.zeros((3, 2)), wall)
+        slip_surface.normalised_displacement(np.zeros((3, 2)), wall)
 
 
 def test_normalised_displacement_rejects_bad_component():
     with pytest.raises(ValueError, match="component"):
-        slip.normalised_displacement(np.zeros((3, 2)), 1.0, component="y")
+        slip_surface.normalised_displacement(np.zeros((3, 2)), 1.0, component="y")
 
 
 def test_knn_median_ignores_isolated_outliers():
@@ -126,29 +126,29 @@ def test_knn_median_ignores_isolated_outliers():
     pos = rng.uniform(0.0, 1.0, (2000, 2))
     values = np.zeros(2000)
     values[::50] = 5.0  # 2 % isolated rattlers
-    filtered = slip.knn_median(pos, values, 9)
+    filtered = slip_surface.knn_median(pos, values, 9)
     assert np.count_nonzero(filtered > 0.5) == 0
     # and a sharp edge survives: the half x > 0.5 moving
     values = (pos[:, 0] > 0.5).astype(float)
-    filtered = slip.knn_median(pos, values, 9)
+    filtered = slip_surface.knn_median(pos, values, 9)
     assert np.mean((filtered > 0.5) == (pos[:, 0] > 0.5)) > 0.97
 
 
 def test_line_geometry_cases():
-    narrow = slip.line_geometry(60.0, 0.0, 2.0, H)
+    narrow = slip_surface.line_geometry(60.0, 0.0, 2.0, H)
     assert narrow["ends_on"] == "stable_wall"
     assert narrow["end_height_m"] == pytest.approx(2.0 * math.tan(math.radians(60.0)))
     assert narrow["end_x_m"] == 2.0 and narrow["start_x_m"] == 0.0
-    wide = slip.line_geometry(60.0, 0.5, 8.0, H)
+    wide = slip_surface.line_geometry(60.0, 0.5, 8.0, H)
     assert wide["ends_on"] == "surface" and wide["end_height_m"] == H
     assert wide["end_x_m"] == pytest.approx(8.0 / math.tan(math.radians(60.0)))
-    below = slip.line_geometry(45.0, -0.5, 3.0, H)
+    below = slip_surface.line_geometry(45.0, -0.5, 3.0, H)
     assert below["start_x_m"] == pytest.approx(0.5)
     assert below["end_height_m"] == pytest.approx(2.5)
 
 
 def test_transition_widths_halve_from_8_to_1_64_diameters():
-    widths = slip.transition_widths_m(0.08)
+    widths = slip_surface.transition_widths_m(0.08)
     assert widths[0] == pytest.approx(0.64) and widths[-1] == pytest.approx(0.08 / 64)
     assert all(a == pytest.approx(2 * b_) for a, b_ in zip(widths, widths[1:]))
 
@@ -158,7 +158,7 @@ def test_fit_boundary_on_sharp_classes():
     x = rng.uniform(0.0, 4.0, 6000)
     z = rng.uniform(0.0, 8.0, 6000)
     moving = z > 0.3 + x * math.tan(math.radians(57.0))
-    line = slip.fit_boundary(x, z, moving, diameter_m=0.08)
+    line = slip_surface.fit_boundary(x, z, moving, diameter_m=0.08)
     assert line["converged"]
     assert line["theta_deg"] == pytest.approx(57.0, abs=0.3)
     assert line["start_height_m"] == pytest.approx(0.3, abs=0.03)
@@ -398,7 +398,7 @@ def test_result_is_plain_json():
     assert counts["excluded"] == sum(
         counts[k] or 0 for k in ("fixed", "nonfinite", "outside_fill", "surface_band", "low_contacts", "rattler")
     )
-    assert result["threshold"] == slip.DEFAULT_THRESHOLD == 0.5
+    assert result["threshold"] == slip_surface.DEFAULT_THRESHOLD == 0.5
 
 
 def test_no_bootstrap_and_no_sensitivity():
@@ -412,7 +412,7 @@ def test_load_field_round_trip(tmp_path):
     field = make_field(3.0, 60.0, seed=21)
     path = tmp_path / "field.npz"
     np.savez(path, **{k: (np.float64(v) if k == "wall_displacement" else v) for k, v in field.items()})
-    loaded = slip.load_field(path)
+    loaded = slip_surface.load_field(path)
     assert isinstance(loaded["wall_displacement"], float)
     assert loaded["wall_displacement"] == WALL
     assert loaded["fixed"].dtype == bool
@@ -435,7 +435,7 @@ def test_band_width_of_a_linear_ramp_is_half_the_ramp():
     rng = np.random.default_rng(3)
     distance = rng.uniform(-2.0, 2.0, 20000)
     s = np.clip(0.5 + distance / 1.2, 0.0, 1.0) + rng.normal(0.0, 0.05, distance.size)
-    width, jump = slip.band_width_m(distance, s, 0.1)
+    width, jump = slip_surface.band_width_m(distance, s, 0.1)
     assert width == pytest.approx(0.6, abs=0.06) and jump == pytest.approx(1.0, abs=0.05)
 
 

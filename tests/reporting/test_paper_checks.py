@@ -3,7 +3,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from narrowbackfill.reporting.checks import failed_strict, reproduce, run_checks
+from narrowbackfill.reporting.paper_checks import failed_strict, reproduce, run_checks
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = yaml.safe_load((ROOT / "config/paper.yaml").read_text())

@@ -1,4 +1,4 @@
-"""The file contracts (narrowbackfill.workflow.contracts): names round-trip, templates are the rules' own."""
+"""The file contracts (narrowbackfill.plan.contracts): names round-trip, templates are the rules' own."""
 
 from pathlib import Path
 
@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from narrowbackfill.workflow import contracts
+from narrowbackfill.plan import contracts
 
 ROOT = Path(__file__).resolve().parents[2]
 # Widths, pressures and friction coefficients as a config writes them: a few significant digits.

@@ -132,7 +132,7 @@ def _field_figure(number: str, group_key: str, stop: str, summary: str) -> Figur
         caption=f"""
         Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed
         cushion), fidelity "{{{{ config.fidelity }}}}", wall stopped at {{{{ config.dem.loading.stops.{stop} *
-        100 }}}} % of H and relaxed. Lines: the slip surface fitted by narrowbackfill.runs.slip
+        100 }}}} % of H and relaxed. Lines: the slip surface fitted by narrowbackfill.runs.slip_surface
         (threshold {{{{ config.slip.threshold }}}} of the wall displacement); dashed: the centre line of a
         diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within
         half the fill width); where the field shows neither the panel says so and no line is drawn.

@@ -15,10 +15,10 @@ import yaml
 
 from narrowbackfill.dem import spec
 from narrowbackfill.dem.spec import SpecError
+from narrowbackfill.plan import resources, scenes
 from narrowbackfill.runs.calibration import DISC_PHI_LIMIT_DEG
 from narrowbackfill.study import design
 from narrowbackfill.theory.parameters import check_parameters
-from narrowbackfill.workflow import resources, scenes
 
 
 class ConfigError(ValueError):

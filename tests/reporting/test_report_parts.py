@@ -6,7 +6,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from narrowbackfill.reporting import report
+from narrowbackfill.reporting import report_parts
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
@@ -32,19 +32,22 @@ def items(rows):
 
 
 def test_differences_follow_the_configured_fidelity():
-    default = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
+    default = items(report_parts.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
     assert "radius scale 1.5" in default["disc radii"]["here"]
     assert "geometry" not in default
     smoke = copy.deepcopy(CONFIG)
     smoke["fidelity"] = "smoke"
-    assert "scaled by 0.25" in items(report.differences_from_paper(smoke, PUBLISHED, ANGLES, RUNS))["geometry"]["here"]
+    assert (
+        "scaled by 0.25"
+        in items(report_parts.differences_from_paper(smoke, PUBLISHED, ANGLES, RUNS))["geometry"]["here"]
+    )
     paper = copy.deepcopy(CONFIG)
     paper["fidelity"] = "paper"
-    assert "disc radii" not in items(report.differences_from_paper(paper, PUBLISHED, ANGLES, RUNS))
+    assert "disc radii" not in items(report_parts.differences_from_paper(paper, PUBLISHED, ANGLES, RUNS))
 
 
 def test_differences_state_the_measured_friction_angles_and_plateaus():
-    rows = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS, TABLE))
+    rows = items(report_parts.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS, TABLE))
     fill = rows["friction angle of the fill"]
     assert "declare phi = 20.0-36.0 deg" in fill["here"] and "mu_s = 0.1-1.2" in fill["here"]
     assert "standard error up to 0.20 deg" in fill["here"]
@@ -57,20 +60,22 @@ def test_differences_state_the_measured_friction_angles_and_plateaus():
     fast["dem"]["fidelities"]["default"]["biaxial"]["inertial_number"] = 1e-3
     assert (
         "is above"
-        in items(report.differences_from_paper(fast, PUBLISHED, ANGLES, RUNS))["friction angle of the fill"]["why"]
+        in items(report_parts.differences_from_paper(fast, PUBLISHED, ANGLES, RUNS))["friction angle of the fill"][
+            "why"
+        ]
     )
     assert "not stated" in rows["preparation"]["paper"] and "reading" in rows["preparation"]["why"]
 
 
 def test_the_default_build_has_the_paper_widths_and_friction_angles():
-    rows = items(report.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
+    rows = items(report_parts.differences_from_paper(CONFIG, PUBLISHED, ANGLES, RUNS))
     assert "Figure 5 widths" not in rows and "Figure 6 friction angles" not in rows
 
 
 def test_differences_name_the_paper_widths_left_out_of_figure_5():
     fewer = copy.deepcopy(CONFIG)
     fewer["dem"]["figures"]["width_scenes"] = ["b2_phi30", "b3_phi30", "b4_phi30", "b6_phi30", "b8_phi30"]
-    rows = items(report.differences_from_paper(fewer, PUBLISHED, ANGLES, RUNS))
+    rows = items(report_parts.differences_from_paper(fewer, PUBLISHED, ANGLES, RUNS))
     assert (
         rows["Figure 5 widths"]["here"] == "2, 3, 4, 6, 8 m" and "b = 5, 7 m left out" in rows["Figure 5 widths"]["why"]
     )
@@ -78,7 +83,7 @@ def test_differences_name_the_paper_widths_left_out_of_figure_5():
 
 def test_scene_rows_name_the_figures_that_show_each_scene():
     """From the figure registry: the figures that draw a scene by name, and Table 2."""
-    rows = report.scene_rows(CONFIG, ANGLES).set_index("scene")
+    rows = report_parts.scene_rows(CONFIG, ANGLES).set_index("scene")
     assert rows.loc["fig4_b1", "shown_in"] == "Figure 2, Figure 4"
     assert rows.loc["b3_phi20", "declared"] == "phi = 20 deg"
     assert rows.loc["b3_phi20", "seeds"] == ", ".join(str(seed) for seed in CONFIG["dem"]["seeds"])
