@@ -45,7 +45,7 @@ def deposit_sample(n_particles=1000, n_cushion=100, steps=5000, wall_clock_s=10.
         "steps": steps,
         "n_particles": n_particles,
         "n_cushion": n_cushion,
-        "layer_counts": [n_particles - n_cushion],
+        "layer_counts": [n_particles],  # the cushion is the lower part of the first layer
         "phase_steps": [{"phase": "layer 1/1", "steps": steps}],
         "timing": {"particle_steps_per_s": 2e6, "wall_clock_s": wall_clock_s},
     }

@@ -5,9 +5,9 @@ import pytest
 from narrowbackfill.runs import dem_cost
 
 SAMPLE = {
-    "n_cushion": 10,
-    "layer_counts": [20, 30],
-    "n_particles": 60,
+    "n_cushion": 10,  # discs of the first layer, fixed after the trim
+    "layer_counts": [20, 44],
+    "n_particles": 60,  # 4 trimmed
     "phase_steps": [
         {"phase": "layer 1/2", "steps": 100},
         {"phase": "layer 2/2", "steps": 50},
@@ -19,9 +19,11 @@ SAMPLE = {
 }
 
 
-def test_deposition_counts_only_the_discs_already_placed():
-    # 100 steps with cushion + layer 1 (30 discs), 50 with both layers (60), 10 with all 60
-    assert dem_cost.deposit_particle_steps(SAMPLE) == 100 * 30 + 50 * 60 + 10 * 60
+def test_deposition_counts_only_the_discs_already_placed_and_the_cushion_once():
+    # 100 steps with layer 1 (20 discs, the cushion among them), 50 with both layers (64), 10
+    # after the trim with 60 (measured: a default b = 2 m deposit has 1,312 discs in its layers,
+    # 73 of them the cushion, and 1,295 after the trim)
+    assert dem_cost.deposit_particle_steps(SAMPLE) == 100 * 20 + 50 * 64 + 10 * 60
 
 
 def test_a_resumed_deposition_is_scaled_to_its_total_steps():
@@ -36,7 +38,7 @@ def test_cost_rows_add_up_to_the_total():
     run = {"n_particles": 5, "steps": {"total": 10}, "timing": {"wall_clock_s": 1.5}}
     rows = dem_cost.cost_rows([SAMPLE], [run, run], [run]).set_index("stage")
     assert rows.loc["wall translation", "particle_steps"] == 100 and rows.loc["wall translation", "runs"] == 2
-    assert rows.loc["total", "particle_steps"] == pytest.approx(6600 + 100 + 50)
+    assert rows.loc["total", "particle_steps"] == pytest.approx(5800 + 100 + 50)
     assert rows.loc["total", "wall_clock_s"] == pytest.approx(2.0 + 3.0 + 1.5)
 
 

@@ -27,15 +27,14 @@ ONE_SEED_BUILD = {
 
 
 def deposit_particle_steps(sample: dict) -> float:
-    """Particle-steps of a deposition: sum over phases of steps x discs present. A resumed run
-    records the interrupted phase's steps from the resume only: the phases are then scaled to
-    the run's total steps."""
+    """Particle-steps of a deposition: sum over phases of steps x discs present. The cushion is
+    no layer of its own: it is the part of the first layers below cushion_m, fixed after the trim,
+    so layer_counts already hold its discs. A resumed run records the interrupted phase's steps
+    from the resume only: the phases are then scaled to the run's total steps."""
     total, phase_steps = 0.0, 0
     for phase in sample["phase_steps"]:
         match = _LAYER.fullmatch(phase["phase"])
-        present = (
-            sample["n_cushion"] + sum(sample["layer_counts"][: int(match.group(1))]) if match else sample["n_particles"]
-        )
+        present = sum(sample["layer_counts"][: int(match.group(1))]) if match else sample["n_particles"]
         total += phase["steps"] * present
         phase_steps += phase["steps"]
     return float(total * sample["steps"] / phase_steps) if phase_steps else 0.0
