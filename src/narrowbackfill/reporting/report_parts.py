@@ -475,8 +475,9 @@ def _needed(rows: pd.DataFrame) -> str:
 #: What a claim's rows do not show by themselves, said with its sentence.
 CLAIM_CAVEATS = {
     "slip_angle_width": " The widths are resolved with different numbers of discs across, and a coarser resolution "
-    "steepens theta (the fidelity study): a trend here may be the resolution, and no control ensemble at fixed "
-    "resolution was run, so the report does not say that the width changes the angle.",
+    "steepens theta (the fidelity study): a trend here may be the resolution. The resolution control at b = 2 m "
+    "(docs/levers.md, run outside the build) did not decide it: at the paper's radii most of its fields showed no "
+    "surface or band to measure. So the report does not say that the width changes the angle.",
     "method_E_h": " The published method puts the retaining wall's mobilised friction on both walls.",
     "method_two_walls_E_h": " Each wall carries the friction it mobilised in the DEM (the stable wall much less).",
 }
