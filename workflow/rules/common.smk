@@ -3,6 +3,7 @@ from pathlib import Path
 
 from narrowbackfill.runs import calibration
 from narrowbackfill.plan import contracts, figures, scenes
+from narrowbackfill.plan.jobs import Plan, canonical
 from narrowbackfill.study import design as study_design
 from narrowbackfill.plan.config import ConfigError, validate_config
 
@@ -37,30 +38,21 @@ def refuse_scenes_beyond_the_built_calibration():
 refuse_scenes_beyond_the_built_calibration()
 
 
-def canonical(value):
-    """The value with every mapping's keys sorted: reordering keys in a config file changes no
-    params and so reruns no job."""
-    if isinstance(value, dict):
-        return {key: canonical(value[key]) for key in sorted(value)}
-    if isinstance(value, list):
-        return [canonical(item) for item in value]
-    return value
-
-
 ANALYTIC = canonical(config["analytic"])
 # Source files of the solver (the theory subpackage): a change to them reruns the analytical jobs.
 SOLVER_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/theory").glob("*.py"))
 # DEM: the interpreter that has YADE (Debian's python3), and the engine's sources (a change
 # reruns the DEM jobs).
 YADE_PYTHON = config["yade_python"]
-DEM = canonical(config["dem"])
-FIDELITY = config["fidelity"]
+PLAN = Plan(config)
+DEM = PLAN.dem
+FIDELITY = PLAN.fidelity
 # Issue 7: the fidelity study's points are fidelities study-<point> and its seeds scenes
 # study-seed<n>; every DEM rule reads FIDELITIES and SCENES (the main workflow's dem_runs()
 # and summary still list DEM["scenes"] only).
-STUDY = canonical(config.get("fidelity_study") or {})
-FIDELITIES = {**DEM["fidelities"], **(study_design.study_fidelities(DEM, STUDY) if STUDY else {})}
-SCENES = {**DEM["scenes"], **(study_design.study_scenes(STUDY) if STUDY else {})}
+STUDY = PLAN.study
+FIDELITIES = PLAN.fidelities
+SCENES = PLAN.scenes
 
 
 # The dem subpackage but its biaxial spec, which only the calibration runs (as workflow/yade).
@@ -78,7 +70,7 @@ CALIBRATION_ENGINE_SOURCES = sorted(
 RUN_RECORD_SOURCES = ["src/narrowbackfill/runs/dem_cost.py", "src/narrowbackfill/runs/records.py"]
 STUDY_SOURCES = sorted(str(path) for path in Path("src/narrowbackfill/study").glob("*.py")) + RUN_RECORD_SOURCES
 CALIBRATION = canonical(config["calibration"])
-DEM_STOPS = sorted(DEM["loading"]["stops"])
+DEM_STOPS = PLAN.stops
 SLIP = canonical(config["slip"])
 # The figures (the registry, narrowbackfill.plan.figures): the report's and the study's.
 FIGURE_REGISTRY = figures.registry(ANALYTIC["cases"])
@@ -253,64 +245,31 @@ def biaxial_sample_folder(fidelity, sample):
 
 
 def scene_seeds(scene, fidelity=FIDELITY):
-    """The deposit seeds a scene runs at: its own seed (the study's scenes), else the fidelity's."""
-    if "seed" in SCENES[scene]:
-        return [SCENES[scene]["seed"]]
-    return scenes.wall_seeds(DEM, FIDELITIES[fidelity])
+    return PLAN.scene_seeds(scene, fidelity)
 
 
 def scene_run(scene, seed, stop, fidelity=FIDELITY):
-    """Folder of one wall run."""
-    return contracts.run_folder(fidelity, scene, seed, stop)
+    return PLAN.scene_run(scene, seed, stop, fidelity)
 
 
 def first_run(scene, stop):
-    """The run of a scene's first seed: what the one-seed panels (displacement fields) show."""
-    return scene_run(scene, scene_seeds(scene)[0], stop)
+    return PLAN.first_run(scene, stop)
 
 
 def main_deposits():
-    """The deposits of the main workflow's scenes (one per width and seed)."""
-    return sorted({deposit_of(scene, seed) for scene in DEM["scenes"] for seed in scene_seeds(scene)})
-
-
-def scene_deposit_spec(fidelity, scene, seed):
-    """The spec of the deposit a scene's wall runs at this seed start from, at a fidelity."""
-    return scenes.deposit_spec(DEM, FIDELITIES[fidelity], SCENES[scene]["b"], seed)
+    return PLAN.main_deposits()
 
 
 def deposit_of(scene, seed):
-    return contracts.deposit_name(SCENES[scene]["b"], seed)
-
-
-def deposit_fidelity(fidelity, scene, seed):
-    """The fidelity whose deposit a wall run uses: its own, or for a study fidelity the first
-    study fidelity with the same deposit spec (points that differ only in the wall run, e.g. the
-    wall speed, share one deposit)."""
-    if not fidelity.startswith(study_design.PREFIX):
-        return fidelity
-    own = scene_deposit_spec(fidelity, scene, seed)
-    return next(
-        name
-        for name in sorted(FIDELITIES)
-        if name.startswith(study_design.PREFIX) and scene_deposit_spec(name, scene, seed) == own
-    )
+    return PLAN.deposit_of(scene, seed)
 
 
 def deposit_spec_of(wildcards):
-    """The deposit spec of a deposit name b{b}_seed{seed} at a fidelity."""
-    width, seed = contracts.parse_deposit_name(wildcards.deposit)
-    return scenes.deposit_spec(DEM, FIDELITIES[wildcards.fidelity], width, seed)
+    return PLAN.deposit_spec(wildcards.fidelity, wildcards.deposit)
 
 
 def deposit_source(fidelity, deposit):
-    """The name of the wider deposit a deposit is cut from (fidelity key deposit_cut: one packing
-    per seed, at the widest b of the scenes that run at that seed, serves every width of the same
-    particles), or None: deposited on its own."""
-    level = FIDELITIES[fidelity]
-    width, seed = contracts.parse_deposit_name(deposit)
-    widths = {SCENES[scene]["b"] for scene in SCENES if seed in scene_seeds(scene, fidelity)}
-    return scenes.cut_source(DEM, level, width, seed, widths)
+    return PLAN.deposit_source(fidelity, deposit)
 
 
 def deposit_inputs(wildcards):
@@ -333,7 +292,7 @@ def deposit_source_of(wildcards):
 def translate_inputs(wildcards):
     seed = int(wildcards.seed)
     deposit = deposit_folder(
-        deposit_fidelity(wildcards.fidelity, wildcards.scene, seed), deposit_of(wildcards.scene, seed)
+        PLAN.deposit_fidelity(wildcards.fidelity, wildcards.scene, seed), deposit_of(wildcards.scene, seed)
     )
     inputs = {
         "engine": DEM_ENGINE_SOURCES,
@@ -359,7 +318,7 @@ def translate_mu_s(wildcards):
 
 
 def translate_settings_of(wildcards):
-    return scenes.translate_settings(DEM, FIDELITIES[wildcards.fidelity], SCENES[wildcards.scene], wildcards.stop)
+    return PLAN.translate_settings(wildcards.fidelity, wildcards.scene, wildcards.stop)
 
 
 def dem_scene_outputs(fidelity=FIDELITY):
@@ -372,8 +331,7 @@ def dem_scene_outputs(fidelity=FIDELITY):
 
 
 def dem_runs(wildcards=None):
-    """(scene, seed, stop) of every wall run, in the order of the summary table."""
-    return [[scene, seed, stop] for scene in DEM["scenes"] for seed in scene_seeds(scene) for stop in DEM_STOPS]
+    return PLAN.dem_runs()
 
 
 def dem_summary_inputs(wildcards):
@@ -425,9 +383,11 @@ def study_table_runs(wildcards=None):
                 "stop": stop,
                 "fidelity": fidelity,
                 "folder": folder,
-                "sample": f"{deposit_folder(deposit_fidelity(fidelity, scene, seed), deposit_of(scene, seed))}/sample.json",
+                "sample": f"{deposit_folder(PLAN.deposit_fidelity(fidelity, scene, seed), deposit_of(scene, seed))}/sample.json",
                 "deposit_benchmark": contracts.benchmark(
-                    "dem_deposit", fidelity=deposit_fidelity(fidelity, scene, seed), deposit=deposit_of(scene, seed)
+                    "dem_deposit",
+                    fidelity=PLAN.deposit_fidelity(fidelity, scene, seed),
+                    deposit=deposit_of(scene, seed),
                 ),
                 "translate_benchmark": contracts.benchmark(
                     "dem_translate", fidelity=fidelity, scene=scene, seed=seed, stop=stop
@@ -515,7 +475,7 @@ def deposit_job_resources(wildcards):
 
 
 def translate_job_resources(wildcards):
-    deposit = scene_deposit_spec(wildcards.fidelity, wildcards.scene, int(wildcards.seed))
+    deposit = PLAN.scene_deposit_spec(wildcards.fidelity, wildcards.scene, int(wildcards.seed))
     return scheduler_resources.translate_resources(deposit, translate_settings_of(wildcards))
 
 
