@@ -23,6 +23,6 @@ include: "workflow/rules/study.smk"
 
 rule all:
     input:
-        "results/report/index.html",
-        "results/regression.ok",
+        contracts.REPORT,
+        contracts.REGRESSION_OK,
         dem_scene_outputs(),

@@ -48,7 +48,15 @@ def test_a_malformed_name_is_refused_with_its_expected_shape(parse, name):
 
 def test_a_run_folder_is_the_translate_rules_output_folder():
     assert contracts.run_folder("default", "b2_phi30", 3, "paper") == "results/dem/default/scenes/b2_phi30/seed3/paper"
-    assert "{scene}/seed{seed}/{stop}" in (ROOT / "workflow/rules/dem.smk").read_text()
+    assert 'meta=f"{contracts.RUN}/meta.json"' in (ROOT / "workflow/rules/dem.smk").read_text()
+
+
+def test_result_paths_are_written_in_the_contracts_module_only():
+    """A path changes in one place: no rule, script or module of src/ spells one out."""
+    sources = [*(ROOT / "workflow").rglob("*.smk"), *(ROOT / "workflow").rglob("*.py"), ROOT / "Snakefile"]
+    sources += [path for path in (ROOT / "src").rglob("*.py") if path.name != "contracts.py"]
+    spelled = [str(path.relative_to(ROOT)) for path in sources if '"results/' in path.read_text()]
+    assert not spelled
 
 
 def test_every_rule_takes_its_benchmark_file_from_the_contracts():

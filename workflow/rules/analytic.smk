@@ -5,8 +5,8 @@ rule analytic_case:
     input:
         solver=SOLVER_SOURCES,
     output:
-        profiles="results/analytic/cases/{case}_profiles.csv",
-        resultants="results/analytic/cases/{case}_resultants.csv",
+        profiles=contracts.ANALYTIC_CASE_PROFILES,
+        resultants=contracts.ANALYTIC_CASE_RESULTANTS,
     log:
         "logs/analytic/case_{case}.log",
     benchmark:
@@ -24,7 +24,7 @@ rule analytic_sweep:
     input:
         solver=SOLVER_SOURCES,
     output:
-        "results/analytic/sweeps/{sweep}.csv",
+        contracts.ANALYTIC_SWEEP,
     log:
         "logs/analytic/sweep_{sweep}.log",
     benchmark:
@@ -43,7 +43,7 @@ rule analytic_location:
     input:
         solver=SOLVER_SOURCES,
     output:
-        "results/analytic/location/{parameter}.csv",
+        contracts.ANALYTIC_LOCATION,
     log:
         "logs/analytic/location_{parameter}.log",
     benchmark:
@@ -61,7 +61,7 @@ rule analytic_table2:
     input:
         solver=SOLVER_SOURCES,
     output:
-        report("results/analytic/table2.csv", caption="../../report/table2.rst", category="Tables"),
+        report(contracts.TABLE2, caption="../../report/table2.rst", category="Tables"),
     log:
         "logs/analytic/table2.log",
     benchmark:
@@ -80,7 +80,7 @@ rule analytic_schematic:
     input:
         solver=SOLVER_SOURCES,
     output:
-        "results/analytic/schematic.json",
+        contracts.SCHEMATIC,
     log:
         "logs/analytic/schematic.log",
     benchmark:

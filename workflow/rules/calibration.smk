@@ -7,9 +7,9 @@ rule calibration_sample:
     input:
         engine=CALIBRATION_ENGINE_SOURCES,
     output:
-        spec="results/calibration/samples/{fidelity}/{sample}/spec.json",
-        state="results/calibration/samples/{fidelity}/{sample}/state.yade.gz",
-        sample="results/calibration/samples/{fidelity}/{sample}/sample.json",
+        spec=f"{contracts.BIAXIAL_SAMPLE}/spec.json",
+        state=f"{contracts.BIAXIAL_SAMPLE}/state.yade.gz",
+        sample=f"{contracts.BIAXIAL_SAMPLE}/sample.json",
     log:
         "logs/calibration/{fidelity}/sample_{sample}.log",
     benchmark:
@@ -31,9 +31,9 @@ rule calibration_biaxial:
     input:
         unpack(biaxial_inputs),
     output:
-        spec="results/calibration/biaxial/{fidelity}/{test}/spec.json",
-        curve="results/calibration/biaxial/{fidelity}/{test}/curve.csv",
-        meta="results/calibration/biaxial/{fidelity}/{test}/meta.json",
+        spec=f"{contracts.BIAXIAL_TEST}/spec.json",
+        curve=f"{contracts.BIAXIAL_TEST}/curve.csv",
+        meta=f"{contracts.BIAXIAL_TEST}/meta.json",
     log:
         "logs/calibration/{fidelity}/biaxial_{test}.log",
     benchmark:
@@ -55,8 +55,8 @@ rule calibration_table:
     input:
         unpack(calibration_inputs),
     output:
-        table="results/calibration/{fidelity}/phi_of_mu.csv",
-        by_pressure="results/calibration/{fidelity}/phi_by_pressure.csv",
+        table=contracts.CALIBRATION_TABLE,
+        by_pressure=contracts.CALIBRATION_BY_PRESSURE,
     log:
         "logs/calibration/{fidelity}/table.log",
     benchmark:
@@ -72,10 +72,10 @@ rule calibration_table:
 # that a new calibration reruns only the wall runs whose mu_s moved (common.smk, translate_inputs).
 checkpoint scene_angles:
     input:
-        table="results/calibration/{fidelity}/phi_of_mu.csv",
+        table=contracts.CALIBRATION_TABLE,
         code="src/narrowbackfill/runs/calibration.py",
     output:
-        "results/dem/{fidelity}/scene_angles.csv",
+        contracts.SCENE_ANGLES,
     log:
         "logs/dem/{fidelity}/scene_angles.log",
     benchmark:

@@ -10,7 +10,7 @@ rule checks:
         angles=contracts.SCENE_ANGLES.format(fidelity=FIDELITY),
         calibration=contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY),
     output:
-        report("results/checks.csv", caption="../../report/checks.rst", category="Tables"),
+        report(contracts.CHECKS, caption="../../report/checks.rst", category="Tables"),
     log:
         "logs/checks.log",
     benchmark:
@@ -27,10 +27,10 @@ rule checks:
 # has been built.
 rule regression:
     input:
-        checks="results/checks.csv",
-        report="results/report/index.html",
+        checks=contracts.CHECKS,
+        report=contracts.REPORT,
     output:
-        "results/regression.ok",
+        contracts.REGRESSION_OK,
     log:
         "logs/regression.log",
     conda:

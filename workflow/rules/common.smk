@@ -163,11 +163,11 @@ def figure_parameters(wildcards, input, output):
 
 def report_inputs(wildcards):
     return {
-        "figures": expand("results/figures/{figure}.png", figure=FIGURES),
-        "figure_data": expand("results/figures/{figure}.csv", figure=FIGURES),
-        "table2": "results/analytic/table2.csv",
-        "checks": "results/checks.csv",
-        "resultants": expand("results/analytic/cases/{case}_resultants.csv", case=ANALYTIC["cases"]),
+        "figures": expand(f"{contracts.FIGURE}.png", figure=FIGURES),
+        "figure_data": expand(f"{contracts.FIGURE}.csv", figure=FIGURES),
+        "table2": contracts.TABLE2,
+        "checks": contracts.CHECKS,
+        "resultants": expand(contracts.ANALYTIC_CASE_RESULTANTS, case=ANALYTIC["cases"]),
         "dem_summary": contracts.SUMMARY.format(fidelity=FIDELITY),
         "scene_angles": contracts.SCENE_ANGLES.format(fidelity=FIDELITY),
         "calibration_table": contracts.CALIBRATION_TABLE.format(fidelity=FIDELITY),
@@ -198,10 +198,10 @@ def study_report_inputs():
     if not STUDY.get("include_in_report"):
         return {}
     return {
-        "study_points": "results/study/points.csv",
-        "study_recommendation": "results/study/recommendation.json",
-        "study_figure": "results/figures/figStudy.png",
-        "study_figure_data": "results/figures/figStudy.csv",
+        "study_points": contracts.STUDY_POINTS,
+        "study_recommendation": contracts.STUDY_RECOMMENDATION,
+        "study_figure": contracts.FIGURE.format(figure="figStudy") + ".png",
+        "study_figure_data": contracts.FIGURE.format(figure="figStudy") + ".csv",
     }
 
 

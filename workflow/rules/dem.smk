@@ -6,9 +6,9 @@ rule dem_deposit:
     input:
         unpack(deposit_inputs),
     output:
-        spec="results/dem/{fidelity}/deposits/{deposit}/spec.json",
-        state="results/dem/{fidelity}/deposits/{deposit}/state.yade.gz",
-        sample="results/dem/{fidelity}/deposits/{deposit}/sample.json",
+        spec=f"{contracts.DEPOSIT}/spec.json",
+        state=f"{contracts.DEPOSIT}/state.yade.gz",
+        sample=f"{contracts.DEPOSIT}/sample.json",
     log:
         "logs/dem/{fidelity}/deposit_{deposit}.log",
     benchmark:
@@ -33,11 +33,11 @@ rule dem_translate:
     input:
         unpack(translate_inputs),
     output:
-        spec="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/spec.json",
-        profile="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/profile.csv",
-        history="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/history.csv",
-        field="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/field.npz",
-        meta="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/meta.json",
+        spec=f"{contracts.RUN}/spec.json",
+        profile=f"{contracts.RUN}/profile.csv",
+        history=f"{contracts.RUN}/history.csv",
+        field=f"{contracts.RUN}/field.npz",
+        meta=f"{contracts.RUN}/meta.json",
     log:
         "logs/dem/{fidelity}/translate_{scene}_seed{seed}_{stop}.log",
     benchmark:
@@ -60,7 +60,7 @@ rule dem_summary:
     input:
         unpack(dem_summary_inputs),
     output:
-        "results/dem/{fidelity}/summary.csv",
+        contracts.SUMMARY,
     log:
         "logs/dem/{fidelity}/summary.log",
     benchmark:
@@ -79,9 +79,9 @@ rule dem_ensemble:
     input:
         unpack(dem_ensemble_inputs),
     output:
-        scenes="results/dem/{fidelity}/ensemble.csv",
-        profiles="results/dem/{fidelity}/ensemble_profiles.csv",
-        runs="results/dem/{fidelity}/runs.csv",
+        scenes=contracts.ENSEMBLE,
+        profiles=contracts.ENSEMBLE_PROFILES,
+        runs=contracts.RUN_TABLE,
     log:
         "logs/dem/{fidelity}/ensemble.log",
     benchmark:
@@ -97,11 +97,11 @@ rule dem_ensemble:
 # Stage 4: the slip surface read off each run's displacement field.
 rule slip:
     input:
-        field="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/field.npz",
-        meta="results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/meta.json",
+        field=f"{contracts.RUN}/field.npz",
+        meta=f"{contracts.RUN}/meta.json",
         code="src/narrowbackfill/runs/slip_surface.py",
     output:
-        "results/dem/{fidelity}/scenes/{scene}/seed{seed}/{stop}/slip.json",
+        f"{contracts.RUN}/slip.json",
     log:
         "logs/dem/{fidelity}/slip_{scene}_seed{seed}_{stop}.log",
     benchmark:

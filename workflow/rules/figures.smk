@@ -5,10 +5,10 @@ rule figure:
     input:
         unpack(figure_inputs),
     output:
-        png=report("results/figures/{figure}.png", caption="../../report/figure.rst", category="Figures"),
-        pdf="results/figures/{figure}.pdf",
-        csv="results/figures/{figure}.csv",
-        notebook="results/notebooks/{figure}.ipynb",
+        png=report(f"{contracts.FIGURE}.png", caption="../../report/figure.rst", category="Figures"),
+        pdf=f"{contracts.FIGURE}.pdf",
+        csv=f"{contracts.FIGURE}.csv",
+        notebook=contracts.FIGURE_NOTEBOOK,
     log:
         "logs/figures/{figure}.log",
     benchmark:

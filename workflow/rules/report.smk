@@ -5,7 +5,7 @@ rule report:
     input:
         unpack(report_inputs),
     output:
-        "results/report/index.html",
+        contracts.REPORT,
     log:
         "logs/report.log",
     benchmark:

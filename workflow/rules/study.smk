@@ -8,9 +8,9 @@ rule study_table:
     input:
         unpack(study_table_inputs),
     output:
-        table="results/study/table.csv",
-        points="results/study/points.csv",
-        recommendation="results/study/recommendation.json",
+        table=contracts.STUDY_TABLE,
+        points=contracts.STUDY_POINTS,
+        recommendation=contracts.STUDY_RECOMMENDATION,
     log:
         "logs/study/table.log",
     benchmark:
@@ -35,5 +35,5 @@ rule study_dem:
 
 rule study:
     input:
-        "results/study/table.csv",
-        expand("results/figures/figStudy.{ext}", ext=["png", "pdf", "csv"]),
+        contracts.STUDY_TABLE,
+        expand(contracts.FIGURE.format(figure="figStudy") + ".{ext}", ext=["png", "pdf", "csv"]),

@@ -25,6 +25,24 @@ SUMMARY = "results/dem/{fidelity}/summary.csv"
 ENSEMBLE = "results/dem/{fidelity}/ensemble.csv"
 RUN_TABLE = "results/dem/{fidelity}/runs.csv"
 ENSEMBLE_PROFILES = "results/dem/{fidelity}/ensemble_profiles.csv"
+CALIBRATION_BY_PRESSURE = "results/calibration/{fidelity}/phi_by_pressure.csv"
+# The analytical results.
+ANALYTIC_CASE_PROFILES = "results/analytic/cases/{case}_profiles.csv"
+ANALYTIC_CASE_RESULTANTS = "results/analytic/cases/{case}_resultants.csv"
+ANALYTIC_SWEEP = "results/analytic/sweeps/{sweep}.csv"
+ANALYTIC_LOCATION = "results/analytic/location/{parameter}.csv"
+TABLE2 = "results/analytic/table2.csv"
+SCHEMATIC = "results/analytic/schematic.json"
+# The fidelity study's tables.
+STUDY_TABLE = "results/study/table.csv"
+STUDY_POINTS = "results/study/points.csv"
+STUDY_RECOMMENDATION = "results/study/recommendation.json"
+# A figure without its extension (.png, .pdf, .csv), its executed notebook, and the build's ends.
+FIGURE = "results/figures/{figure}"
+FIGURE_NOTEBOOK = "results/notebooks/{figure}.ipynb"
+CHECKS = "results/checks.csv"
+REGRESSION_OK = "results/regression.ok"
+REPORT = "results/report/index.html"
 
 #: The benchmark TSV of each rule (run time and memory), by the rule's wildcards.
 BENCHMARKS = {

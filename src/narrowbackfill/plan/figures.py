@@ -26,6 +26,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from narrowbackfill.plan import contracts
+
 
 @dataclass(frozen=True)
 class File:
@@ -107,11 +109,11 @@ class Figure:
         return " ".join(self.caption.split())
 
 
-ENSEMBLE = File("results/dem/{fidelity}/ensemble.csv")
-ENSEMBLE_PROFILES = File("results/dem/{fidelity}/ensemble_profiles.csv")
-SCENE_ANGLES = File("results/dem/{fidelity}/scene_angles.csv")
+ENSEMBLE = File(contracts.ENSEMBLE)
+ENSEMBLE_PROFILES = File(contracts.ENSEMBLE_PROFILES)
+SCENE_ANGLES = File(contracts.SCENE_ANGLES)
 PAPER = File("config/paper.yaml")
-SCHEMATIC = File("results/analytic/schematic.json")
+SCHEMATIC = File(contracts.SCHEMATIC)
 
 STOP_NAMES = {"paper": "paper's stop", "plateau": "plateau stop"}
 
@@ -158,7 +160,7 @@ def _field_figure(number: str, group_key: str, stop: str, summary: str) -> Figur
 def _sweep_figure(sweep: str, title: str, caption: str) -> Figure:
     """Figures 11-13: the presented approach's profiles over one parameter (config analytic.sweeps)."""
     return Figure(
-        "fig_sweep", title=title, caption=caption, inputs={"sweep": File(f"results/analytic/sweeps/{sweep}.csv")}
+        "fig_sweep", title=title, caption=caption, inputs={"sweep": File(contracts.ANALYTIC_SWEEP.format(sweep=sweep))}
     )
 
 
@@ -199,7 +201,7 @@ STATIC = {
         inputs={
             "curves": BiaxialFiles("curve.csv"),
             "metas": BiaxialFiles("meta.json"),
-            "table": File("results/calibration/{fidelity}/phi_of_mu.csv"),
+            "table": File(contracts.CALIBRATION_TABLE),
             "paper": PAPER,
         },
         parameters={"check_mu_s": Config("calibration.check_mu_s")},
@@ -303,8 +305,8 @@ STATIC = {
         kN/m3. Squares: the end points the paper states.
         """,
         inputs={
-            "phi": File("results/analytic/location/phi.csv"),
-            "delta": File("results/analytic/location/delta.csv"),
+            "phi": File(contracts.ANALYTIC_LOCATION.format(parameter="phi")),
+            "delta": File(contracts.ANALYTIC_LOCATION.format(parameter="delta")),
             "paper": PAPER,
         },
     ),
@@ -320,7 +322,7 @@ STATIC = {
         {{ scene.b }} m, {% if scene.phi is defined %}phi = {{ scene.phi }} deg{% else %}mu_s = {{
         scene.mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Beyond the paper.
         """,
-        inputs={"summary": File("results/dem/{fidelity}/summary.csv"), "histories": EveryRunFiles("history.csv")},
+        inputs={"summary": File(contracts.SUMMARY), "histories": EveryRunFiles("history.csv")},
         parameters={"history_runs": EveryRunLabels()},
     ),
     "figS2": Figure(
@@ -341,7 +343,7 @@ STATIC = {
         "fig_study",
         title="Figure F1. The fidelity study: what each numerical choice costs and changes",
         caption="The fidelity study's table and points (results/study/).",
-        inputs={"table": File("results/study/table.csv"), "points": File("results/study/points.csv")},
+        inputs={"table": File(contracts.STUDY_TABLE), "points": File(contracts.STUDY_POINTS)},
         in_report=False,
     ),
 }
@@ -359,8 +361,8 @@ def case_figure(case: str, number: int, source: str) -> Figure:
         case.delta }} deg, q = {{ case.q }} kPa. Analytical, no DEM involved. {{ measured_note }}
         """,
         inputs={
-            "profiles": File(f"results/analytic/cases/{case}_profiles.csv"),
-            "resultants": File(f"results/analytic/cases/{case}_resultants.csv"),
+            "profiles": File(contracts.ANALYTIC_CASE_PROFILES.format(case=case)),
+            "resultants": File(contracts.ANALYTIC_CASE_RESULTANTS.format(case=case)),
             "measured": Measured(),
         },
         parameters={"case": case, "source": source},
