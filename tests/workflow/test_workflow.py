@@ -306,9 +306,11 @@ def test_a_scene_that_declares_phi_is_calibrated_first(tmp_path):
         jobs["calibration_biaxial"] == len(calibration["mu_s"]) * len(calibration["pressures"]) * len(seeds)
         and jobs["calibration_table"] == 1
     )
-    # with deposit_cut the b = 3 m fill is cut from the seed's widest deposit, which runs first
-    cut = config["dem"]["fidelities"]["smoke"].get("deposit_cut", False)
-    assert jobs["dem_translate"] == 1 and jobs["dem_deposit"] == (2 if cut else 1)
+    # The wall run waits for the scene_angles checkpoint (its mu_s is a parameter read from it, so
+    # that a calibration change reruns only the scenes whose mu_s moved): until the checkpoint has
+    # run, a dry run shows the wall run with its inputs to be determined, and no deposit.
+    assert jobs["scene_angles"] == 1 and jobs["dem_translate"] == 1 and "dem_deposit" not in jobs
+    assert "input: <TBD>" in output
     assert "results/calibration/smoke/phi_of_mu.csv" in output
 
 
