@@ -94,9 +94,13 @@ def snakemake_command(*arguments) -> list[str]:
 
 
 def job_stats(log: str) -> dict:
-    """Rule -> job count of the first 'Job stats' table of a Snakemake log."""
-    table = log.split("Job stats:", 1)[1].split("total", 1)[0]
-    return {match.group(1): int(match.group(2)) for match in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
+    """Rule -> jobs a Snakemake log shows run away from the main process: one 'rule NAME:' (or
+    'checkpoint NAME:') block per job. Not the first 'Job stats' table: the jobs that follow a
+    checkpoint (the wall runs' deposits wait for scene_angles) join the DAG only after it ran."""
+    counts = {}
+    for match in re.finditer(r"^(?:rule|checkpoint) (\w+):$", log, re.M):
+        counts[match.group(1)] = counts.get(match.group(1), 0) + 1
+    return counts
 
 
 def failed_job_logs(directory: Path) -> str:
