@@ -121,6 +121,25 @@ STOP_NAMES = {"paper": "paper's stop", "plateau": "plateau stop"}
 SWEEPS = {"fig11": "width", "fig12": "phi", "fig13": "delta"}
 
 
+#: The caption of Figures 5 and 6, with STOP and GROUP for the stop and the group of scenes, and
+#: AGAINST for what the last panel's ensemble is drawn against.
+FIELD_CAPTION = """
+    Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed
+    cushion), fidelity "{{ config.fidelity }}", wall stopped at {{ config.dem.loading.stops.STOP *
+    100 }} % of H and relaxed. Lines: the slip surface fitted by narrowbackfill.runs.slip_surface
+    (threshold {{ config.slip.threshold }} of the wall displacement); dashed: the centre line of a
+    diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within
+    half the fill width); where the field shows neither the panel says so and no line is drawn.
+    Scenes: {% for name in config.dem.figures.GROUP %}{{ name }} (b = {{
+    config.dem.scenes[name].b }} m{% if config.dem.scenes[name].phi is defined %}, phi = {{
+    config.dem.scenes[name].phi }} deg{% else %}, mu_s = {{ config.dem.scenes[name].mu_s }}{%
+    endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of
+    each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean
+    over the seeds with a surface or a band, one standard error of that mean; the label k/n: how
+    many of the n = {{ seeds | length }} seeds showed one), against AGAINST.
+    """
+
+
 def _field_figure(number: str, group_key: str, stop: str, summary: str) -> Figure:
     """Figures 5 and 6: the first seed's fields of a group of scenes, and the ensemble's theta
     against b or phi (summary)."""
@@ -128,24 +147,11 @@ def _field_figure(number: str, group_key: str, stop: str, summary: str) -> Figur
     against = (
         "b, with 45 + phi/2 at the scenes' calibrated phi" if summary == "b" else "the calibrated phi, with 45 + phi/2"
     )
+    caption = FIELD_CAPTION.replace("STOP", stop).replace("GROUP", group_key).replace("AGAINST", against)
     return Figure(
         "fig_dem_fields",
         title=f"Figure {number}. Slip surfaces for several {shown}, wall at the {STOP_NAMES[stop]}",
-        caption=f"""
-        Displacement magnitude over the wall's at the start-of-loading positions (grey: fixed
-        cushion), fidelity "{{{{ config.fidelity }}}}", wall stopped at {{{{ config.dem.loading.stops.{stop} *
-        100 }}}} % of H and relaxed. Lines: the slip surface fitted by narrowbackfill.runs.slip_surface
-        (threshold {{{{ config.slip.threshold }}}} of the wall displacement); dashed: the centre line of a
-        diffuse band (no localised jump in displacement, but the rise from 25 % to 75 % of it within
-        half the fill width); where the field shows neither the panel says so and no line is drawn.
-        Scenes: {{% for name in config.dem.figures.{group_key} %}}{{{{ name }}}} (b = {{{{
-        config.dem.scenes[name].b }}}} m{{% if config.dem.scenes[name].phi is defined %}}, phi = {{{{
-        config.dem.scenes[name].phi }}}} deg{{% else %}}, mu_s = {{{{ config.dem.scenes[name].mu_s }}}}{{%
-        endif %}}){{{{ ", " if not loop.last }}}}{{% endfor %}}. Panels: the first seed ({{{{ seeds[0] }}}}) of
-        each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean
-        over the seeds with a surface or a band, one standard error of that mean; the label k/n: how
-        many of the n = {{{{ seeds | length }}}} seeds showed one), against {against}.
-        """,
+        caption=caption,
         inputs={
             "angles": SCENE_ANGLES,
             "ensemble": ENSEMBLE,
