@@ -244,32 +244,17 @@ def biaxial_sample_folder(fidelity, sample):
     return contracts.BIAXIAL_SAMPLE.format(fidelity=fidelity, sample=sample)
 
 
-def scene_seeds(scene, fidelity=FIDELITY):
-    return PLAN.scene_seeds(scene, fidelity)
-
-
-def scene_run(scene, seed, stop, fidelity=FIDELITY):
-    return PLAN.scene_run(scene, seed, stop, fidelity)
-
-
-def first_run(scene, stop):
-    return PLAN.first_run(scene, stop)
-
-
-def main_deposits():
-    return PLAN.main_deposits()
-
-
-def deposit_of(scene, seed):
-    return PLAN.deposit_of(scene, seed)
+# The DEM's scenes, seeds, runs and deposits: narrowbackfill.plan.jobs.Plan.
+scene_seeds = PLAN.scene_seeds
+scene_run = PLAN.scene_run
+first_run = PLAN.first_run
+main_deposits = PLAN.main_deposits
+deposit_of = PLAN.deposit_of
+deposit_source = PLAN.deposit_source
 
 
 def deposit_spec_of(wildcards):
     return PLAN.deposit_spec(wildcards.fidelity, wildcards.deposit)
-
-
-def deposit_source(fidelity, deposit):
-    return PLAN.deposit_source(fidelity, deposit)
 
 
 def deposit_inputs(wildcards):

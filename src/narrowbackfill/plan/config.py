@@ -14,7 +14,6 @@ import jsonschema
 import yaml
 
 from narrowbackfill.dem import spec
-from narrowbackfill.dem.spec import SpecError
 from narrowbackfill.plan import resources, scenes
 from narrowbackfill.runs.calibration import DISC_PHI_LIMIT_DEG
 from narrowbackfill.study import design
@@ -199,7 +198,7 @@ def estimated_inertial_number(deposit: dict, level: dict, gamma_kN_m3: float, ph
 def _check_scale(deposit: dict, level: dict, dem: dict, phi_deg: float | None) -> None:
     across = deposit["b_m"] / (deposit["radius_min_m"] + deposit["radius_max_m"])
     if across < MIN_DIAMETERS_ACROSS:
-        raise SpecError(
+        raise spec.SpecError(
             f"only {across:.2f} mean disc diameters fit across b = {deposit['b_m']:g} m "
             f"(radii {deposit['radius_min_m']:.3g}-{deposit['radius_max_m']:.3g} m); at least "
             f"{MIN_DIAMETERS_ACROSS:g} are needed: a wider b, a smaller radius_scale or "
@@ -207,14 +206,14 @@ def _check_scale(deposit: dict, level: dict, dem: dict, phi_deg: float | None) -
         )
     count = resources.deposit_particles(deposit)
     if count > MAX_PARTICLES:
-        raise SpecError(
+        raise spec.SpecError(
             f"about {count:,.0f} discs (radii {deposit['radius_min_m']:.3g}-"
             f"{deposit['radius_max_m']:.3g} m), above the cap of {MAX_PARTICLES:,} discs per "
             f"deposit; allowed: a wider b or a larger radius_scale / smaller min_particles_across"
         )
     inertial = estimated_inertial_number(deposit, level, dem["material"]["gamma"], phi_deg)
     if inertial > QUASI_STATIC_I:
-        raise SpecError(
+        raise spec.SpecError(
             f"inertial number {inertial:.3g} of the wall motion is above the quasi-static "
             f"limit {QUASI_STATIC_I:g} (GDR MiDi 2004); allowed: a lower wall_speed or "
             f"inertial_number"
