@@ -25,4 +25,4 @@ rule all:
     input:
         contracts.REPORT,
         contracts.REGRESSION_OK,
-        dem_scene_outputs(),
+        PLAN.dem_scene_outputs(),

@@ -3,7 +3,7 @@
 
 rule analytic_case:
     input:
-        solver=SOLVER_SOURCES,
+        solver=SOURCES.solver,
     output:
         profiles=contracts.ANALYTIC_CASE_PROFILES,
         resultants=contracts.ANALYTIC_CASE_RESULTANTS,
@@ -15,14 +15,14 @@ rule analytic_case:
         "../envs/narrowbackfill.yaml"
     params:
         parameters=case_parameters,
-        points=ANALYTIC["profile_points"],
+        points=PLAN.analytic["profile_points"],
     script:
         "../scripts/analytic_case.py"
 
 
 rule analytic_sweep:
     input:
-        solver=SOLVER_SOURCES,
+        solver=SOURCES.solver,
     output:
         contracts.ANALYTIC_SWEEP,
     log:
@@ -32,16 +32,16 @@ rule analytic_sweep:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        study=ANALYTIC["study"],
+        study=PLAN.analytic["study"],
         values=sweep_values,
-        points=ANALYTIC["profile_points"],
+        points=PLAN.analytic["profile_points"],
     script:
         "../scripts/analytic_sweep.py"
 
 
 rule analytic_location:
     input:
-        solver=SOLVER_SOURCES,
+        solver=SOURCES.solver,
     output:
         contracts.ANALYTIC_LOCATION,
     log:
@@ -51,7 +51,7 @@ rule analytic_location:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        study=ANALYTIC["study"],
+        study=PLAN.analytic["study"],
         span=location_range,
     script:
         "../scripts/analytic_location.py"
@@ -59,7 +59,7 @@ rule analytic_location:
 
 rule analytic_table2:
     input:
-        solver=SOLVER_SOURCES,
+        solver=SOURCES.solver,
     output:
         report(contracts.TABLE2, caption="../../report/table2.rst", category="Tables"),
     log:
@@ -69,8 +69,8 @@ rule analytic_table2:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        study=ANALYTIC["study"],
-        widths=ANALYTIC["table2_widths"],
+        study=PLAN.analytic["study"],
+        widths=PLAN.analytic["table2_widths"],
     script:
         "../scripts/analytic_table2.py"
 
@@ -78,7 +78,7 @@ rule analytic_table2:
 # Figures 7 and 8: the block, the layers and the Mohr circle of the study case, to scale.
 rule analytic_schematic:
     input:
-        solver=SOLVER_SOURCES,
+        solver=SOURCES.solver,
     output:
         contracts.SCHEMATIC,
     log:
@@ -88,7 +88,7 @@ rule analytic_schematic:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        case=ANALYTIC["study"],
-        points=ANALYTIC["profile_points"],
+        case=PLAN.analytic["study"],
+        points=PLAN.analytic["profile_points"],
     script:
         "../scripts/analytic_schematic.py"

@@ -5,7 +5,7 @@
 
 rule calibration_sample:
     input:
-        engine=CALIBRATION_ENGINE_SOURCES,
+        engine=SOURCES.calibration_engine,
     output:
         spec=f"{contracts.BIAXIAL_SAMPLE}/spec.json",
         state=f"{contracts.BIAXIAL_SAMPLE}/state.yade.gz",
@@ -83,7 +83,7 @@ checkpoint scene_angles:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        scenes=DEM["scenes"],
-        basis=CALIBRATION["basis"],
+        scenes=PLAN.dem["scenes"],
+        basis=PLAN.calibration["basis"],
     script:
         "../scripts/scene_angles.py"

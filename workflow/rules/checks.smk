@@ -4,7 +4,7 @@
 rule checks:
     input:
         paper="config/paper.yaml",
-        solver=SOLVER_SOURCES,
+        solver=SOURCES.solver,
         code=["src/narrowbackfill/reporting/paper_checks.py", "src/narrowbackfill/runs/decision.py"],
         runs=contracts.RUN_TABLE.format(fidelity=FIDELITY),
         angles=contracts.SCENE_ANGLES.format(fidelity=FIDELITY),
@@ -18,7 +18,7 @@ rule checks:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        width_scenes=DEM["figures"]["width_scenes"],
+        width_scenes=PLAN.dem["figures"]["width_scenes"],
     script:
         "../scripts/checks.py"
 

@@ -68,7 +68,7 @@ rule dem_summary:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        runs=dem_runs,
+        runs=PLAN.dem_runs(),
     script:
         "../scripts/dem_summary.py"
 
@@ -89,7 +89,7 @@ rule dem_ensemble:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        runs=dem_runs,
+        runs=PLAN.dem_runs(),
     script:
         "../scripts/dem_ensemble.py"
 
@@ -109,6 +109,6 @@ rule slip:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        settings=SLIP,
+        settings=PLAN.slip,
     script:
         "../scripts/slip.py"

@@ -13,6 +13,6 @@ rule report:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        config=REPORT_CONFIG,
+        config=PLAN.report_config(),
     script:
         "../scripts/report.py"

@@ -18,11 +18,11 @@ rule study_table:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        runs=study_table_runs,
-        study=STUDY,
-        fidelities={name: FIDELITIES[name] for name in FIDELITIES},
-        gamma_kN_m3=DEM["material"]["gamma"],
-        basis=CALIBRATION["basis"],
+        runs=PLAN.study_table_runs(),
+        study=PLAN.study,
+        fidelities=PLAN.fidelities,
+        gamma_kN_m3=PLAN.dem["material"]["gamma"],
+        basis=PLAN.calibration["basis"],
     script:
         "../scripts/study_table.py"
 
@@ -30,7 +30,7 @@ rule study_table:
 # The DEM runs of the study only (their meta.json and slip.json): to launch them early.
 rule study_dem:
     input:
-        study_run_outputs(),
+        PLAN.study_run_outputs(),
 
 
 rule study:

@@ -9,5 +9,5 @@ library and numpy. Units: m, kPa, kN/m and degrees at the interface, radians ins
             unit weight of a disc packing.
 - runtime:  progress/ETA formatting and atomic file writing.
 - biaxial:  the biaxial test's spec, its curve summary (peak, residual) and the sigma_3 record;
-            a change reruns the calibration, not the wall scenes (workflow/rules/common.smk).
+            a change reruns the calibration, not the wall scenes (narrowbackfill.plan.sources).
 """

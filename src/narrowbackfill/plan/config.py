@@ -15,6 +15,7 @@ import yaml
 
 from narrowbackfill.dem import spec
 from narrowbackfill.plan import resources, scenes
+from narrowbackfill.plan.jobs import Plan
 from narrowbackfill.runs.calibration import DISC_PHI_LIMIT_DEG
 from narrowbackfill.study import design
 from narrowbackfill.theory.parameters import check_parameters
@@ -156,19 +157,10 @@ def _check_dem(config: dict, schema: dict) -> None:
                 f"peak friction angle that dense discs without rolling resistance reach at any mu_s "
                 f"(workflow/yade/BIAXIAL.md); allowed (0, {DISC_PHI_LIMIT_DEG:g}] deg"
             )
-    runs = [(f"dem.scenes.{name}", scene, fidelity_name) for name, scene in dem["scenes"].items()]
-    study = config.get("fidelity_study")
-    if study:
-        runs += [
-            (f"fidelity_study.reference_scene (seed {seed})", {**study["reference_scene"], "seed": seed}, level)
-            for level, seeds in _study_level_seeds(study)
-            for seed in seeds
-        ]
-    for key, scene, level in runs:
+    plan = Plan(config)
+    for key, scene, level, deposit in plan.first_deposits():
         try:
-            seed = scene["seed"] if "seed" in scene else scenes.wall_seeds(dem, levels[level])[0]
-            deposit = spec.validate_deposit(scenes.deposit_spec(dem, levels[level], scene["b"], seed))
-            _check_scale(deposit, levels[level], dem, scene.get("phi"))
+            _check_scale(spec.validate_deposit(deposit), plan.fidelities[level], dem, scene.get("phi"))
         except spec.SpecError as error:
             raise ConfigError(f"{key} (b = {scene['b']!r} m) at fidelity {level!r}: {error}") from None
 
@@ -246,11 +238,6 @@ def _study_levels(config: dict, schema: dict) -> dict:
             point = name[len(design.PREFIX) :]
             raise ConfigError(f"fidelity_study.points.{point} (fidelity {name!r}): {_describe(errors[0])}")
     return levels
-
-
-def _study_level_seeds(study: dict):
-    for point in sorted(study["points"]):
-        yield design.fidelity_name(point), design.point_seeds(study, point)
 
 
 def validate_config(config: dict, schema_path) -> dict:

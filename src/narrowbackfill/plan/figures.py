@@ -3,7 +3,7 @@
 Each entry names its notebook, the files it reads, the parameters it is drawn with, its title and
 caption (Jinja templates the report renders with the configuration, the case and the seeds) and
 the user-supplied measured points it takes (config/measured/NAME.csv), if any. The workflow
-(workflow/rules/common.smk) resolves an entry's inputs into paths and its parameters into values;
+(narrowbackfill.plan.jobs.Plan) resolves an entry's inputs into paths and its parameters into values;
 the report, its scene table and the tests read the registry too, so adding a figure touches its
 entry here and its notebook.
 
