@@ -22,6 +22,7 @@ Pure functions, numpy and scipy only. Units are the quantity's own.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 
@@ -35,6 +36,7 @@ MAX_SEEDS = 1000
 VERDICTS = ("agrees", "differs", "undecided")
 
 
+@functools.lru_cache(maxsize=4096)
 def _t(probability: float, dof) -> float:
     from scipy.stats import t
 
@@ -66,10 +68,20 @@ def _verdict(low90, high90, low95, high95, claim: float, margin: float, directio
     return "undecided"
 
 
-def _judged(estimate, se, dof, claim, margin, direction):
-    """(verdict, 90 % interval, 95 % interval) of one estimate."""
-    agree = _interval(estimate, se, dof, AGREE_CONFIDENCE)
-    differ = _interval(estimate, se, dof, DIFFER_CONFIDENCE)
+def judged(
+    estimate,
+    se,
+    dof,
+    claim,
+    margin,
+    direction="equal",
+    agree_confidence=AGREE_CONFIDENCE,
+    differ_confidence=DIFFER_CONFIDENCE,
+):
+    """(verdict, agreement interval, difference interval) of one estimate; by default the 90 %
+    and 95 % intervals of the rule above (runs.sequential asks for stricter ones)."""
+    agree = _interval(estimate, se, float(dof), agree_confidence)
+    differ = _interval(estimate, se, float(dof), differ_confidence)
     return _verdict(*agree, *differ, claim, margin, direction), agree, differ
 
 
@@ -101,7 +113,7 @@ def decide(
     and degrees of freedom against claim +- margin, its intervals, the agreement p-value, whether
     the 95 % interval excludes the claimed value itself, and the seeds (per scene; ``seeds`` now,
     ``groups`` scenes in the estimate) a decision would need at this estimate and scatter."""
-    verdict, (low90, high90), (low95, high95) = _judged(estimate, se, dof, claim, margin, direction)
+    verdict, (low90, high90), (low95, high95) = judged(estimate, se, dof, claim, margin, direction)
     excludes = bool(math.isfinite(low95) and not (low95 <= claim <= high95))
     needed = seeds_needed(estimate, se, dof, claim, margin, direction, seeds, groups) if seeds else math.nan
     return {
@@ -138,7 +150,7 @@ def seeds_needed(
     for n in range(max(int(seeds), 2), MAX_SEEDS + 1):
         scaled = se * math.sqrt(seeds / n)
         more = dof + groups * (n - seeds)
-        if _judged(estimate, scaled, more, claim, margin, direction)[0] != "undecided":
+        if judged(estimate, scaled, more, claim, margin, direction)[0] != "undecided":
             return float(n)
     return math.inf
 

@@ -1,0 +1,152 @@
+"""Seeds on demand: a sequential decision that keeps the error rates of the fixed rule.
+
+The design runs a scene's seeds in rounds, in a fixed order (1, 2, 3, ...): ``min_seeds`` first,
+then ``round_seeds`` more at a time up to ``max_seeds``. After each round (a *look*) the claim is
+judged by the rule of ``runs.decision`` (agrees / differs / undecided at a margin fixed before the
+runs), and a scene that is decided runs no more seeds.
+
+Looking after every round gives K chances to be wrong where the fixed design has one: judged at
+the fixed rule's 90 % and 95 % intervals after each round from 3 to 10 seeds, a claim whose true
+difference sits exactly at the margin is called "agrees" in about 15 % of the sequences, three
+times the nominal 5 % (4,000 synthetic sequences; ``tests/runs/test_sequential.py`` checks it).
+The rule here spends the error rate over the K looks the design can make (Bonferroni): each look
+tests agreement at alpha / K on each side (a 1 - 2 alpha / K interval must lie inside claim +-
+margin) and difference at alpha / K (a two-sided 1 - alpha / K interval must lie beyond the
+margin). By the union bound the chance of a false "agrees" at any look is at most alpha,
+whatever the correlation between looks, and so is that of a false "differs". It is conservative
+(a decision needs more seeds than an alpha-spending bound fitted to the looks' correlation
+would), and it needs no simulation to be valid. With one look (min_seeds = max_seeds) it is the
+fixed rule exactly.
+
+A scene stops when it is decided or at max_seeds. The decision depends only on the values in
+seed order, so the same runs give the same seeds. Not built yet: the workflow that runs the
+rounds (a checkpoint per round, a cost ceiling in particle-steps; issue 29).
+
+Pure functions, numpy and scipy only (through runs.decision). Units are the quantity's own.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from narrowbackfill.runs import decision
+
+
+@dataclass(frozen=True)
+class Design:
+    """The seeds a scene may run: min_seeds first, round_seeds more per round, at most max_seeds;
+    alpha is the error rate of the whole sequence (each of a false agrees and a false differs)."""
+
+    min_seeds: int
+    max_seeds: int
+    round_seeds: int = 1
+    alpha: float = 0.05
+
+    def __post_init__(self):
+        if not 2 <= self.min_seeds <= self.max_seeds:
+            raise ValueError(
+                f"seeds: min = {self.min_seeds!r}, max = {self.max_seeds!r}; allowed 2 <= min <= max "
+                "(one seed has no scatter to decide with)"
+            )
+        if self.round_seeds < 1:
+            raise ValueError(f"seeds: round = {self.round_seeds!r}; allowed >= 1")
+        if not 0.0 < self.alpha < 0.5:
+            raise ValueError(f"alpha = {self.alpha!r}; allowed (0, 0.5)")
+
+    @property
+    def looks(self) -> list[int]:
+        """The number of seeds at each look: min_seeds, min_seeds + round_seeds, ..., max_seeds."""
+        counts = list(range(self.min_seeds, self.max_seeds, self.round_seeds))
+        return [*counts, self.max_seeds]
+
+    @property
+    def confidences(self) -> tuple[float, float]:
+        """(agreement, difference) interval confidence at every look: 1 - 2 alpha / K, 1 - alpha / K."""
+        per_look = self.alpha / len(self.looks)
+        return 1.0 - 2.0 * per_look, 1.0 - per_look
+
+
+def judge(values: Sequence[float], claim: float, margin: float, design: Design, direction: str = "equal") -> dict:
+    """The look at the seeds run so far (``values`` in seed order, one per seed; a non-finite value
+    counts as a seed that measured nothing). Returns the verdict at the design's per-look level,
+    the seeds judged, the seed mean and the two intervals, and what to do next: ``stop`` with
+    ``reason`` 'decided' or 'maximum', or not stopped with ``next_seeds`` (the seeds the next
+    round brings the scene to)."""
+    seeds = len(values)
+    if seeds not in design.looks:
+        raise ValueError(f"{seeds} seeds is not a look of the design (looks at {design.looks} seeds)")
+    estimate, se, dof, _ = decision.mean_and_se(values)
+    agree_confidence, differ_confidence = design.confidences
+    verdict, agree, differ = decision.judged(
+        estimate, se, dof, claim, margin, direction, agree_confidence, differ_confidence
+    )
+    decided = verdict != "undecided"
+    last = seeds == design.max_seeds
+    following = design.looks[design.looks.index(seeds) + 1] if not (decided or last) else None
+    return {
+        "verdict": verdict,
+        "seeds": seeds,
+        "estimate": estimate,
+        "agree_interval": agree,
+        "differ_interval": differ,
+        "stop": decided or last,
+        "reason": "decided" if decided else ("maximum" if last else None),
+        "next_seeds": following,
+    }
+
+
+def run_sequence(values: Sequence[float], claim: float, margin: float, design: Design, direction: str = "equal"):
+    """Walk a scene's seed values (at least max_seeds of them, in seed order) look by look as the
+    workflow would, and return the look at which it stopped (judge's dict)."""
+    for seeds in design.looks:
+        look = judge(values[:seeds], claim, margin, design, direction)
+        if look["stop"]:
+            return look
+    raise AssertionError("the last look always stops")  # pragma: no cover
+
+
+def verdict_rates(
+    true_difference: float,
+    sigma: float,
+    margin: float,
+    design: Design,
+    simulations: int,
+    seed: int = 0,
+    direction: str = "equal",
+) -> dict:
+    """Synthetic check of the stopping rule: the share of sequences of normal seed values (mean
+    claim + true_difference, standard deviation sigma, claim 0) that end agreeing, differing or
+    undecided, and the mean seeds run. At true_difference = margin the share of 'agrees' is the
+    false agreement rate the design promises to keep at or below alpha."""
+    import numpy as np
+
+    generator = np.random.default_rng(seed)
+    draws = generator.normal(true_difference, sigma, size=(simulations, design.max_seeds))
+    counts = dict.fromkeys(decision.VERDICTS, 0)
+    seeds_run = 0
+    for row in draws:
+        look = run_sequence(row, 0.0, margin, design, direction)
+        counts[look["verdict"]] += 1
+        seeds_run += look["seeds"]
+    rates = {verdict: count / simulations for verdict, count in counts.items()}
+    return {**rates, "mean_seeds": seeds_run / simulations, "simulations": simulations}
+
+
+def fixed_rule_false_agreement(sigma: float, margin: float, looks: Sequence[int], simulations: int, seed: int = 0):
+    """The false agreement rate of the naive sequence (the fixed 90 % / 95 % rule at every look),
+    at a true difference equal to the margin: what the per-look spending corrects."""
+    import numpy as np
+
+    generator = np.random.default_rng(seed)
+    draws = generator.normal(margin, sigma, size=(simulations, max(looks)))
+    agreed = 0
+    for row in draws:
+        for seeds in looks:
+            estimate, se, dof, _ = decision.mean_and_se(row[:seeds])
+            verdict = decision.judged(estimate, se, dof, 0.0, margin)[0]
+            if verdict != "undecided":
+                agreed += verdict == "agrees"
+                break
+    return agreed / simulations if simulations else math.nan
