@@ -101,30 +101,21 @@ def yade_version() -> str:
 
 
 def add_materials(spec, density_kg_m3, mu_particles, mu_walls):
-    """Two ViscElMat materials (stiffness in N/m, no viscosity). Returns their ids."""
-    pmat = O.materials.append(
-        W.ViscElMat(
-            kn=spec["kn_particle_N_m"],
-            ks=spec["ks_particle_N_m"],
-            cn=0.0,
-            cs=0.0,
-            frictionAngle=math.atan(mu_particles),
-            density=density_kg_m3,
-            label=PARTICLE_MATERIAL,
-        )
+    """The discs' and the walls' ViscElMat materials (stiffness in N/m, no viscosity). Returns
+    their ids."""
+    pmat = _add_elastic_material(
+        spec["kn_particle_N_m"], spec["ks_particle_N_m"], mu_particles, density_kg_m3, PARTICLE_MATERIAL
     )
-    wmat = O.materials.append(
-        W.ViscElMat(
-            kn=spec["kn_wall_N_m"],
-            ks=spec["ks_wall_N_m"],
-            cn=0.0,
-            cs=0.0,
-            frictionAngle=math.atan(mu_walls),
-            density=density_kg_m3,
-            label=WALL_MATERIAL,
-        )
-    )
+    wmat = _add_elastic_material(spec["kn_wall_N_m"], spec["ks_wall_N_m"], mu_walls, density_kg_m3, WALL_MATERIAL)
     return pmat, wmat
+
+
+def _add_elastic_material(kn_N_m, ks_N_m, mu, density_kg_m3, label):
+    return O.materials.append(
+        W.ViscElMat(
+            kn=kn_N_m, ks=ks_N_m, cn=0.0, cs=0.0, frictionAngle=math.atan(mu), density=density_kg_m3, label=label
+        )
+    )
 
 
 def material_ids():
@@ -176,20 +167,28 @@ def set_friction(pmat, wmat, mu_particles, mu_walls):
     O.materials[wmat].frictionAngle = math.atan(mu_walls)
     interaction_law_ip2().frictAngle = friction_matchmaker(pmat, wmat, mu_particles, mu_walls)
     walls = {BOTTOM, RETAINING, STABLE}
+    return set_contact_friction(lambda inter: mu_walls if inter.id1 in walls or inter.id2 in walls else mu_particles)
+
+
+def set_contact_friction(mu_of_contact):
+    """Set tan(friction angle) of every real contact to mu_of_contact(contact); the number set."""
     changed = 0
     for inter in O.interactions:
-        if not inter.isReal:
-            continue
-        wall = inter.id1 in walls or inter.id2 in walls
-        inter.phys.tangensOfFrictionAngle = mu_walls if wall else mu_particles
-        changed += 1
+        if inter.isReal:
+            inter.phys.tangensOfFrictionAngle = mu_of_contact(inter)
+            changed += 1
     return changed
 
 
-def contact_dt_cap_s(spec, density_kg_m3, r_min_m):
-    """Safety cap on dt (s): dt_safety x sqrt(m_min / k) of the stiffest single contact."""
-    kp, kw = spec["kn_particle_N_m"], spec["kn_wall_N_m"]
-    k = max(kp * kp / (kp + kp), kp * kw / (kp + kw))
+def contact_dt_cap_s(spec, density_kg_m3, r_min_m, walls=True):
+    """Safety cap on dt (s): dt_safety x sqrt(m_min / k) of the lightest disc on the stiffest
+    single contact, springs in series: kn / 2 between two discs, kn kw / (kn + kw) on a wall
+    (walls=False: a periodic cell, discs only, as the biaxial test)."""
+    kp = spec["kn_particle_N_m"]
+    k = kp / 2.0
+    if walls:
+        kw = spec["kn_wall_N_m"]
+        k = max(k, kp * kw / (kp + kw))
     m = float(analysis.disc_mass_kg(density_kg_m3, r_min_m))
     return spec["dt_safety"] * math.sqrt(m / k)
 

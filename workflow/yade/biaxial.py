@@ -78,13 +78,6 @@ def load_sample(directory, spec):
 # --- scene ----------------------------------------------------------------------------
 
 
-def dt_cap_s(spec):
-    """dt_safety x sqrt(m_min / k) of the stiffest contact (series rule kn/2)."""
-    k = spec["kn_particle_N_m"] / 2.0
-    m = spec["density_kg_m3"] * math.pi * spec["radius_min_m"] ** 2
-    return spec["dt_safety"] * math.sqrt(m / k)
-
-
 def disc_material(spec, radius_m, density_kg_m3):
     """A FrictMat of one disc whose Ip2_FrictMat_FrictMat_FrictPhys contacts have the wall
     scenes' series stiffnesses: E = kn / (2 R) makes 2 E1 R1 E2 R2 / (E1 R1 + E2 R2) = kn / 2
@@ -151,7 +144,7 @@ def build(spec):
         _scene.add_disc(centre[0], centre[1], radius, disc_material(spec, radius, rho), rho)
     geometry, physics, law = contact_functors()
     p_pa = spec["confining_kPa"] * 1000.0
-    cap = dt_cap_s(spec)
+    cap = _scene.contact_dt_cap_s(spec, spec["density_kg_m3"], spec["radius_min_m"], walls=False)
     O.engines = [
         W.ForceResetter(),
         W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
@@ -211,16 +204,10 @@ def contact_stiffness_range():
 
 
 def set_friction(mu):
-    """Friction of the material (new contacts) and of every existing contact."""
-    O = _scene.O
-    for material in O.materials:
+    """Friction of every disc's material (new contacts) and of every existing contact."""
+    for material in _scene.O.materials:
         material.frictionAngle = math.atan(mu)
-    changed = 0
-    for inter in O.interactions:
-        if inter.isReal:
-            inter.phys.tangensOfFrictionAngle = mu
-            changed += 1
-    return changed
+    return _scene.set_contact_friction(lambda inter: mu)
 
 
 # --- guard ----------------------------------------------------------------------------

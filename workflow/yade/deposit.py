@@ -132,7 +132,7 @@ def start_state(spec, spec_hash):
     _scene.add_walls(spec["b_m"], wmat)
     cap = _scene.contact_dt_cap_s(spec, density, spec["radius_min_m"])
     _scene.build_engines(pmat, wmat, spec["mu_deposit"], 0.0, spec["damping"], spec["dt_safety"], cap)
-    O.dt = 0.5 * _scene.contact_dt_cap_s(spec, density, spec["radius_min_m"])
+    O.dt = 0.5 * cap
     return {
         "phase": 0,
         "initialised": False,
