@@ -259,3 +259,8 @@ fidelity_study:
     damp03: {base: default, overrides: {damping: 0.3}}
     dt05: {base: default, seeds: [1], overrides: {dt_safety: 0.5}}
     layertol1e3: {base: default, seeds: [1], overrides: {layer_tolerance: 1.0e-3}}
+    # Levers of the deposition alone (issue 27; damp03 and tol1e2 above change the wall runs too).
+    # Not adopted until the comparison of docs/levers.md ("Deposition levers") decides.
+    ks0: {base: default, overrides: {deposition_shear_stiffness: zero}}
+    depdamp03: {base: default, overrides: {deposition_damping: 0.3}}
+    deptol1e2: {base: default, overrides: {deposition_tolerance: 1.0e-2}}

@@ -81,6 +81,15 @@ def test_deposit_spec_errors_name_key_value_range(key, value, words):
         assert word in message
 
 
+def test_an_optional_lever_stays_out_of_a_spec_that_does_not_set_it():
+    plain = specmod.validate_deposit(DEPOSIT_OK)
+    assert "ks_while_frictionless_N_m" not in plain
+    frictionless = {**DEPOSIT_OK, "mu_deposit": 0.0, "ks_while_frictionless_N_m": 0.0}
+    assert specmod.validate_deposit(frictionless)["ks_while_frictionless_N_m"] == 0.0
+    with pytest.raises(specmod.SpecError, match="'ks_while_frictionless_N_m' = 0.0 with mu_deposit = 0.5"):
+        specmod.validate_deposit({**DEPOSIT_OK, "ks_while_frictionless_N_m": 0.0})
+
+
 def test_unknown_and_missing_keys():
     with pytest.raises(specmod.SpecError, match="unknown key 'colour'"):
         specmod.validate_deposit({**DEPOSIT_OK, "colour": "red"})

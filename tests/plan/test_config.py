@@ -57,6 +57,18 @@ def test_default_config_is_valid_and_defaults_are_filled():
             lambda c: c["dem"]["fidelities"]["smoke"].update(sync_every_particle_steps=10),
             "dem.fidelities.smoke.sync_every_particle_steps = 10: allowed range [1000, 10000000000000] particle-steps",
         ),
+        # without friction the shear springs carry nothing; with it they carry the shear force
+        (
+            lambda c: (
+                c["dem"]["material"].update(mu_deposit=0.3),
+                c["dem"]["fidelities"]["default"].update(deposition_shear_stiffness="zero"),
+            ),
+            "fidelity 'default': deposition_shear_stiffness = 'zero' with dem.material.mu_deposit = 0.3",
+        ),
+        (
+            lambda c: c["dem"]["fidelities"]["default"].update(deposition_shear_stiffness=False),
+            "dem.fidelities.default.deposition_shear_stiffness = False",
+        ),
     ],
 )
 def test_bad_config_gives_one_line_naming_the_key(change, message):
@@ -79,3 +91,20 @@ def test_the_quasi_static_check_judges_a_wide_fill_by_its_wedge():
     over_b = config_module.estimated_inertial_number(deposit, level, 15.2)
     over_wedge = config_module.estimated_inertial_number(deposit, level, 15.2, phi_deg=30.0)
     assert over_wedge == pytest.approx(over_b * 8.0 / (8.5 / math.tan(math.radians(60.0))), rel=1e-12)
+
+
+def test_the_deposition_levers_change_the_deposit_spec_alone():
+    from narrowbackfill.plan import scenes
+
+    config = copy.deepcopy(DEFAULT)
+    validate_config(config, SCHEMA)
+    dem, level = config["dem"], config["dem"]["fidelities"]["default"]
+    plain = scenes.deposit_spec(dem, level, 2.0, 1)
+    assert "ks_while_frictionless_N_m" not in plain  # a lever that is off leaves the spec as it was
+    levered = {**level, "deposition_shear_stiffness": "zero", "deposition_damping": 0.3, "deposition_tolerance": 1e-2}
+    spec = scenes.deposit_spec(dem, levered, 2.0, 1)
+    assert spec == {**plain, "ks_while_frictionless_N_m": 0.0, "damping": 0.3, "tolerance": 1e-2}
+    scene = dem["scenes"]["b2_phi30"]
+    assert scenes.translate_settings(dem, levered, scene, "paper") == scenes.translate_settings(
+        dem, level, scene, "paper"
+    )

@@ -41,6 +41,9 @@ $defs:
       dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
       tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
       layer_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+      deposition_damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: "the deposition's damping (default: damping) (-)"}
+      deposition_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "the deposition's final tolerance (default: tolerance) (-)"}
+      deposition_shear_stiffness: {enum: [configured, zero], description: "zero: ks = 0 while the deposition is frictionless, restored by the wall run (default: configured)"}
       cloud_solid_fraction: {type: number, minimum: 0.05, maximum: 0.5, description: "(-)"}
       history_points: {type: integer, minimum: 2, maximum: 100000}
       max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
@@ -254,6 +257,9 @@ properties:
                 dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "(-)"}
                 tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
                 layer_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+                deposition_damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: "(-)"}
+                deposition_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
+                deposition_shear_stiffness: {enum: [configured, zero]}
                 cloud_solid_fraction: {type: number, minimum: 0.05, maximum: 0.5, description: "(-)"}
                 history_points: {type: integer, minimum: 2, maximum: 100000}
                 max_steps: {type: integer, minimum: 1000, maximum: 10000000000}

@@ -110,6 +110,35 @@ def add_materials(spec, density_kg_m3, mu_particles, mu_walls):
     return pmat, wmat
 
 
+def deposition_stiffness(spec):
+    """The spec with the deposition's shear stiffness on both materials: ks_while_frictionless_N_m
+    where the spec sets it (a frictionless deposition: the shear springs carry no force, the time
+    step no longer sees them), else the spec as it is."""
+    ks = spec.get("ks_while_frictionless_N_m")
+    return spec if ks is None else {**spec, "ks_particle_N_m": ks, "ks_wall_N_m": ks}
+
+
+def restore_shear_stiffness(pmat, wmat, deposit_spec):
+    """After a deposition with ks_while_frictionless_N_m: the configured ks on both materials (new
+    contacts) and on every existing contact, as Ip2_ViscElMat_ViscElMat_ViscElPhys would have
+    given it (springs in series: 1 / (1 / ks1 + 1 / ks2), the same operations). The time stepper
+    recomputes dt at the first step (a loaded stepper has not computed yet) and takes the smaller
+    value at once. Returns the number of contacts set; 0 when the deposit kept ks as configured."""
+    if deposit_spec.get("ks_while_frictionless_N_m") is None:
+        return 0
+    ks = {pmat: deposit_spec["ks_particle_N_m"], wmat: deposit_spec["ks_wall_N_m"]}
+    for material, value in ks.items():
+        O.materials[material].ks = value
+    material_of = {body.id: body.material.id for body in O.bodies}
+    changed = 0
+    for inter in O.interactions:
+        if inter.isReal:
+            first, second = ks[material_of[inter.id1]], ks[material_of[inter.id2]]
+            inter.phys.ks = 1.0 / (1.0 / first + 1.0 / second)
+            changed += 1
+    return changed
+
+
 def _add_elastic_material(kn_N_m, ks_N_m, mu, density_kg_m3, label):
     return O.materials.append(
         W.ViscElMat(

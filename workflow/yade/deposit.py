@@ -128,7 +128,7 @@ def start_state(spec, spec_hash):
     O.reset()
     _scene.fix_tags(spec_hash[:16])
     density = spec["density_nominal_kg_m3"]
-    pmat, wmat = _scene.add_materials(spec, density, spec["mu_deposit"], 0.0)
+    pmat, wmat = _scene.add_materials(_scene.deposition_stiffness(spec), density, spec["mu_deposit"], 0.0)
     _scene.add_walls(spec["b_m"], wmat)
     cap = _scene.contact_dt_cap_s(spec, density, spec["radius_min_m"])
     _scene.build_engines(pmat, wmat, spec["mu_deposit"], 0.0, spec["damping"], spec["dt_safety"], cap)

@@ -168,6 +168,9 @@ class Run:
         spec, sample = self.spec, self.sample
         O.load(str(Path(self.args.deposit) / "state.yade.gz"))
         pmat, wmat = _scene.material_ids()
+        restored = _scene.restore_shear_stiffness(pmat, wmat, sample["spec"])
+        if restored:
+            log(f"[translate] shear stiffness as configured restored on {restored} contacts and the materials")
         changed = _scene.set_friction(pmat, wmat, spec["mu_s"], spec["mu_w"])
         if changed == 0:
             raise RunError(f"deposit {self.args.deposit}: the saved state has no contacts")
@@ -197,6 +200,7 @@ class Run:
             "resumed": 0,
             "unbalanced": {},
             "contacts_at_load": changed,
+            **({"shear_stiffness_restored_contacts": restored} if restored else {}),
         }
 
     def elapsed(self):
@@ -430,6 +434,7 @@ class Run:
             "H_m": H,
             "cushion_m": sample["cushion_m"],
             "contacts_at_load": state["contacts_at_load"],
+            **{key: state[key] for key in ("shear_stiffness_restored_contacts",) if key in state},
             "dt_s": state["dt_s"],
             "dt_stepper_s": state["dt_stepper_s"],
             "steps": {**state["steps"], "total": _scene.O.iter - state["stage_start_iter"]},

@@ -13,6 +13,9 @@ import math
 from typing import NamedTuple
 
 REQUIRED = object()
+#: The default of a key that stays out of the validated spec when it is not given: a lever added
+#: this way leaves the specs (and their hashes) of every run that does not use it as they were.
+ABSENT = object()
 
 #: Keys of a deposit spec in which a fill cut from a wider deposit may differ from its source
 #: (workflow/yade/cut.py): the width, and the sync interval (the source ran with its own, the
@@ -124,6 +127,15 @@ DEPOSIT = {
     "cloud_solid_fraction": param(
         float, 0.05, 0.5, default=0.35, doc="solid area fraction of each generated (loose) layer cloud"
     ),
+    "ks_while_frictionless_N_m": param(
+        float,
+        0.0,
+        1e13,
+        default=ABSENT,
+        doc="shear stiffness of both materials while the deposition is frictionless (mu_deposit 0: "
+        "the shear springs carry no force, and only the time step sees them), N/m; the wall run "
+        "restores the configured ks on the materials and on every contact. Absent: ks as configured",
+    ),
 }
 
 TRANSLATE = {
@@ -211,7 +223,8 @@ def validate(spec, params: dict, name: str) -> dict:
         if key not in spec:
             if param.default is REQUIRED:
                 raise SpecError(f"{name} spec: missing required key '{key}' (allowed {describe_range(param)})")
-            out[key] = param.default
+            if param.default is not ABSENT:
+                out[key] = param.default
         else:
             out[key] = _coerce(name, key, spec[key], param)
     return out
@@ -246,6 +259,12 @@ def validate_deposit(spec) -> dict:
         raise SpecError(
             f"deposit spec: key 'layer_tolerance' = {out['layer_tolerance']!r} is "
             f"below tolerance = {out['tolerance']!r}; allowed [tolerance, 1)"
+        )
+    if "ks_while_frictionless_N_m" in out and out["mu_deposit"] != 0.0:
+        raise SpecError(
+            f"deposit spec: key 'ks_while_frictionless_N_m' = {out['ks_while_frictionless_N_m']!r} with "
+            f"mu_deposit = {out['mu_deposit']!r}: the shear springs carry force once there is friction; "
+            "allowed only with mu_deposit 0"
         )
     if out["H_m"] < 4.0 * r_max:
         raise SpecError(

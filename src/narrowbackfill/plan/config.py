@@ -144,6 +144,14 @@ def _check_dem(config: dict, schema: dict) -> None:
             f"calibration.check_mu_s = {calibration['check_mu_s']!r}: must be one of "
             f"calibration.mu_s {calibration['mu_s']}"
         )
+    mu_deposit = dem["material"]["mu_deposit"]
+    for name, level in levels.items():
+        if level.get("deposition_shear_stiffness") == "zero" and mu_deposit != 0:
+            raise ConfigError(
+                f"fidelity {name!r}: deposition_shear_stiffness = 'zero' with dem.material.mu_deposit = "
+                f"{mu_deposit!r}: shear springs carry force once the deposition has friction; allowed "
+                "'zero' only with mu_deposit 0, else 'configured'"
+            )
     hold = levels[fidelity_name]["biaxial"].get("peak_hold_strain") or 0.0
     if calibration["basis"] == "residual" and hold > 0:
         raise ConfigError(

@@ -74,10 +74,13 @@ def deposit_spec(dem: dict, fidelity: dict, b_m: float, seed: int) -> dict:
         "ks_particle_N_m": material["ks_particle"],
         "kn_wall_N_m": material["kn_wall"],
         "ks_wall_N_m": material["ks_wall"],
-        "damping": fidelity["damping"],
+        # the deposition's own damping and tolerance where the level gives them (levers of the
+        # deposition alone: the wall runs keep damping and tolerance)
+        "damping": fidelity.get("deposition_damping", fidelity["damping"]),
         "dt_safety": fidelity["dt_safety"],
-        "tolerance": fidelity["tolerance"],
+        "tolerance": fidelity.get("deposition_tolerance", fidelity["tolerance"]),
         **{key: fidelity[key] for key in ("layer_tolerance", "cloud_solid_fraction") if fidelity.get(key) is not None},
+        **({"ks_while_frictionless_N_m": 0.0} if fidelity.get("deposition_shear_stiffness") == "zero" else {}),
         "sync_every_particle_steps": sync_every_particle_steps(fidelity),
         "max_steps": fidelity["max_steps"],
     }

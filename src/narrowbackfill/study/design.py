@@ -73,11 +73,14 @@ def describe_point(level: dict, base: str, overrides: dict) -> str:
         "damping": "damping",
         "dt_safety": "dt safety",
         "min_particles_across": "min across",
+        "deposition_damping": "deposition damping",
+        "deposition_tolerance": "deposition tol",
+        "deposition_shear_stiffness": "deposition ks",
     }
     parts = [
-        f"{short.get(key, key)} {value:g}"
+        f"{short[key]} {value:g}" if isinstance(value, (int, float)) else f"{short[key]} {value}"
         for key, value in sorted(overrides.items())
-        if key in short and isinstance(value, (int, float))
+        if key in short and isinstance(value, (int, float, str))
     ]
     return base + (f" ({', '.join(parts)})" if parts else "")
 
