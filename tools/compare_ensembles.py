@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from narrowbackfill.runs import records
+from narrowbackfill.runs import decision, records
 from narrowbackfill.runs.ensemble import run_quantities, scene_ensemble
 from narrowbackfill.runs.records import SUMMARY_COLUMNS, read_json, summary_row
 from narrowbackfill.study.statistics import (
@@ -33,7 +33,6 @@ from narrowbackfill.study.statistics import (
     FIGURES_H0,
     FIGURES_THETA_DEG,
     NOISE_K,
-    equivalence_verdict,
     noise_floor,
     pooled_difference,
 )
@@ -42,9 +41,12 @@ QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute,
     "E_relaxed_kN_per_m": ("E_h (kN/m)", ("fraction", FIGURES_FRAC)),
     "h0_over_H_relaxed": ("h0/H", ("absolute", FIGURES_H0)),
     "theta_deg": ("theta (deg)", ("absolute", FIGURES_THETA_DEG)),
-    "delta_mobilised_deg": ("delta (deg)", None),
-    "porosity": ("porosity", None),
-    "K0": ("K0", None),
+    # what decides a lever beyond the figures (docs/levers.md, "Deposition levers"): the wall
+    # friction 2 deg, the deposit's porosity 0.005 and K0 0.05 (about 5 % of the at-rest force)
+    "delta_mobilised_deg": ("delta (deg)", ("absolute", 2.0)),
+    "delta_stable_deg": ("delta, stable wall (deg)", ("absolute", 2.0)),
+    "porosity": ("porosity", ("absolute", 0.005)),
+    "K0": ("K0", ("absolute", 0.05)),
 }
 # Labels printed with more digits: dimensionless quantities of order 0.1-1.
 FINE = ("h0/H", "porosity", "K0")
@@ -120,22 +122,12 @@ def ensemble_of(source: str, scenes) -> tuple[pd.DataFrame, pd.DataFrame | None]
     return scene_ensemble(summary, slips), table
 
 
-def seeds_for_a_verdict(result: dict, limit: float) -> float:
-    """Seeds a side at which an interval as wide per seed would fit between the bias and the limit
-    (the same bias and scatter, the interval shrinking as 1 / sqrt(n)); nan when the bias is at or
-    beyond the limit or there is no interval."""
-    half = (result["high"] - result["low"]) / 2.0
-    room = limit - abs(result["difference"])
-    if not (math.isfinite(half) and math.isfinite(room)) or room <= 0:
-        return math.nan
-    n = max(result["n_reference"], result["n_other"])
-    return max(float(n), math.ceil(n * (half / room) ** 2))
-
-
 def pooled(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops) -> list[dict]:
     """Per stop and quantity with a figure resolution: the bias pooled over the scenes both sides
-    have, seed averages compared (narrowbackfill.study.statistics.pooled_difference), and whether
-    its 95 % interval lies within what the figures resolve."""
+    have, seed averages compared (narrowbackfill.study.statistics.pooled_difference), and the
+    project's verdict on it (runs.decision: agrees when the 90 % interval lies within what the
+    figures resolve, differs when the 95 % interval lies beyond it) with the seeds a side a
+    verdict would need."""
     rows = []
     for stop in stops:
         reference = reference_runs[reference_runs["stop"] == stop]
@@ -144,15 +136,20 @@ def pooled(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops) -> lis
             relative = resolution is not None and resolution[0] == "fraction"
             result = pooled_difference(reference, other, column, relative)
             limit = resolution[1] if resolution is not None else math.nan
-            verdict = equivalence_verdict(result["low"], result["high"], limit) if resolution is not None else ""
+            seeds = min(result["n_reference"], result["n_other"])
+            judged = (
+                decision.decide(result["difference"], result["se"], result["dof"], 0.0, limit, seeds=seeds, groups=2)
+                if resolution is not None
+                else {"verdict": "", "seeds_needed": math.nan}
+            )
             rows.append(
                 {
                     "stop": stop,
                     "label": label,
                     "relative": relative,
                     "limit": limit,
-                    "verdict": verdict,
-                    "seeds_for_a_verdict": seeds_for_a_verdict(result, limit),
+                    "verdict": judged["verdict"],
+                    "seeds_for_a_verdict": judged["seeds_needed"],
                     **result,
                 }
             )
@@ -202,8 +199,8 @@ def main():
         return
     print(
         "\nPooled over the scenes both sides have, with the seed (the packing) as the unit: each run against "
-        "its scene's reference mean, averaged per seed; other - reference, 95 % Welch interval; 'within' when the "
-        "whole interval lies inside what the figures resolve"
+        "its scene's reference mean, averaged per seed; other - reference, 95 % Welch interval; 'agrees' when the "
+        "90 % interval lies inside what the figures resolve, 'differs' when the 95 % one lies beyond it (runs.decision)"
     )
     print(
         "| Stop | Quantity | scenes | seeds (reference, other) | bias | 95 % interval | figures resolve | verdict "

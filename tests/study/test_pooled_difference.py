@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from narrowbackfill.study.statistics import equivalence_verdict, pooled_difference
+from narrowbackfill.study.statistics import pooled_difference
 
 
 def runs(values_by_scene: dict) -> pd.DataFrame:
@@ -49,11 +49,3 @@ def test_scenes_only_one_side_has_are_left_out_and_missing_values_skipped():
 def test_one_seed_a_side_gives_no_interval():
     result = pooled_difference(runs({"a": [1.0, 2.0]}), runs({"a": [1.5]}), "E", relative=False)
     assert np.isnan(result["low"]) and np.isnan(result["high"])
-
-
-@pytest.mark.parametrize(
-    "low, high, verdict",
-    [(-0.02, 0.03, "within"), (-0.08, 0.01, "undecided"), (0.06, 0.09, "beyond"), (np.nan, 0.1, "undecided")],
-)
-def test_the_equivalence_verdict_needs_the_whole_interval_inside_the_limit(low, high, verdict):
-    assert equivalence_verdict(low, high, 0.05) == verdict

@@ -331,15 +331,3 @@ def pooled_difference(reference: pd.DataFrame, other: pd.DataFrame, column: str,
         "low": difference - half,
         "high": difference + half,
     }
-
-
-def equivalence_verdict(low: float, high: float, limit: float) -> str:
-    """Whether an interval of a lever's bias shows it smaller than what the figures resolve:
-    'within' (the interval inside +-limit), 'beyond' (the interval outside it), 'undecided'."""
-    if not (np.isfinite(low) and np.isfinite(high)):
-        return "undecided"
-    if -limit <= low and high <= limit:
-        return "within"
-    if low > limit or high < -limit:
-        return "beyond"
-    return "undecided"
