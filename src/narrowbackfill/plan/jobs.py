@@ -128,9 +128,13 @@ class Plan:
             for name in self.config["dem"]["scenes"]
         ]
         study = [
-            (f"fidelity_study.reference_scene (seed {seed})", self.scenes[study_design.scene_name(seed)], level, seed)
+            (
+                f"fidelity_study.reference_scene (seed {seed})",
+                self.scenes[study_design.scene_name(seed)],
+                study_design.fidelity_name(point),
+                seed,
+            )
             for point in sorted(self.study.get("points", {}))
-            for level in [study_design.fidelity_name(point)]
             for seed in study_design.point_seeds(self.study, point)
         ]
         return [
