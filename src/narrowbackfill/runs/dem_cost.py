@@ -103,8 +103,8 @@ def unavoidable_deposits(samples: list[dict]) -> list[dict]:
 def cost_floor(samples: list[dict], table: pd.DataFrame) -> dict:
     """The build's particle-steps if every narrower fill of a seed and particle size came free:
     the calibration and the wall runs as built (cost_rows' table) and the unavoidable deposits,
-    with its ratio to ONE_SEED_BUILD. Below this no deposition route goes without fewer seeds,
-    scenes, stops or calibration tests."""
+    with its ratio to ONE_SEED_BUILD. What sharing packings between widths can save, with each
+    packing deposited as the build deposits it; fewer steps per deposit lower it further."""
     stages = table.set_index("stage")["particle_steps"]
     kept = unavoidable_deposits(samples)
     deposition = sum(map(deposit_particle_steps, kept))
