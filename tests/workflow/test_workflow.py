@@ -116,7 +116,7 @@ def test_report_is_self_contained_with_every_figure_and_check(built):
     assert 'DEM wall runs (YADE, fidelity "smoke")' in html
     assert "Table 2" in html and "Provenance" in html and "snakemake" in html
     assert "No measured points were supplied" in html
-    assert re.search(r"takes this build below [\d.e+]+\s+particle-steps, \d+\.\d\d x the one-seed build", html)
+    assert re.search(r"would still cost\s+[\d.e+]+ particle-steps, \d+\.\d\d\s+x the one-seed build", html)
     assert re.search(r'id="build-clock">The jobs behind this report ran from \d{4}-\d\d-\d\d \d\d:\d\d UTC', html)
     assert not re.search(r'(src|href)="(?!data:|#)', html), "the report links a file outside itself"
 
