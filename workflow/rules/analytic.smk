@@ -1,4 +1,4 @@
-# Stage 5 of DESIGN.md: the analytical method and the classic theories -> CSV tables.
+# Stage 6 of docs/design.md: the analytical method and the classic theories -> CSV tables.
 
 
 rule analytic_case:

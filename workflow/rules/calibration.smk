@@ -1,4 +1,4 @@
-# Stage 1 of DESIGN.md: biaxial tests over a grid of mu_s and confining pressures, then the
+# Stage 1 of docs/design.md: biaxial tests over a grid of mu_s and confining pressures, then the
 # phi(mu_s) table that turns a scene's phi into its mu_s. The isotropic compression runs at
 # mu_deposit whatever mu_s, so one compressed sample per pressure and seed serves every mu_s.
 

@@ -1,4 +1,4 @@
-# Stage 7: reproduced values against the published ones of config/paper.yaml.
+# Stage 8 of docs/design.md: reproduced values against the published ones of config/paper.yaml.
 
 
 rule checks:

@@ -1,4 +1,4 @@
-# Stages 2-3 of DESIGN.md: layered deposition and wall translation in YADE, one job each,
+# Stages 2-3 of docs/design.md: layered deposition and wall translation in YADE, one job each,
 # single-threaded, so that --cores 2 runs two side by side.
 
 
@@ -94,7 +94,7 @@ rule dem_ensemble:
         "../scripts/dem_ensemble.py"
 
 
-# Stage 4: the slip surface read off each run's displacement field.
+# Stage 4 of docs/design.md: the slip surface read off each run's displacement field.
 rule slip:
     input:
         field=f"{contracts.RUN}/field.npz",

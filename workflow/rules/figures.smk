@@ -1,4 +1,4 @@
-# Stage 6: one papermill-executed notebook per figure, reading the CSV a rule wrote.
+# Stage 7 of docs/design.md: one papermill-executed notebook per figure, reading a rule's CSV.
 
 
 rule figure:

@@ -1,4 +1,4 @@
-# Stage 8: the self-contained HTML report.
+# Stage 9 of docs/design.md: the self-contained HTML report.
 
 
 rule report:

@@ -1,7 +1,7 @@
-# Issue 7: the DEM's speed/accuracy trade. Each study point is a fidelity study-<point> run by
-# the ordinary DEM rules on the reference scene at every seed (scenes study-seed<n>); nothing
-# here runs YADE. `snakemake study` builds the table and its figure; the default target does
-# not depend on them unless fidelity_study.include_in_report is true.
+# Stage 10 of docs/design.md: the DEM's speed/accuracy trade. Each study point is a fidelity
+# study-<point> run by the ordinary DEM rules on the reference scene at every seed (scenes
+# study-seed<n>); nothing here runs YADE. `snakemake study` builds the table and its figure; the
+# default target does not depend on them unless fidelity_study.include_in_report is true.
 
 
 rule study_table:
