@@ -67,7 +67,9 @@ def test_the_false_agreement_rate_stays_at_the_nominal_level_when_the_truth_sits
 def test_deciding_at_every_look_with_the_fixed_rule_would_not():
     # what the spending corrects: the fixed 90 % / 95 % rule after every round agrees falsely
     # about three times as often as its nominal 5 %
-    assert sequential.fixed_rule_false_agreement(1.0, 1.0, DESIGN.looks, simulations=2000, seed=11) > 0.08
+    naive = sequential.Design(DESIGN.min_seeds, DESIGN.max_seeds, spend_alpha=False)
+    assert naive.confidences == pytest.approx((decision.AGREE_CONFIDENCE, decision.DIFFER_CONFIDENCE))
+    assert sequential.verdict_rates(1.0, 1.0, 1.0, naive, simulations=2000, seed=11)["agrees"] > 0.08
 
 
 def test_a_clear_case_stops_early_in_both_directions():

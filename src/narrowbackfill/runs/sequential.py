@@ -27,7 +27,6 @@ Pure functions, numpy and scipy only (through runs.decision). Units are the quan
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -37,12 +36,15 @@ from narrowbackfill.runs import decision
 @dataclass(frozen=True)
 class Design:
     """The seeds a scene may run: min_seeds first, round_seeds more per round, at most max_seeds;
-    alpha is the error rate of the whole sequence (each of a false agrees and a false differs)."""
+    alpha is the error rate of the whole sequence (each of a false agrees and a false differs).
+    spend_alpha=False judges every look at the fixed rule's level instead (alpha at each look):
+    the naive sequence whose error rate the spending corrects, kept to measure it."""
 
     min_seeds: int
     max_seeds: int
     round_seeds: int = 1
     alpha: float = 0.05
+    spend_alpha: bool = True
 
     def __post_init__(self):
         if not 2 <= self.min_seeds <= self.max_seeds:
@@ -63,8 +65,9 @@ class Design:
 
     @property
     def confidences(self) -> tuple[float, float]:
-        """(agreement, difference) interval confidence at every look: 1 - 2 alpha / K, 1 - alpha / K."""
-        per_look = self.alpha / len(self.looks)
+        """(agreement, difference) interval confidence at every look: 1 - 2 alpha / K, 1 - alpha / K
+        (K = 1 without spending: the fixed rule's 90 % and 95 % at alpha = 5 %)."""
+        per_look = self.alpha / (len(self.looks) if self.spend_alpha else 1)
         return 1.0 - 2.0 * per_look, 1.0 - per_look
 
 
@@ -132,21 +135,3 @@ def verdict_rates(
         seeds_run += look["seeds"]
     rates = {verdict: count / simulations for verdict, count in counts.items()}
     return {**rates, "mean_seeds": seeds_run / simulations, "simulations": simulations}
-
-
-def fixed_rule_false_agreement(sigma: float, margin: float, looks: Sequence[int], simulations: int, seed: int = 0):
-    """The false agreement rate of the naive sequence (the fixed 90 % / 95 % rule at every look),
-    at a true difference equal to the margin: what the per-look spending corrects."""
-    import numpy as np
-
-    generator = np.random.default_rng(seed)
-    draws = generator.normal(margin, sigma, size=(simulations, max(looks)))
-    agreed = 0
-    for row in draws:
-        for seeds in looks:
-            estimate, se, dof, _ = decision.mean_and_se(row[:seeds])
-            verdict = decision.judged(estimate, se, dof, 0.0, margin)[0]
-            if verdict != "undecided":
-                agreed += verdict == "agrees"
-                break
-    return agreed / simulations if simulations else math.nan
