@@ -77,3 +77,63 @@ def test_a_clear_case_stops_early_in_both_directions():
     assert quiet["agrees"] > 0.9 and quiet["mean_seeds"] < 7
     far = sequential.verdict_rates(3.0, 1.0, 1.0, DESIGN, simulations=400, seed=3)
     assert far["differs"] > 0.9 and far["mean_seeds"] < 7
+
+
+def _row(claim, stop, estimate, se, dof=2, published=0.0, margin=1.0, direction="equal"):
+    return {
+        "claim": claim,
+        "stop": stop,
+        "reproduced": estimate,
+        "se": se,
+        "dof": dof,
+        "published": published,
+        "margin": margin,
+        "direction": direction,
+    }
+
+
+ROUND = sequential.Design(min_seeds=2, max_seeds=4)
+WIDTHS = {"quiet": "b2", "noisy": "b2", "wide": "b8"}
+DEPOSITS = {"b2": 100.0, "b8": 400.0}
+RUNS = {"quiet": 10.0, "noisy": 10.0, "wide": 40.0}
+
+
+def test_a_row_is_rejudged_at_the_design_level_not_the_fixed_rule():
+    # decided by the fixed rule (90 % interval inside +-1) but not at 1 - 2 alpha / 3
+    row = _row("E_h", "plateau", 0.0, 0.3, dof=4)
+    fixed = decision.judged(0.0, 0.3, 4, 0.0, 1.0)[0]
+    assert fixed == "agrees"
+    assert sequential.rejudge(row, sequential.Design(5, 5)) == "agrees"
+    assert sequential.rejudge(row, sequential.Design(3, 12)) == "undecided"
+
+
+def test_a_round_adds_seeds_only_to_scenes_with_an_undecided_claim():
+    rows = {
+        "quiet": [_row("E_h", "plateau", 0.0, 0.01), _row("E_h", "paper", 0.0, 0.01)],
+        "noisy": [_row("E_h", "plateau", 0.0, 0.01), _row("E_h", "paper", 0.3, 2.0)],
+        "wide": [],
+    }
+    plans = sequential.plan_round(rows, {"quiet": 2, "noisy": 2, "wide": 2}, ROUND, WIDTHS, DEPOSITS, RUNS)
+    assert plans["quiet"]["stop"] and plans["quiet"]["reason"] == "decided"
+    assert plans["wide"]["stop"] and plans["wide"]["reason"] == "no claim"
+    noisy = plans["noisy"]
+    assert not noisy["stop"] and noisy["next_seeds"] == 3 and noisy["undecided"] == 1
+    assert noisy["verdicts"] == {"E_h/plateau": "agrees", "E_h/paper": "undecided"}
+    # seed 3 of b2 is a new deposit: its cost and the wall runs of one seed
+    assert noisy["cost"] == 110.0 and plans["_total"]["granted"] == 110.0
+    at_max = sequential.plan_round({"noisy": rows["noisy"]}, {"noisy": 4}, ROUND, WIDTHS, DEPOSITS, RUNS)
+    assert at_max["noisy"]["stop"] and at_max["noisy"]["reason"] == "maximum"
+
+
+def test_a_deposit_shared_by_two_scenes_is_counted_once_and_the_ceiling_stops_in_scene_order():
+    undecided = [_row("E_h", "plateau", 0.0, 5.0)]
+    rows = {"quiet": undecided, "noisy": undecided, "wide": undecided}
+    seeds = {"quiet": 2, "noisy": 2, "wide": 2}
+    plans = sequential.plan_round(rows, seeds, ROUND, WIDTHS, DEPOSITS, RUNS)
+    # quiet and noisy share b2's seed 3: only the first pays for it
+    assert [plans[scene]["cost"] for scene in seeds] == [110.0, 10.0, 440.0]
+    capped = sequential.plan_round(rows, seeds, ROUND, WIDTHS, DEPOSITS, RUNS, spent=1000.0, ceiling=1200.0)
+    assert [capped[scene]["reason"] for scene in seeds] == [None, None, "cost ceiling"]
+    assert capped["_total"] == {"spent": 1000.0, "granted": 120.0, "ceiling": 1200.0}
+    with pytest.raises(ValueError, match="quiet: 5 seeds is not a look"):
+        sequential.plan_round(rows, {"quiet": 5}, ROUND, WIDTHS, DEPOSITS, RUNS)

@@ -19,8 +19,16 @@ would), and it needs no simulation to be valid. With one look (min_seeds = max_s
 fixed rule exactly.
 
 A scene stops when it is decided or at max_seeds. The decision depends only on the values in
-seed order, so the same runs give the same seeds. Not built yet: the workflow that runs the
-rounds (a checkpoint per round, a cost ceiling in particle-steps; issue 29).
+seed order, so the same runs give the same seeds.
+
+A round of the workflow (``plan_round``) looks at every scene at once: a scene's seed is its
+deposit, which both stops' wall runs start from and which costs about two thirds of a seed, so a
+scene runs another seed while any of its claims, at either stop, is undecided (``rejudge`` looks
+at one row of the report's checks at the design's level: each claim keeps its own union bound,
+since every look it is judged at is a look of the design). More seeds are granted in the config's
+scene order while the projected particle-steps stay inside the build's ceiling; a deposit that
+several scenes share (one width, one seed) is counted, and run, once. Not built yet: the
+Snakemake checkpoint that runs the rounds (issue 29).
 
 Pure functions, numpy and scipy only (through runs.decision). Units are the quantity's own.
 """
@@ -135,3 +143,72 @@ def verdict_rates(
         seeds_run += look["seeds"]
     rates = {verdict: count / simulations for verdict, count in counts.items()}
     return {**rates, "mean_seeds": seeds_run / simulations, "simulations": simulations}
+
+
+def rejudge(row: dict, design: Design) -> str:
+    """The verdict of one DEM check row (the report's checks: estimate ``reproduced``, ``se``,
+    ``dof``, claim ``published``, ``margin``, ``direction``) at the design's per-look level."""
+    agree_confidence, differ_confidence = design.confidences
+    return decision.judged(
+        float(row["reproduced"]),
+        float(row["se"]),
+        float(row["dof"]),
+        float(row["published"]),
+        float(row["margin"]),
+        row.get("direction") or "equal",
+        agree_confidence,
+        differ_confidence,
+    )[0]
+
+
+def plan_round(
+    scene_rows: dict,
+    seeds_run: dict,
+    design: Design,
+    deposit_of: dict,
+    deposit_cost: dict,
+    run_cost: dict,
+    spent: float = 0.0,
+    ceiling: float | None = None,
+) -> dict:
+    """The next round of every scene, in the order of ``seeds_run`` (the config's scene order).
+
+    scene_rows: scene -> its check rows (both stops) at the seeds run; seeds_run: scene -> seeds run
+    (seeds 1..n); deposit_of: scene -> its deposit's width key; deposit_cost: width key -> particle-
+    steps of one deposit; run_cost: scene -> particle-steps of one seed's wall runs (both stops);
+    spent: particle-steps the build has run; ceiling: the most it may run (None: no ceiling).
+
+    Returns scene -> {seeds, verdicts (row tag and stop -> verdict), undecided, stop, reason
+    ('decided', 'no claim', 'maximum', 'cost ceiling' or None), next_seeds (None when stopped), cost (particle-
+    steps granted)} and "_total" -> {spent, granted, ceiling}. A scene without a row (no claim on it)
+    runs min_seeds only: nothing would decide it."""
+    deposits_run = {(deposit_of[scene], seed) for scene, seeds in seeds_run.items() for seed in range(1, seeds + 1)}
+    granted, plans = 0.0, {}
+    for scene, seeds in seeds_run.items():
+        if seeds not in design.looks:
+            raise ValueError(f"{scene}: {seeds} seeds is not a look of the design (looks at {design.looks} seeds)")
+        rows = scene_rows.get(scene, [])
+        verdicts = {f"{row['claim']}/{row['stop']}": rejudge(row, design) for row in rows}
+        undecided = sum(verdict == "undecided" for verdict in verdicts.values())
+        plan = {"seeds": seeds, "verdicts": verdicts, "undecided": undecided, "next_seeds": None, "cost": 0.0}
+        if not rows:
+            plan.update(stop=True, reason="no claim")
+        elif not undecided:
+            plan.update(stop=True, reason="decided")
+        elif seeds == design.max_seeds:
+            plan.update(stop=True, reason="maximum")
+        else:
+            following = design.looks[design.looks.index(seeds) + 1]
+            new_deposits = {(deposit_of[scene], seed) for seed in range(seeds + 1, following + 1)} - deposits_run
+            cost = (following - seeds) * float(run_cost[scene]) + sum(
+                float(deposit_cost[width]) for width, _ in new_deposits
+            )
+            if ceiling is not None and spent + granted + cost > ceiling:
+                plan.update(stop=True, reason="cost ceiling")
+            else:
+                plan.update(stop=False, reason=None, next_seeds=following, cost=cost)
+                granted += cost
+                deposits_run |= new_deposits
+        plans[scene] = plan
+    plans["_total"] = {"spent": float(spent), "granted": granted, "ceiling": ceiling}
+    return plans
