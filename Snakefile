@@ -25,4 +25,4 @@ rule all:
     input:
         contracts.REPORT,
         contracts.REGRESSION_OK,
-        PLAN.dem_scene_outputs(),
+        dem_scene_outputs,

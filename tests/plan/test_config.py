@@ -108,3 +108,21 @@ def test_the_deposition_levers_change_the_deposit_spec_alone():
     assert scenes.translate_settings(dem, levered, scene, "paper") == scenes.translate_settings(
         dem, level, scene, "paper"
     )
+
+
+@pytest.mark.parametrize(
+    "seeds, level, message",
+    [
+        ({"min": 5, "max": 4}, {}, "dem.seeds: min = 5, max = 4; allowed 2 <= min <= max"),
+        ({"min": 1, "max": 4}, {}, r"dem.seeds.min = 1: allowed range \[2, 100\]"),
+        ({"min": 2, "max": 4, "rounds": 2}, {}, "dem.seeds.rounds: unknown key"),
+        ({"min": 2}, {}, "dem.seeds: 'max' is a required property"),
+        ({"min": 2, "max": 4}, {"deposit_cut": True}, "deposit_cut = true: seeds on demand deposit every width"),
+    ],
+)
+def test_seeds_on_demand_that_cannot_run_are_refused_with_the_key(seeds, level, message):
+    config = copy.deepcopy(DEFAULT)
+    config["dem"]["seeds"] = seeds
+    config["dem"]["fidelities"]["default"].update(level)
+    with pytest.raises(ConfigError, match=message):
+        validate_config(config, SCHEMA)

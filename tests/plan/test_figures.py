@@ -52,6 +52,7 @@ def test_every_caption_renders_with_the_default_config_and_names_only_what_exist
         "study": CONFIG["analytic"]["study"],
         "measured_note": "",
         "seeds": CONFIG["dem"]["seeds"],
+        "seed_count": "3",
     }
     assert "\n" not in template.render(**variables)
 

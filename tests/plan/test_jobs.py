@@ -240,3 +240,47 @@ def test_no_calibration_table_yet_refuses_no_scene(tmp_path):
     config = copy.deepcopy(DEFAULT)
     validate_config(config, SCHEMA)
     assert Plan(config, root=tmp_path).unreachable_scenes_message() is None
+
+
+def adaptive(seeds=None, **level):
+    config = copy.deepcopy(DEFAULT)
+    config["dem"]["seeds"] = seeds or {"min": 2, "max": 4, "ceiling_particle_steps": 2.0e10}
+    config["dem"]["fidelities"]["default"].update(level)
+    validate_config(config, SCHEMA)
+    return Plan(config, root=ROOT)
+
+
+def test_seeds_on_demand_start_at_min_and_run_exactly_the_seeds_a_round_granted():
+    first = adaptive()
+    assert first.seed_design.looks == [2, 3, 4] and first.seed_ceiling == 2.0e10
+    assert {seed for _, seed, _ in first.dem_runs()} == {1, 2}
+    granted = first.with_seed_counts({"b8_phi30": 4, "b3_phi20": 3})
+    runs = granted.dem_runs()
+    assert sorted({seed for scene, seed, _ in runs if scene == "b8_phi30"}) == [1, 2, 3, 4]
+    assert sorted({seed for scene, seed, _ in runs if scene == "b3_phi20"}) == [1, 2, 3]
+    assert len(runs) == 2 * (2 * 11 + 2 + 1)
+    # b3_phi20's third seed is a b = 3 m deposit the other b = 3 m scenes do not run
+    assert "b3_seed3" in granted.main_deposits() and "b2_seed3" not in granted.main_deposits()
+    assert first.dem_runs() == adaptive().dem_runs()  # the plan itself is not changed
+    with pytest.raises(ValueError, match="'b9' is not a scene"):
+        first.with_seed_counts({"b9": 3})
+    with pytest.raises(ValueError, match="fixed list of seeds"):
+        plan().with_seed_counts({"b8_phi30": 3})
+
+
+def test_a_round_reads_every_granted_run_and_deposit_with_the_design():
+    granted = adaptive().with_seed_counts({"b8_phi30": 3})
+    inputs = granted.seed_round_inputs("default")
+    assert len(inputs["metas"]) == len(inputs["slips"]) == len(granted.dem_runs())
+    assert inputs["samples"][granted.main_deposits().index("b8_seed3")].endswith("deposits/b8_seed3/sample.json")
+    parameters = granted.seed_round_parameters()
+    assert parameters["design"] == {"alpha": 0.05, "futility": 2.0, "max_seeds": 4, "min_seeds": 2, "round_seeds": 1}
+    assert parameters["scenes"] == list(DEFAULT["dem"]["scenes"]) and parameters["deposit_of"]["b3_phi25"] == "b3"
+    assert parameters["runs"] == granted.dem_runs() and parameters["ceiling_particle_steps"] == 2.0e10
+    assert plan().seed_design is None and plan().seed_ceiling is None
+    # the report reads the rounds that ran; the fixed list has none
+    after_two = adaptive().with_seed_counts({"b8_phi30": 3}, rounds=2)
+    assert after_two.report_inputs()["seed_rounds"] == [
+        contracts.SEED_ROUND.format(fidelity="default", round=index) for index in (0, 1)
+    ]
+    assert "seed_rounds" not in plan().report_inputs()

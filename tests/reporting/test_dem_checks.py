@@ -160,3 +160,19 @@ def test_the_report_counts_the_verdicts_and_names_each_claims_decision():
     assert "at every width at once agrees" in two_walls
     assert "at every width at once differs" in sentences[paper_checks.CLAIMS["method_E_h"]]
     assert sentences[paper_checks.CLAIMS["h0_above_third"]].startswith("At the plateau stop, agrees:")
+
+
+def test_a_round_of_seeds_decides_on_the_rows_of_one_scene_each():
+    table = runs(widths=(2.0, 3.0))
+    grouped = paper_checks.scene_check_rows(table, phi_of(table), {}, ["b2", "b3"], ["plateau"], MARGINS)
+    assert set(grouped) == {"b2", "b3"}
+    # per scene: the slip angle at both stops, both methods' E_h and h0/H at the method's stop
+    assert sorted(f"{row['claim']}/{row['stop']}" for row in grouped["b2"]) == [
+        "method_E_h/plateau",
+        "method_h0/plateau",
+        "method_two_walls_E_h/plateau",
+        "method_two_walls_h0/plateau",
+        "slip_angle/paper",
+        "slip_angle/plateau",
+    ]
+    assert all(row["scene"] == "b3" for row in grouped["b3"])

@@ -89,3 +89,55 @@ def test_scene_rows_name_the_figures_that_show_each_scene():
     assert rows.loc["b3_phi20", "seeds"] == ", ".join(str(seed) for seed in CONFIG["dem"]["seeds"])
     assert rows.loc["b3_phi20", "phi_se_deg"] == 0.1
     assert rows.loc["b3_phi20", "shown_in"] == "Figure 6, Figure 6b"
+
+
+def test_captions_count_the_seeds_each_scene_ran():
+    assert report_parts.seed_count(pd.DataFrame({"n_seeds": [3, 3, 3]})) == "3"
+    assert report_parts.seed_count(pd.DataFrame({"n_seeds": [2, 4, 3]})) == "2-4"
+
+
+def test_the_rounds_of_seeds_on_demand_say_why_each_scene_stopped():
+    assert report_parts.seed_round_tables([]) is None
+    design = {"min_seeds": 2, "max_seeds": 3, "round_seeds": 1, "alpha": 0.05}
+    first = {
+        "round": 0,
+        "design": design,
+        "ceiling_particle_steps": None,
+        "spent_particle_steps": 100.0,
+        "granted_particle_steps": 20.0,
+        "scenes": {
+            "quiet": {
+                "seeds": 2,
+                "verdicts": {"E_h/paper": "agrees"},
+                "stop": True,
+                "reason": "decided",
+                "seeds_needed": float("nan"),
+            },
+            "noisy": {
+                "seeds": 2,
+                "verdicts": {"E_h/paper": "undecided"},
+                "stop": False,
+                "reason": None,
+                "seeds_needed": 9.0,
+            },
+        },
+    }
+    last = {
+        **first,
+        "round": 1,
+        "spent_particle_steps": 120.0,
+        "granted_particle_steps": 0.0,
+        "scenes": {
+            **first["scenes"],
+            "noisy": {**first["scenes"]["noisy"], "seeds": 3, "stop": True, "reason": "maximum"},
+        },
+    }
+    tables = report_parts.seed_round_tables([first, last])
+    assert [row["continued"] for row in tables["rounds"]] == [["noisy"], []]
+    noisy = next(row for row in tables["scenes"] if row["scene"] == "noisy")
+    assert (noisy["seeds"], noisy["reason"], noisy["undecided_claims"], noisy["seeds_needed"]) == (
+        3,
+        "maximum",
+        ["E_h/paper"],
+        9.0,
+    )

@@ -104,3 +104,14 @@ def test_the_cost_floor_keeps_only_the_widest_deposit_of_each_seed_and_particle_
     assert floor["deposition_particle_steps"] == pytest.approx((4 + 2 + 3) * one)
     assert floor["particle_steps"] == pytest.approx(1e9 + 9 * one)
     assert floor["ratio_to_one_seed_build"] == pytest.approx(floor["particle_steps"] / dem_cost.ONE_SEED_BUILD["total"])
+
+
+def test_one_more_seed_costs_the_mean_of_the_seeds_run():
+    runs = [("a", 1, "paper"), ("a", 1, "plateau"), ("a", 2, "paper"), ("a", 2, "plateau"), ("c", 1, "paper")]
+    metas = [{"n_particles": 10, "steps": {"total": steps}} for steps in (1, 3, 2, 6, 5)]
+    samples = {("b2", 1): SAMPLE, ("b2", 2): {**SAMPLE, "steps": 320}}
+    deposits, wall_runs = dem_cost.seed_costs(runs, metas, {"a": "b2", "c": "b2"}, samples)
+    assert wall_runs == {"a": (40 + 80) / 2, "c": 50}
+    assert deposits == {"b2": 1.5 * dem_cost.deposit_particle_steps(SAMPLE)}
+    with pytest.raises(ValueError, match="width 'b8'"):
+        dem_cost.seed_costs(runs, metas, {"a": "b8"}, samples)

@@ -79,7 +79,7 @@ def test_a_clear_case_stops_early_in_both_directions():
     assert far["differs"] > 0.9 and far["mean_seeds"] < 7
 
 
-def _row(claim, stop, estimate, se, dof=2, published=0.0, margin=1.0, direction="equal"):
+def _row(claim, stop, estimate, se, dof=1, published=0.0, margin=1.0, direction="equal"):
     return {
         "claim": claim,
         "stop": stop,
@@ -110,7 +110,8 @@ def test_a_row_is_rejudged_at_the_design_level_not_the_fixed_rule():
 def test_a_round_adds_seeds_only_to_scenes_with_an_undecided_claim():
     rows = {
         "quiet": [_row("E_h", "plateau", 0.0, 0.01), _row("E_h", "paper", 0.0, 0.01)],
-        "noisy": [_row("E_h", "plateau", 0.0, 0.01), _row("E_h", "paper", 0.3, 2.0)],
+        # undecided at two seeds, within reach of four (a 1 - 2 alpha / 3 interval of +-0.85 then)
+        "noisy": [_row("E_h", "plateau", 0.0, 0.01), _row("E_h", "paper", 0.0, 0.3)],
         "wide": [],
     }
     plans = sequential.plan_round(rows, {"quiet": 2, "noisy": 2, "wide": 2}, ROUND, WIDTHS, DEPOSITS, RUNS)
@@ -119,6 +120,7 @@ def test_a_round_adds_seeds_only_to_scenes_with_an_undecided_claim():
     noisy = plans["noisy"]
     assert not noisy["stop"] and noisy["next_seeds"] == 3 and noisy["undecided"] == 1
     assert noisy["verdicts"] == {"E_h/plateau": "agrees", "E_h/paper": "undecided"}
+    assert 2 < noisy["seeds_needed"] <= 4
     # seed 3 of b2 is a new deposit: its cost and the wall runs of one seed
     assert noisy["cost"] == 110.0 and plans["_total"]["granted"] == 110.0
     at_max = sequential.plan_round({"noisy": rows["noisy"]}, {"noisy": 4}, ROUND, WIDTHS, DEPOSITS, RUNS)
@@ -126,7 +128,7 @@ def test_a_round_adds_seeds_only_to_scenes_with_an_undecided_claim():
 
 
 def test_a_deposit_shared_by_two_scenes_is_counted_once_and_the_ceiling_stops_in_scene_order():
-    undecided = [_row("E_h", "plateau", 0.0, 5.0)]
+    undecided = [_row("E_h", "plateau", 0.0, 0.3)]
     rows = {"quiet": undecided, "noisy": undecided, "wide": undecided}
     seeds = {"quiet": 2, "noisy": 2, "wide": 2}
     plans = sequential.plan_round(rows, seeds, ROUND, WIDTHS, DEPOSITS, RUNS)
@@ -137,3 +139,26 @@ def test_a_deposit_shared_by_two_scenes_is_counted_once_and_the_ceiling_stops_in
     assert capped["_total"] == {"spent": 1000.0, "granted": 120.0, "ceiling": 1200.0}
     with pytest.raises(ValueError, match="quiet: 5 seeds is not a look"):
         sequential.plan_round(rows, {"quiet": 5}, ROUND, WIDTHS, DEPOSITS, RUNS)
+
+
+def test_a_scene_whose_undecided_claims_are_out_of_reach_stops_before_the_maximum():
+    # at its margin's edge: no number of seeds up to the maximum would decide it
+    edge = {"edge": [_row("E_h", "plateau", 1.0, 0.3)], "far": [_row("E_h", "plateau", 0.0, 30.0)]}
+    plans = sequential.plan_round(edge, {"edge": 2, "far": 2}, ROUND, {"edge": "b2", "far": "b2"}, DEPOSITS, RUNS)
+    assert [plans[scene]["reason"] for scene in edge] == ["out of reach", "out of reach"]
+    assert plans["far"]["seeds_needed"] > ROUND.max_seeds and plans["_total"]["granted"] == 0.0
+    # one seed with a value has no scatter: only more seeds can tell, so the scene goes on
+    unknown = {"edge": [{**_row("E_h", "plateau", 0.0, math.nan), "dof": 0}]}
+    going = sequential.plan_round(unknown, {"edge": 2}, ROUND, {"edge": "b2"}, DEPOSITS, {"edge": 10.0})
+    assert not going["edge"]["stop"] and going["edge"]["next_seeds"] == 3
+
+
+def test_stopping_for_futility_saves_the_seeds_a_claim_at_its_margin_would_waste():
+    # without it, a claim whose truth sits at the margin runs to the maximum nearly every time
+    without = sequential.Design(3, 10, futility=None)
+    at_margin = sequential.verdict_rates(1.0, 1.0, 1.0, without, simulations=1000, seed=3)
+    with_futility = sequential.verdict_rates(1.0, 1.0, 1.0, DESIGN, simulations=1000, seed=3)
+    assert at_margin["mean_seeds"] > 9 and with_futility["mean_seeds"] < 5
+    assert with_futility["agrees"] <= 0.05
+    # and costs little power where the claim holds
+    assert sequential.verdict_rates(0.0, 0.5, 1.0, DESIGN, simulations=1000, seed=3)["agrees"] > 0.95

@@ -1,5 +1,6 @@
 """The Snakemake workflow driven through its command line, in a copy of the project."""
 
+import json
 import re
 import shutil
 import subprocess
@@ -194,6 +195,35 @@ def test_changing_one_calibration_point_reruns_only_the_wall_runs_whose_mu_s_mov
     seeds, stops = config["dem"]["fidelities"]["smoke"]["seeds"], config["dem"]["loading"]["stops"]
     assert jobs["dem_translate"] == len(moved) * len(seeds) * len(stops)
     assert not {"dem_deposit", "dem_cut", "calibration_sample", "calibration_biaxial"} & set(jobs)
+
+
+def test_seeds_on_demand_run_what_each_round_granted_and_rebuild_to_the_same_seeds(built, tmp_path):
+    # Two cheap scenes, seeds 2 to 3; the calibration is the built project's (times kept).
+    directory = built_copy(built, tmp_path / "project")
+    config = yaml.safe_load((directory / "config/config.yaml").read_text())
+    smoke = config["dem"]["fidelities"]["smoke"]
+    smoke.update(seeds={"min": 2, "max": 3}, deposit_cut=False)
+    config["dem"]["scenes"] = {name: config["dem"]["scenes"][name] for name in ("fig4_b1", "b2_phi30")}
+    config["dem"]["figures"].update(width_scenes=["b2_phi30"], phi_scenes=["b2_phi30"])
+    (directory / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    ensemble = "results/dem/smoke/ensemble.csv"
+    snakemake(directory, ensemble, *SMOKE)
+    rounds = [
+        json.loads(path.read_text()) for path in sorted((directory / "results/dem/smoke/rounds").glob("round*.json"))
+    ]
+    assert rounds and rounds[-1]["done"] and not any(entry["done"] for entry in rounds[:-1])
+    for before, after in zip(rounds, rounds[1:]):
+        for scene, plan in before["scenes"].items():
+            # a scene sent on runs the seeds granted; a stopped one keeps its seeds
+            assert after["scenes"][scene]["seeds"] == (plan["seeds"] if plan["stop"] else plan["next_seeds"])
+    last = rounds[-1]["scenes"]
+    runs = pd.read_csv(directory / "results/dem/smoke/runs.csv")
+    for scene, plan in last.items():
+        assert sorted(set(runs.loc[runs["scene"] == scene, "seed"])) == list(range(1, plan["seeds"] + 1))
+        assert 2 <= plan["seeds"] <= 3 and plan["reason"] in {"decided", "out of reach", "maximum", "no claim"}
+    assert rounds[-1]["spent_particle_steps"] > rounds[0]["spent_particle_steps"] or len(rounds) == 1
+    # the same config rebuilt: the rounds read the same runs, so the same seeds and nothing to run
+    assert planned_jobs(directory, ensemble, *SMOKE) == {}
 
 
 def test_a_failed_strict_check_fails_the_build_after_the_report(built, tmp_path):

@@ -2,6 +2,8 @@
 # which owns the paths, jobs, inputs and resources and is tested without Snakemake. Here stays
 # only what needs Snakemake: the wildcards, the checkpoint a wall run waits for, and the input
 # functions' wildcards unpacked into the plan's arguments.
+import json
+
 from narrowbackfill.plan import contracts, figures
 from narrowbackfill.plan.config import ConfigError, validate_config
 from narrowbackfill.plan.jobs import Plan
@@ -31,6 +33,7 @@ wildcard_constraints:
     stop="|".join(PLAN.stops),
     deposit=r"b[0-9.]+_seed[0-9]+",
     seed=r"[0-9]+",
+    round=r"[0-9]+",
     test=r"mu[0-9.]+_p[0-9.]+_seed[0-9]+",
 
 
@@ -86,12 +89,44 @@ def translate_settings_of(wildcards):
     return PLAN.translate_settings(wildcards.fidelity, wildcards.scene, wildcards.stop)
 
 
+# Seeds on demand (a mapping under seeds): the rounds are checkpoints, and the runs of a fidelity
+# are those the rounds granted. With a fixed list of seeds the plan is PLAN itself.
+def planned(fidelity, rounds=None):
+    """The plan at the seeds granted by the rounds before round `rounds` (None: all of them)."""
+    if PLAN.seed_design is None or fidelity != FIDELITY:
+        return PLAN
+    counts, ran = PLAN.first_seed_counts(), 0
+    for index in range(len(PLAN.seed_design.looks) if rounds is None else rounds):
+        with open(checkpoints.seed_round.get(fidelity=fidelity, round=index).output[0]) as stream:
+            decided = json.load(stream)
+        counts, ran = decided["next_seed_counts"], index + 1
+        if decided["done"]:
+            break
+    return PLAN.with_seed_counts(counts, ran)
+
+
+def seed_round_inputs(wildcards):
+    return planned(wildcards.fidelity, int(wildcards.round)).seed_round_inputs(wildcards.fidelity)
+
+
+def seed_round_parameters(wildcards):
+    return planned(wildcards.fidelity, int(wildcards.round)).seed_round_parameters()
+
+
+def planned_runs(wildcards):
+    return planned(wildcards.fidelity).dem_runs()
+
+
 def dem_summary_inputs(wildcards):
-    return PLAN.dem_summary_inputs(wildcards.fidelity)
+    return planned(wildcards.fidelity).dem_summary_inputs(wildcards.fidelity)
 
 
 def dem_ensemble_inputs(wildcards):
-    return PLAN.dem_ensemble_inputs(wildcards.fidelity)
+    return planned(wildcards.fidelity).dem_ensemble_inputs(wildcards.fidelity)
+
+
+def dem_scene_outputs(wildcards):
+    return planned(FIDELITY).dem_scene_outputs()
 
 
 def biaxial_spec_of(wildcards):
@@ -111,7 +146,7 @@ def calibration_inputs(wildcards):
 
 
 def report_inputs(wildcards):
-    return PLAN.report_inputs()
+    return planned(FIDELITY).report_inputs()
 
 
 def study_table_inputs(wildcards):

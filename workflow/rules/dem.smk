@@ -68,7 +68,7 @@ rule dem_summary:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        runs=PLAN.dem_runs(),
+        runs=planned_runs,
     script:
         "../scripts/dem_summary.py"
 
@@ -89,9 +89,28 @@ rule dem_ensemble:
     conda:
         "../envs/narrowbackfill.yaml"
     params:
-        runs=PLAN.dem_runs(),
+        runs=planned_runs,
     script:
         "../scripts/dem_ensemble.py"
+
+
+# Seeds on demand (issue 29): after each round, the scenes whose claims are still undecided get
+# the next seeds (runs.sequential.plan_round); the next round's deposits and wall runs follow.
+checkpoint seed_round:
+    input:
+        unpack(seed_round_inputs),
+    output:
+        contracts.SEED_ROUND,
+    log:
+        "logs/dem/{fidelity}/seed_round{round}.log",
+    benchmark:
+        contracts.BENCHMARKS["seed_round"]
+    conda:
+        "../envs/narrowbackfill.yaml"
+    params:
+        round=seed_round_parameters,
+    script:
+        "../scripts/seed_round.py"
 
 
 # Stage 4 of docs/design.md: the slip surface read off each run's displacement field.

@@ -22,6 +22,24 @@ $defs:
       phi: {$ref: "#/$defs/friction_angle"}
       delta: {$ref: "#/$defs/wall_friction_angle"}
       q: {$ref: "#/$defs/surcharge", default: 0.0}
+  # The wall scenes' seeds: a fixed list (exactly those deposits), or seeds on demand (issue 29,
+  # runs.sequential): seeds 1..min first, then `round` more per round while a scene's claims are
+  # undecided, up to max, and while the build's particle-steps stay below the ceiling. JSON
+  # Schema applies items to a list only and properties to a mapping only.
+  wall_seeds:
+    type: [array, object]
+    minItems: 1
+    uniqueItems: true
+    items: {type: integer, minimum: 0, maximum: 20000000}
+    additionalProperties: false
+    required: [min, max]
+    properties:
+      min: {type: integer, minimum: 2, maximum: 100, description: "seeds per scene, the first round"}
+      max: {type: integer, minimum: 2, maximum: 100, description: "seeds per scene at most"}
+      round: {type: integer, minimum: 1, maximum: 100, default: 1, description: "seeds added per round"}
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.05, description: "error rate of a false agrees (and of a false differs) over the whole sequence"}
+      futility: {type: [number, "null"], minimum: 1, maximum: 1000, default: 2.0, description: "a scene stops once every undecided claim of it would need more than this x max seeds (null: never)"}
+      ceiling_particle_steps: {type: number, exclusiveMinimum: 0, maximum: 1.0e+15, description: "particle-steps of the whole build (calibration, deposits, wall runs) that no round may exceed"}
   fidelity_level:
     type: object
     additionalProperties: false
@@ -48,7 +66,7 @@ $defs:
       history_points: {type: integer, minimum: 2, maximum: 100000}
       max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
       sync_every_particle_steps: {type: number, minimum: 1000, maximum: 10000000000000, description: "particle-steps"}
-      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}, description: "deposit seeds of every wall scene at this level (default: dem.seeds)"}
+      seeds: {$ref: "#/$defs/wall_seeds", description: "deposit seeds of every wall scene at this level (default: dem.seeds)"}
       deposit_cut: {type: boolean, default: false, description: "cut the narrower fills of a seed from its widest deposit of the same particles"}
       biaxial:
         type: object
@@ -160,7 +178,7 @@ properties:
             properties:
               paper: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "fraction of H"}
               plateau: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "fraction of H"}
-      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0, maximum: 20000000}}
+      seeds: {$ref: "#/$defs/wall_seeds"}
       scenes:
         type: object
         propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}

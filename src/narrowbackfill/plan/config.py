@@ -152,6 +152,7 @@ def _check_dem(config: dict, schema: dict) -> None:
                 f"{mu_deposit!r}: shear springs carry force once the deposition has friction; allowed "
                 "'zero' only with mu_deposit 0, else 'configured'"
             )
+    _check_seed_designs(dem, levels)
     hold = levels[fidelity_name]["biaxial"].get("peak_hold_strain") or 0.0
     if calibration["basis"] == "residual" and hold > 0:
         raise ConfigError(
@@ -171,6 +172,25 @@ def _check_dem(config: dict, schema: dict) -> None:
             _check_scale(spec.validate_deposit(deposit), plan.fidelities[level], dem, scene.get("phi"))
         except spec.SpecError as error:
             raise ConfigError(f"{key} (b = {scene['b']!r} m) at fidelity {level!r}: {error}") from None
+
+
+def _check_seed_designs(dem: dict, levels: dict) -> None:
+    """Seeds on demand: a design that can decide (2 <= min <= max), and no fill cut from a wider
+    deposit (which deposit a cut comes from would then depend on the rounds' verdicts)."""
+    for name, level in levels.items():
+        key = f"dem.fidelities.{name}.seeds" if level.get("seeds") else "dem.seeds"
+        seeds = level.get("seeds") or dem["seeds"]
+        if not isinstance(seeds, dict):
+            continue
+        try:
+            scenes.seed_design(dem, level)
+        except ValueError as error:
+            raise ConfigError(f"{key}: {str(error).removeprefix('seeds: ')}") from None
+        if level.get("deposit_cut"):
+            raise ConfigError(
+                f"{key} = {seeds!r} with dem.fidelities.{name}.deposit_cut = true: seeds on demand deposit "
+                "every width on its own; allowed a fixed list of seeds, or deposit_cut: false"
+            )
 
 
 # Extremes of the model (issue 7), refused before any job. MAX_PARTICLES: the estimated disc

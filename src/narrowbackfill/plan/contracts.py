@@ -24,6 +24,8 @@ SCENE_ANGLES = "results/dem/{fidelity}/scene_angles.csv"
 SUMMARY = "results/dem/{fidelity}/summary.csv"
 ENSEMBLE = "results/dem/{fidelity}/ensemble.csv"
 RUN_TABLE = "results/dem/{fidelity}/runs.csv"
+# Seeds on demand: what round {round} (0 first) of the seeds decided, per scene (runs.sequential).
+SEED_ROUND = "results/dem/{fidelity}/rounds/round{round}.json"
 ENSEMBLE_PROFILES = "results/dem/{fidelity}/ensemble_profiles.csv"
 CALIBRATION_BY_PRESSURE = "results/calibration/{fidelity}/phi_by_pressure.csv"
 # The analytical results.
@@ -60,6 +62,7 @@ BENCHMARKS = {
     "dem_translate": "results/benchmarks/dem_translate/{fidelity}_{scene}_seed{seed}_{stop}.tsv",
     "dem_summary": "results/benchmarks/dem_summary/{fidelity}.tsv",
     "dem_ensemble": "results/benchmarks/dem_ensemble/{fidelity}.tsv",
+    "seed_round": "results/benchmarks/seed_round/{fidelity}_round{round}.tsv",
     "slip": "results/benchmarks/slip/{fidelity}_{scene}_seed{seed}_{stop}.tsv",
     "figure": "results/benchmarks/figure/{figure}.tsv",
     "report": "results/benchmarks/report.tsv",

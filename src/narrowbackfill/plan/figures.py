@@ -1,7 +1,8 @@
 """The figure registry: one entry per figure of the report (showyourwork's figure tree is the model).
 
 Each entry names its notebook, the files it reads, the parameters it is drawn with, its title and
-caption (Jinja templates the report renders with the configuration, the case and the seeds) and
+caption (Jinja templates the report renders with the configuration, the case, the seeds and their
+count) and
 the user-supplied measured points it takes (config/measured/NAME.csv), if any. The workflow
 (narrowbackfill.plan.jobs.Plan) resolves an entry's inputs into paths and its parameters into values;
 the report, its scene table and the tests read the registry too, so adding a figure touches its
@@ -85,7 +86,7 @@ class Figure:
     notebook: str
     #: "Figure N. What it shows"; the report's figure index and the scene table use "Figure N".
     title: str
-    #: A Jinja template over config, case, study, seeds and measured_note, written over several
+    #: A Jinja template over config, case, study, seeds, seed_count and measured_note, over several
     #: lines and rendered as one (caption_template).
     caption: str
     inputs: dict = field(default_factory=dict)
@@ -136,7 +137,7 @@ FIELD_CAPTION = """
     endif %}){{ ", " if not loop.last }}{% endfor %}. Panels: the first seed ({{ seeds[0] }}) of
     each scene. The last panel: the seed ensemble of every scene of the figure at this stop (mean
     over the seeds with a surface or a band, one standard error of that mean; the label k/n: how
-    many of the n = {{ seeds | length }} seeds showed one), against AGAINST.
+    many of the n = {{ seed_count }} seeds showed one), against AGAINST.
     """
 
 
@@ -219,7 +220,7 @@ STATIC = {
         Scene {{ config.dem.figures.profile_scene }} (b = {{
         config.dem.scenes[config.dem.figures.profile_scene].b }} m) at fidelity "{{ config.fidelity
         }}": the DEM stress on the retaining wall after relaxation, at the paper's stop and at the
-        plateau stop, as the mean over n = {{ seeds | length }} seeds (deposits) with a band of one
+        plateau stop, as the mean over n = {{ seed_count }} seeds (deposits) with a band of one
         standard error of that mean, neighbouring measurement zones merged until each holds at least
         10 contacts on average (a zone of H / {{ config.dem.loading.zones }} holds two or three at
         the default radii, and its stress is the noise of a force chain or two); the arching
@@ -323,8 +324,8 @@ STATIC = {
         From at rest to the active state at fidelity "{{ config.fidelity }}", the first seed ({{
         seeds[0] }}) of every scene (dashed: the run that stops at {{ config.dem.loading.stops.paper
         * 100 }} % of H; solid: the run to {{ config.dem.loading.stops.plateau * 100 }} % of H);
-        circles: the force after the wall stopped and the fill relaxed, for each of the n = {{ seeds
-        | length }} seeds. Scenes: {% for name, scene in config.dem.scenes.items() %}{{ name }} (b =
+        circles: the force after the wall stopped and the fill relaxed, for each of the n = {{ seed_count
+        }} seeds. Scenes: {% for name, scene in config.dem.scenes.items() %}{{ name }} (b =
         {{ scene.b }} m, {% if scene.phi is defined %}phi = {{ scene.phi }} deg{% else %}mu_s = {{
         scene.mu_s }}{% endif %}){{ ", " if not loop.last }}{% endfor %}. Beyond the paper.
         """,
@@ -336,8 +337,8 @@ STATIC = {
         title="Figure S2. DEM wall stress for every width against the presented approach and Coulomb",
         caption="""
         Relaxed DEM stress on the retaining wall at fidelity "{{ config.fidelity }}" (circles:
-        paper's stop; squares: plateau stop) for the scenes of Figure 5, the mean over n = {{ seeds
-        | length }} seeds with bars of one standard error of that mean, over merged zones of at
+        paper's stop; squares: plateau stop) for the scenes of Figure 5, the mean over n = {{ seed_count
+        }} seeds with bars of one standard error of that mean, over merged zones of at
         least 10 contacts on average (as Figure 4), with the presented approach and Coulomb at the
         measured unit weight (seed mean), the scene's calibrated phi and the wall friction angle
         mobilised in the DEM (seed mean, capped at phi). Beyond the paper.

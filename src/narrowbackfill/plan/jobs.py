@@ -11,6 +11,7 @@ common.smk.
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 from narrowbackfill.plan import contracts, figures, resources, scenes
@@ -52,11 +53,41 @@ class Plan:
         self.calibration_seeds = scenes.calibration_seeds(self.calibration, self.fidelities[self.fidelity])
         self.figure_registry = figures.registry(self.analytic["cases"])
         self.report_figures = figures.report_figures(self.analytic["cases"])
+        selected = self.fidelities[self.fidelity]
+        #: Seeds on demand (runs.sequential.Design) at the selected fidelity, or None: a fixed list.
+        self.seed_design = scenes.seed_design(self.dem, selected)
+        self.seed_ceiling = scenes.seed_ceiling(self.dem, selected)
+        #: Seeds per main scene the rounds have settled on so far (with_seed_counts); None: the
+        #: fixed list, or the first round's 1..min.
+        self.seed_counts = None
+        self.seed_rounds = 0
+
+    def with_seed_counts(self, counts: dict, rounds: int = 0) -> Plan:
+        """The plan with each main scene at seeds 1..counts[scene] at the selected fidelity: the
+        runs the rounds of seeds on demand have granted after ``rounds`` rounds (common.smk reads
+        them off the checkpoints)."""
+        if self.seed_design is None:
+            raise ValueError("with_seed_counts: the config gives a fixed list of seeds, not seeds on demand")
+        unknown = sorted(set(counts) - set(self.dem["scenes"]))
+        if unknown:
+            raise ValueError(f"with_seed_counts: {unknown[0]!r} is not a scene of dem.scenes")
+        planned = copy.copy(self)
+        planned.seed_rounds = int(rounds)
+        first = self.seed_design.min_seeds
+        planned.seed_counts = {scene: int(counts.get(scene, first)) for scene in self.dem["scenes"]}
+        return planned
+
+    def first_seed_counts(self) -> dict:
+        """Seeds per main scene in the first round of seeds on demand (min of the design)."""
+        return dict.fromkeys(self.dem["scenes"], self.seed_design.min_seeds)
 
     def scene_seeds(self, scene: str, fidelity: str | None = None) -> list[int]:
-        """The deposit seeds a scene runs at: its own seed (the study's scenes), else the fidelity's."""
+        """The deposit seeds a scene runs at: its own seed (the study's scenes), the seeds the rounds
+        granted (seeds on demand), else the fidelity's."""
         if "seed" in self.scenes[scene]:
             return [self.scenes[scene]["seed"]]
+        if self.seed_counts is not None and scene in self.seed_counts and (fidelity or self.fidelity) == self.fidelity:
+            return list(range(1, self.seed_counts[scene] + 1))
         return scenes.wall_seeds(self.dem, self.fidelities[fidelity or self.fidelity])
 
     def scene_run(self, scene: str, seed: int, stop: str, fidelity: str | None = None) -> str:
@@ -262,6 +293,50 @@ class Plan:
             "code": ["src/narrowbackfill/runs/ensemble.py", *self.sources.run_records],
         }
 
+    def seed_round_inputs(self, fidelity: str) -> dict:
+        """What a round of seeds on demand judges and counts: every wall run and deposit the
+        rounds so far granted, the calibration's records (the build's particle-steps), the scenes'
+        angles and the margins."""
+        return {
+            "metas": self.run_files("meta.json", fidelity),
+            "slips": self.run_files("slip.json", fidelity),
+            "samples": [f"{self.deposit_folder(fidelity, deposit)}/sample.json" for deposit in self.main_deposits()],
+            "biaxial_metas": [f"{self.biaxial_test_folder(fidelity, test)}/meta.json" for test in self.biaxial_tests()],
+            "biaxial_samples": [
+                f"{self.biaxial_sample_folder(fidelity, sample)}/sample.json" for sample in self.biaxial_samples()
+            ],
+            "angles": contracts.SCENE_ANGLES.format(fidelity=fidelity),
+            "paper": "config/paper.yaml",
+            "code": [
+                "src/narrowbackfill/runs/sequential.py",
+                "src/narrowbackfill/runs/decision.py",
+                "src/narrowbackfill/reporting/paper_checks.py",
+                *self.sources.run_records,
+            ],
+        }
+
+    def seed_round_parameters(self) -> dict:
+        """The design, the ceiling, the runs in the inputs' order, the deposits and each scene's."""
+        design = self.seed_design
+        return canonical(
+            {
+                "design": {
+                    "min_seeds": design.min_seeds,
+                    "max_seeds": design.max_seeds,
+                    "round_seeds": design.round_seeds,
+                    "alpha": design.alpha,
+                    "futility": design.futility,
+                },
+                "ceiling_particle_steps": self.seed_ceiling,
+                "runs": self.dem_runs(),
+                "deposits": self.main_deposits(),
+                "deposit_of": {scene: f"b{self.scenes[scene]['b']:g}" for scene in self.dem["scenes"]},
+                # the order in which a ceiling grants seeds: the config's
+                "scenes": list(self.config["dem"]["scenes"]),
+                "width_scenes": self.dem["figures"]["width_scenes"],
+            }
+        )
+
     def dem_scene_outputs(self) -> list[str]:
         """meta.json and slip.json of every run, and the ensemble table: the DEM part of the
         default target."""
@@ -430,6 +505,17 @@ class Plan:
             "figure_registry": "src/narrowbackfill/plan/figures.py",
             "template": "report/template.html.j2",
             **self.study_report_inputs(),
+            **self.seed_round_report_inputs(),
+        }
+
+    def seed_round_report_inputs(self) -> dict:
+        """The rounds of seeds on demand that ran (with_seed_counts' rounds), when there are any."""
+        if not self.seed_rounds:
+            return {}
+        return {
+            "seed_rounds": [
+                contracts.SEED_ROUND.format(fidelity=self.fidelity, round=index) for index in range(self.seed_rounds)
+            ]
         }
 
     def study_report_inputs(self) -> dict:
@@ -463,6 +549,7 @@ class Plan:
             ],
             bench("dem_summary", fidelity=fidelity),
             bench("dem_ensemble", fidelity=fidelity),
+            *[bench("seed_round", fidelity=fidelity, round=index) for index in range(self.seed_rounds)],
             *[bench("slip", fidelity=fidelity, scene=scene, seed=seed, stop=stop) for scene, seed, stop in runs],
             *[bench("calibration_sample", fidelity=fidelity, sample=sample) for sample in self.biaxial_samples()],
             *[bench("calibration_biaxial", fidelity=fidelity, test=test) for test in self.biaxial_tests()],

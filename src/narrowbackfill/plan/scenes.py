@@ -10,6 +10,7 @@ from __future__ import annotations
 from narrowbackfill.dem import analysis, biaxial
 from narrowbackfill.dem.spec import CUT_KEYS
 from narrowbackfill.plan.contracts import deposit_name
+from narrowbackfill.runs import sequential
 from narrowbackfill.theory import analytic
 
 #: Particle-steps between the DEM runs' sync points (workflow/yade/_scene.Checkpointer): about
@@ -165,8 +166,34 @@ def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | No
 
 
 def wall_seeds(dem: dict, fidelity: dict) -> list[int]:
-    """The deposit seeds of the wall scenes at a fidelity: its seeds, else dem.seeds."""
-    return list(fidelity.get("seeds") or dem["seeds"])
+    """The deposit seeds of the wall scenes at a fidelity: its seeds, else dem.seeds; with seeds on
+    demand (a mapping), the first round's, 1..min."""
+    seeds = fidelity.get("seeds") or dem["seeds"]
+    if isinstance(seeds, dict):
+        return list(range(1, int(seeds["min"]) + 1))
+    return list(seeds)
+
+
+def seed_design(dem: dict, fidelity: dict) -> sequential.Design | None:
+    """The sequential design of seeds on demand at a fidelity (its seeds, else dem.seeds, given as
+    {min, max, round, alpha, futility}), or None: a fixed list of seeds."""
+    seeds = fidelity.get("seeds") or dem["seeds"]
+    if not isinstance(seeds, dict):
+        return None
+    return sequential.Design(
+        min_seeds=int(seeds["min"]),
+        max_seeds=int(seeds["max"]),
+        round_seeds=int(seeds.get("round", 1)),
+        alpha=float(seeds.get("alpha", 0.05)),
+        futility=seeds.get("futility", 2.0),
+    )
+
+
+def seed_ceiling(dem: dict, fidelity: dict) -> float | None:
+    """The particle-steps no round of seeds on demand may take the build beyond (None: none)."""
+    seeds = fidelity.get("seeds") or dem["seeds"]
+    ceiling = seeds.get("ceiling_particle_steps") if isinstance(seeds, dict) else None
+    return None if ceiling is None else float(ceiling)
 
 
 def calibration_seeds(calibration: dict, fidelity: dict) -> list[int]:

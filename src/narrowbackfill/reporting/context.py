@@ -28,9 +28,11 @@ def measured_note(measured: str | None, directory: Path = MEASURED_DIR) -> str:
     )
 
 
-def figure_entries(pngs, csvs, config: dict, registry: Mapping, seeds) -> list[dict]:
+def figure_entries(pngs, csvs, config: dict, registry: Mapping, seeds, seed_count: str | None = None) -> list[dict]:
     """One entry per figure (name, title, caption rendered with its case, the image and its data as
-    data URIs, the layout warning the figure carries), in the order of pngs."""
+    data URIs, the layout warning the figure carries), in the order of pngs. seed_count: the seeds
+    per scene as the captions say it ("3", or "2-4" where seeds on demand ran more on some scenes;
+    default the number of seeds)."""
     import jinja2
 
     from narrowbackfill.reporting import report_parts
@@ -46,6 +48,7 @@ def figure_entries(pngs, csvs, config: dict, registry: Mapping, seeds) -> list[d
             "study": config["analytic"]["study"],
             "measured_note": measured_note(entry.measured),
             "seeds": seeds,
+            "seed_count": seed_count or str(len(seeds)),
         }
         entries.append(
             {
@@ -108,10 +111,12 @@ def build_context(inputs: Mapping, config: dict) -> dict:
         paper = yaml.safe_load(stream)
     seeds = wall_seeds(config["dem"], config["dem"]["fidelities"][config["fidelity"]])
     registry = figure_registry(config["analytic"]["cases"])
-    figures = figure_entries(inputs["figures"], inputs["figure_data"], config, registry, seeds)
+    ensemble = pd.read_csv(inputs["ensemble"])
+    figures = figure_entries(
+        inputs["figures"], inputs["figure_data"], config, registry, seeds, report_parts.seed_count(ensemble)
+    )
     checks = pd.read_csv(inputs["checks"])
     dem_runs = pd.read_csv(inputs["dem_summary"])
-    ensemble = pd.read_csv(inputs["ensemble"])
     width_scenes = {scene: config["dem"]["scenes"][scene]["b"] for scene in config["dem"]["figures"]["width_scenes"]}
     table2 = report_parts.table2_frame(
         pd.read_csv(inputs["table2"]), paper["table2"], ensemble, width_scenes, config["fidelity"]
@@ -152,6 +157,7 @@ def build_context(inputs: Mapping, config: dict) -> dict:
         "commit": report_parts.git_commit(),
         "environment": report_parts.environment_summary(),
         "study": study_section(inputs, config),
+        "seed_rounds": report_parts.seed_round_tables(read_json_files(inputs.get("seed_rounds", []))),
         "dem_cost": dem_cost,
         "cost_target_ratio": COST_TARGET_RATIO,
         "cost_floor": cost_floor(list(samples.values()), dem_cost),
@@ -159,7 +165,9 @@ def build_context(inputs: Mapping, config: dict) -> dict:
         "build": build_clock(runtimes, YADE_RULES),
         "calibration": calibration_table,
         "samples": report_parts.sample_rows(samples),
-        "scene_table": report_parts.scene_rows(config, angles),
+        "scene_table": report_parts.scene_rows(
+            config, angles, {scene: sorted(set(group["seed"])) for scene, group in dem_runs.groupby("scene")}
+        ),
         "differences": report_parts.differences_from_paper(
             config, paper["dem_model"], angles, dem_runs, calibration_table
         ),

@@ -340,6 +340,21 @@ def method_checks(runs, scene_phi: dict, scene_phi_se: dict, scenes, stop: str, 
     return rows
 
 
+def scene_check_rows(runs, scene_phi: dict, scene_phi_se: dict, width_scenes, stops, margins: dict) -> dict:
+    """scene -> the check rows about that scene alone (its slip angle at each stop, the two methods
+    against it at each method stop): what a round of seeds on demand decides on (runs.sequential).
+    The rows over several scenes (every width at once, trends, conclusions) stay the report's."""
+    rows = slip_checks(runs, scene_phi, width_scenes, margins["theta_deg"], margins["theta_width_change_deg"])
+    for stop in stops:
+        rows += method_checks(runs, scene_phi, scene_phi_se, width_scenes, stop, margins)
+    scenes = set(runs["scene"])
+    grouped: dict = {}
+    for row in rows:
+        if row["scene"] in scenes:  # not "every width", nor "" (over several scenes)
+            grouped.setdefault(row["scene"], []).append(row)
+    return grouped
+
+
 def every_width_row(values, names, phi_terms: dict, claim, margin, label, quantity, stop, source, tag) -> dict:
     """One claim at every width at once (an intersection-union test over the scene model's per-scene
     decisions): agrees if every width agrees, differs if some width differs, else undecided. The

@@ -402,9 +402,10 @@ def fill_friction_row(
     }
 
 
-def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
+def scene_rows(config: dict, angles: pd.DataFrame, seeds_run: dict | None = None) -> pd.DataFrame:
     """The wall scenes: width, what they declare, the mu_s they run at, the friction angle
-    that mu_s has by the calibration (with its standard error) and the figures (from the figure
+    that mu_s has by the calibration (with its standard error), the seeds they ran (seeds_run:
+    scene -> seeds, from the runs; default the configured list) and the figures (from the figure
     registry) and tables that show them."""
     from narrowbackfill.plan import figures, scenes
 
@@ -430,7 +431,10 @@ def scene_rows(config: dict, angles: pd.DataFrame) -> pd.DataFrame:
                 "phi_source": row.phi_source,
                 "seeds": ", ".join(
                     str(seed)
-                    for seed in ([scene["seed"]] if "seed" in scene else scenes.wall_seeds(config["dem"], fidelity))
+                    for seed in (
+                        (seeds_run or {}).get(row.scene)
+                        or ([scene["seed"]] if "seed" in scene else scenes.wall_seeds(config["dem"], fidelity))
+                    )
                 ),
                 "shown_in": ", ".join(name for name, members in shown_in.items() if row.scene in members),
             }
@@ -516,3 +520,51 @@ def claim_sentences(checks: pd.DataFrame) -> list[dict]:
         sentence = "; ".join(parts)
         out.append({"claim": claim, "sentence": sentence[0].upper() + sentence[1:] + "." + CLAIM_CAVEATS.get(tag, "")})
     return out
+
+
+def seed_count(ensemble: pd.DataFrame) -> str:
+    """The seeds per scene as a caption says it: "3", or "2-4" where scenes ran different numbers
+    (seeds on demand)."""
+    counts = ensemble["n_seeds"].astype(int)
+    low, high = int(counts.min()), int(counts.max())
+    return f"{low}" if low == high else f"{low}-{high}"
+
+
+def seed_round_tables(rounds: list[dict]) -> dict | None:
+    """What the rounds of seeds on demand did (their round*.json, in order): per round the
+    particle-steps spent before it, granted by it and the scenes it sent on; per scene (the last
+    round) the seeds run, the verdicts of its claims, why it stopped and the seeds a decision would
+    need. None without rounds (a fixed list of seeds)."""
+    if not rounds:
+        return None
+    per_round = [
+        {
+            "round": entry["round"],
+            "spent_particle_steps": entry["spent_particle_steps"],
+            "granted_particle_steps": entry["granted_particle_steps"],
+            "continued": [scene for scene, plan in entry["scenes"].items() if not plan["stop"]],
+        }
+        for entry in rounds
+    ]
+    last = rounds[-1]
+    scenes = []
+    for scene, plan in last["scenes"].items():
+        verdicts = list(plan["verdicts"].values())
+        scenes.append(
+            {
+                "scene": scene,
+                "seeds": plan["seeds"],
+                "agrees": verdicts.count("agrees"),
+                "differs": verdicts.count("differs"),
+                "undecided": verdicts.count("undecided"),
+                "undecided_claims": [claim for claim, verdict in plan["verdicts"].items() if verdict == "undecided"],
+                "reason": plan["reason"] or "",
+                "seeds_needed": plan["seeds_needed"],
+            }
+        )
+    return {
+        "design": last["design"],
+        "ceiling_particle_steps": last["ceiling_particle_steps"],
+        "rounds": per_round,
+        "scenes": scenes,
+    }

@@ -140,17 +140,20 @@ def seeds_needed(
     direction: str = "equal",
     seeds: int = 1,
     groups: int = 1,
+    agree_confidence: float = AGREE_CONFIDENCE,
+    differ_confidence: float = DIFFER_CONFIDENCE,
 ) -> float:
     """Smallest seeds per scene (>= the current ``seeds``) at which this estimate, with its
     standard error scaled by sqrt(seeds / n) and ``groups`` more degrees of freedom per added
-    seed, would be decided; inf when none up to MAX_SEEDS would (the estimate sits at the margin's
-    edge), nan without a scatter (one seed)."""
+    seed, would be decided (by default at the fixed rule's intervals); inf when none up to MAX_SEEDS
+    would (the estimate sits at the margin's edge), nan without a scatter (one seed)."""
     if not (math.isfinite(estimate) and math.isfinite(se) and dof > 0 and seeds):
         return math.nan
     for n in range(max(int(seeds), 2), MAX_SEEDS + 1):
         scaled = se * math.sqrt(seeds / n)
         more = dof + groups * (n - seeds)
-        if judged(estimate, scaled, more, claim, margin, direction)[0] != "undecided":
+        verdict = judged(estimate, scaled, more, claim, margin, direction, agree_confidence, differ_confidence)[0]
+        if verdict != "undecided":
             return float(n)
     return math.inf
 

@@ -127,3 +127,23 @@ def yade_throughput(wall_runs: list[dict], biaxial_tests: list[dict]) -> float |
     rates += [test["timing"]["particle_steps_per_s"] for test in biaxial_tests]
     rates = [rate for rate in rates if rate]
     return float(statistics.median(rates)) if rates else None
+
+
+def seed_costs(runs, wall_runs: list[dict], deposit_of: dict, samples: dict) -> tuple[dict, dict]:
+    """What one more seed would cost, from the seeds run (particle-steps): per deposit width key
+    the mean of its deposits, per scene the mean over its seeds of the wall runs of one seed (both
+    stops). runs: (scene, seed, stop) of each wall run, wall_runs: their meta.json, in that order;
+    deposit_of: scene -> width key; samples: (width key, seed) -> the deposit's sample.json."""
+    per_seed: dict = {}
+    for (scene, seed, _stop), meta in zip(runs, wall_runs):
+        per_seed.setdefault(scene, {}).setdefault(int(seed), 0.0)
+        per_seed[scene][int(seed)] += run_particle_steps(meta)
+    run_cost = {scene: sum(seeds.values()) / len(seeds) for scene, seeds in per_seed.items()}
+    per_width: dict = {}
+    for (width, _seed), sample in samples.items():
+        per_width.setdefault(width, []).append(deposit_particle_steps(sample))
+    deposit_cost = {width: sum(costs) / len(costs) for width, costs in per_width.items()}
+    missing = sorted(set(deposit_of.values()) - set(deposit_cost))
+    if missing:
+        raise ValueError(f"no deposit of width {missing[0]!r} has run: its cost cannot be projected")
+    return deposit_cost, run_cost

@@ -27,14 +27,23 @@ scene runs another seed while any of its claims, at either stop, is undecided (`
 at one row of the report's checks at the design's level: each claim keeps its own union bound,
 since every look it is judged at is a look of the design). More seeds are granted in the config's
 scene order while the projected particle-steps stay inside the build's ceiling; a deposit that
-several scenes share (one width, one seed) is counted, and run, once. Not built yet: the
-Snakemake checkpoint that runs the rounds (issue 29).
+several scenes share (one width, one seed) is counted, and run, once. A scene also stops when
+every claim still undecided is out of reach: at the observed estimate and scatter it would need
+more than max_seeds to be decided at the design's level (``seeds_needed``). Stopping for that
+(futility) can only withhold a verdict, never give one, so the error rates above still hold; it
+keeps a scene whose claim sits at its margin's edge from running to the maximum for nothing.
+``futility`` sets how far out of reach: more than futility x max_seeds (1,000 synthetic sequences,
+seeds 3-10, sigma = margin: at a true difference at the margin the mean seeds fall from 9.8 without
+it to 3.9 at futility 2 and 3.3 at 1, false agrees 2.6, 2.4 and 2.1 %; a claim that holds exactly,
+sigma = margin / 2, agrees in 99, 97 and 82 % of the sequences: 2 is the default). The
+workflow runs each round as a Snakemake checkpoint (workflow/rules/dem.smk, ``seed_round``).
 
 Pure functions, numpy and scipy only (through runs.decision). Units are the quantity's own.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -53,6 +62,7 @@ class Design:
     round_seeds: int = 1
     alpha: float = 0.05
     spend_alpha: bool = True
+    futility: float | None = 2.0
 
     def __post_init__(self):
         if not 2 <= self.min_seeds <= self.max_seeds:
@@ -71,6 +81,14 @@ class Design:
         counts = list(range(self.min_seeds, self.max_seeds, self.round_seeds))
         return [*counts, self.max_seeds]
 
+    def out_of_reach(self, seeds_needed: float) -> bool:
+        """Whether a claim needing this many seeds (at the observed estimate and scatter) is not
+        worth running on for: more than ``futility`` x max_seeds (None: never; nan: unknown, so
+        no)."""
+        if self.futility is None or math.isnan(seeds_needed):
+            return False
+        return seeds_needed > self.futility * self.max_seeds
+
     @property
     def confidences(self) -> tuple[float, float]:
         """(agreement, difference) interval confidence at every look: 1 - 2 alpha / K, 1 - alpha / K
@@ -82,9 +100,10 @@ class Design:
 def judge(values: Sequence[float], claim: float, margin: float, design: Design, direction: str = "equal") -> dict:
     """The look at the seeds run so far (``values`` in seed order, one per seed; a non-finite value
     counts as a seed that measured nothing). Returns the verdict at the design's per-look level,
-    the seeds judged, the seed mean and the two intervals, and what to do next: ``stop`` with
-    ``reason`` 'decided' or 'maximum', or not stopped with ``next_seeds`` (the seeds the next
-    round brings the scene to)."""
+    the seeds judged, the seed mean and the two intervals, the seeds a decision would need at the
+    design's level, and what to do next: ``stop`` with ``reason`` 'decided', 'maximum' or 'out of
+    reach' (more than max_seeds would be needed), or not stopped with ``next_seeds`` (the seeds the
+    next round brings the scene to)."""
     seeds = len(values)
     if seeds not in design.looks:
         raise ValueError(f"{seeds} seeds is not a look of the design (looks at {design.looks} seeds)")
@@ -95,15 +114,33 @@ def judge(values: Sequence[float], claim: float, margin: float, design: Design, 
     )
     decided = verdict != "undecided"
     last = seeds == design.max_seeds
-    following = design.looks[design.looks.index(seeds) + 1] if not (decided or last) else None
+    needed = math.nan
+    if not decided:
+        needed = seeds_needed(
+            {
+                "reproduced": estimate,
+                "se": se,
+                "dof": dof,
+                "published": claim,
+                "margin": margin,
+                "direction": direction,
+                "n": dof + 1,
+            },
+            design,
+        )
+    futile = design.out_of_reach(needed) and not (decided or last)
+    stop = decided or last or futile
+    following = None if stop else design.looks[design.looks.index(seeds) + 1]
+    reason = "decided" if decided else "maximum" if last else "out of reach" if futile else None
     return {
         "verdict": verdict,
         "seeds": seeds,
         "estimate": estimate,
         "agree_interval": agree,
         "differ_interval": differ,
-        "stop": decided or last,
-        "reason": "decided" if decided else ("maximum" if last else None),
+        "stop": stop,
+        "reason": reason,
+        "seeds_needed": needed,
         "next_seeds": following,
     }
 
@@ -161,6 +198,26 @@ def rejudge(row: dict, design: Design) -> str:
     )[0]
 
 
+def seeds_needed(row: dict, design: Design) -> float:
+    """The seeds per scene at which a check row's estimate and scatter would be decided at the
+    design's per-look level (runs.decision.seeds_needed at its confidences; inf: none would, nan:
+    no scatter yet)."""
+    agree_confidence, differ_confidence = design.confidences
+    seeds = row.get("n")
+    return decision.seeds_needed(
+        float(row["reproduced"]),
+        float(row["se"]),
+        float(row["dof"]),
+        float(row["published"]),
+        float(row["margin"]),
+        row.get("direction") or "equal",
+        int(seeds) if seeds == seeds and seeds is not None else int(row["dof"]) + 1,
+        1,
+        agree_confidence,
+        differ_confidence,
+    )
+
+
 def plan_round(
     scene_rows: dict,
     seeds_run: dict,
@@ -178,8 +235,10 @@ def plan_round(
     steps of one deposit; run_cost: scene -> particle-steps of one seed's wall runs (both stops);
     spent: particle-steps the build has run; ceiling: the most it may run (None: no ceiling).
 
-    Returns scene -> {seeds, verdicts (row tag and stop -> verdict), undecided, stop, reason
-    ('decided', 'no claim', 'maximum', 'cost ceiling' or None), next_seeds (None when stopped), cost (particle-
+    Returns scene -> {seeds, verdicts (row tag and stop -> verdict), undecided, seeds_needed (the
+    most any undecided row would need at the design's level, ``seeds_needed``), claims_needed (each
+    undecided row's), stop, reason ('decided', 'no claim', 'out of reach', 'maximum', 'cost ceiling'
+    or None), next_seeds (None when stopped), cost (particle-
     steps granted)} and "_total" -> {spent, granted, ceiling}. A scene without a row (no claim on it)
     runs min_seeds only: nothing would decide it."""
     deposits_run = {(deposit_of[scene], seed) for scene, seeds in seeds_run.items() for seed in range(1, seeds + 1)}
@@ -190,13 +249,32 @@ def plan_round(
         rows = scene_rows.get(scene, [])
         verdicts = {f"{row['claim']}/{row['stop']}": rejudge(row, design) for row in rows}
         undecided = sum(verdict == "undecided" for verdict in verdicts.values())
-        plan = {"seeds": seeds, "verdicts": verdicts, "undecided": undecided, "next_seeds": None, "cost": 0.0}
+        claims_needed = {
+            f"{row['claim']}/{row['stop']}": seeds_needed(row, design)
+            for row in rows
+            if verdicts[f"{row['claim']}/{row['stop']}"] == "undecided"
+        }
+        needed = list(claims_needed.values())
+        # nan: no scatter yet (one seed with a value), so more seeds are the only way to know
+        in_reach = [value for value in needed if not design.out_of_reach(value)]
+        known = [value for value in needed if not math.isnan(value)]
+        plan = {
+            "seeds": seeds,
+            "verdicts": verdicts,
+            "undecided": undecided,
+            "seeds_needed": max(known, default=math.nan),
+            "claims_needed": claims_needed,
+            "next_seeds": None,
+            "cost": 0.0,
+        }
         if not rows:
             plan.update(stop=True, reason="no claim")
         elif not undecided:
             plan.update(stop=True, reason="decided")
         elif seeds == design.max_seeds:
             plan.update(stop=True, reason="maximum")
+        elif not in_reach:
+            plan.update(stop=True, reason="out of reach")
         else:
             following = design.looks[design.looks.index(seeds) + 1]
             new_deposits = {(deposit_of[scene], seed) for seed in range(seeds + 1, following + 1)} - deposits_run
