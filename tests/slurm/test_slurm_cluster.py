@@ -12,6 +12,10 @@ over the embedded one), its table and the scene angles, and the deposit, both wa
 both slip surfaces of the b = 1 m scene. Each SLURM job starts two Snakemake processes
 (about 8 s of CPU) on the 2 cores, so the whole smoke report (about 90 jobs) would take
 more than 10 minutes here; this cut takes about 2.
+
+The b = 1 m scene is the copies' only wall scene, with seeds on demand (2 to 3, no futility stop:
+at two seeds nothing is decided at the sequence's level), so the ensemble's DAG grows through
+two rounds of the seed_round checkpoint on the scheduler (issue 29).
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
@@ -53,6 +58,7 @@ SMOKE = ("--config", "fidelity=smoke")
 # servo of issue 14, mu_s = 1.5 peaks near 35 deg).
 OVERRIDE = {"calibration": {"mu_s": [0.0, 1.5, 3.0], "pressures": [20]}}
 SCENE = "fig4_b1"
+ADAPTIVE_SEEDS = {"min": 2, "max": 3, "futility": None}
 TARGETS = (
     "results/analytic/table2.csv",
     *[
@@ -64,6 +70,7 @@ TARGETS = (
     *[f"results/analytic/location/{parameter}.csv" for parameter in ("phi", "delta")],
     "results/figures/fig14.png",
     "results/dem/smoke/scene_angles.csv",
+    "results/dem/smoke/ensemble.csv",
     *[
         f"results/dem/smoke/scenes/{SCENE}/seed1/{stop}/{name}.json"
         for stop in ("paper", "plateau")
@@ -86,6 +93,14 @@ def project(directory: Path) -> Path:
     directory.mkdir(parents=True)
     copy_project(directory)
     (directory / "slurm_test.yaml").write_text(yaml.safe_dump(OVERRIDE))
+    # One wall scene with seeds on demand: a config merged over the embedded one cannot drop the
+    # other scenes, so the copy's own config says it.
+    path = directory / "config/config.yaml"
+    config = yaml.safe_load(path.read_text())
+    config["dem"]["scenes"] = {SCENE: config["dem"]["scenes"][SCENE]}
+    config["dem"]["figures"].update(width_scenes=[SCENE], phi_scenes=[SCENE])
+    config["dem"]["fidelities"]["smoke"].update(seeds=ADAPTIVE_SEEDS, deposit_cut=False)
+    path.write_text(yaml.safe_dump(config, sort_keys=False))
     return directory
 
 
@@ -296,14 +311,20 @@ def test_results_equal_a_local_run(slurm_build, local_build):
             "calibration/smoke/*.csv",
             "calibration/biaxial/smoke/*/curve.csv",
             "dem/smoke/*.csv",
+            "dem/smoke/rounds/*.json",
             "dem/smoke/scenes/*/*/*/*.csv",
             "figures/fig14.csv",
         )
         for path in local.glob(pattern)
     )
+    # summary.csv is compared without its timing columns below
+    exact = [relative for relative in exact if relative.name != "summary.csv"]
     assert len(exact) >= 10 + 1 + 2 + 1 + 4 + 1
     for relative in exact:
         assert (on_slurm / relative).read_bytes() == (local / relative).read_bytes(), relative
+    timing = ["translate_wall_clock_s", "particle_steps_per_s_moving"]
+    summaries = [pd.read_csv(folder / "dem/smoke/summary.csv").drop(columns=timing) for folder in (on_slurm, local)]
+    pd.testing.assert_frame_equal(*summaries)
     deposit = Path("dem/smoke/deposits") / contracts.deposit_name(1.0, 1)
     assert (
         read_json(on_slurm / deposit / "sample.json")["state_digest"]
@@ -318,6 +339,18 @@ def test_results_equal_a_local_run(slurm_build, local_build):
     for meta in sorted(local.glob("calibration/biaxial/smoke/*/meta.json")):
         relative = meta.relative_to(local)
         assert stable(read_json(on_slurm / relative)) == stable(read_json(meta)), relative
+
+
+def test_seeds_on_demand_grow_the_dag_through_the_scheduler(slurm_build):
+    planned = job_stats(slurm_build["log"])
+    rounds = [read_json(path) for path in sorted((slurm_build["dir"] / "results/dem/smoke/rounds").glob("*.json"))]
+    # round 0 at two seeds sent the scene on, round 1 at three ended it: both on SLURM
+    assert planned["seed_round"] == len(rounds) == 2
+    assert rounds[0]["next_seed_counts"] == {SCENE: 3} and not rounds[0]["done"]
+    assert rounds[1]["done"] and rounds[1]["scenes"][SCENE]["reason"] in {"decided", "maximum"}
+    assert planned["dem_deposit"] == 3 and planned["dem_translate"] == planned["slip"] == 6
+    runs = pd.read_csv(slurm_build["dir"] / "results/dem/smoke/runs.csv")
+    assert sorted(set(runs["seed"])) == [1, 2, 3]
 
 
 def test_stopping_ends_the_daemons_it_started_and_leaves_no_trace(slurm, slurm_build, local_build, slurm_timings):
