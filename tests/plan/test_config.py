@@ -117,6 +117,11 @@ def test_the_deposition_levers_change_the_deposit_spec_alone():
         ({"min": 1, "max": 4}, {}, r"dem.seeds.min = 1: allowed range \[2, 100\]"),
         ({"min": 2, "max": 4, "rounds": 2}, {}, "dem.seeds.rounds: unknown key"),
         ({"min": 2}, {}, "dem.seeds: 'max' is a required property"),
+        (
+            {"min": 2, "max": 4, "decide_on": ["E_h"]},
+            {},
+            r"dem.seeds.decide_on.0 = 'E_h': allowed values \['slip_angle'",
+        ),
         ({"min": 2, "max": 4}, {"deposit_cut": True}, "deposit_cut = true: seeds on demand deposit every width"),
     ],
 )

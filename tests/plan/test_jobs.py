@@ -277,6 +277,9 @@ def test_a_round_reads_every_granted_run_and_deposit_with_the_design():
     assert parameters["design"] == {"alpha": 0.05, "futility": 2.0, "max_seeds": 4, "min_seeds": 2, "round_seeds": 1}
     assert parameters["scenes"] == list(DEFAULT["dem"]["scenes"]) and parameters["deposit_of"]["b3_phi25"] == "b3"
     assert parameters["runs"] == granted.dem_runs() and parameters["ceiling_particle_steps"] == 2.0e10
+    assert parameters["decide_on"] is None
+    told = adaptive({"min": 3, "max": 6, "decide_on": ["slip_angle"]}).seed_round_parameters()
+    assert told["decide_on"] == ["slip_angle"] and told["ceiling_particle_steps"] is None
     assert plan().seed_design is None and plan().seed_ceiling is None
     # the report reads the rounds that ran; the fixed list has none
     after_two = adaptive().with_seed_counts({"b8_phi30": 3}, rounds=2)

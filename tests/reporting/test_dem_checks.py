@@ -176,3 +176,15 @@ def test_a_round_of_seeds_decides_on_the_rows_of_one_scene_each():
         "slip_angle/plateau",
     ]
     assert all(row["scene"] == "b3" for row in grouped["b3"])
+
+
+def test_a_round_can_be_told_which_claims_decide_it():
+    table = runs(widths=(2.0,))
+    only = paper_checks.scene_check_rows(
+        table, phi_of(table), {}, ["b2"], ["plateau"], MARGINS, claims=["method_two_walls_E_h"]
+    )
+    assert [f"{row['claim']}/{row['stop']}" for row in only["b2"]] == ["method_two_walls_E_h/plateau"]
+    # the config's allowed tags are these
+    schema = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    allowed = schema["$defs"]["wall_seeds"]["properties"]["decide_on"]["items"]["enum"]
+    assert tuple(allowed) == paper_checks.SCENE_CLAIMS

@@ -30,6 +30,7 @@ rows = scene_check_rows(
     params["width_scenes"],
     dem_checks["method_against_dem"]["stops"],
     dem_checks["margins"],
+    params["decide_on"],
 )
 
 deposit_of = params["deposit_of"]

@@ -57,6 +57,8 @@ class Plan:
         #: Seeds on demand (runs.sequential.Design) at the selected fidelity, or None: a fixed list.
         self.seed_design = scenes.seed_design(self.dem, selected)
         self.seed_ceiling = scenes.seed_ceiling(self.dem, selected)
+        #: The claims about a scene its rounds decide on (None: every one).
+        self.seed_claims = scenes.seed_claims(self.dem, selected)
         #: Seeds per main scene the rounds have settled on so far (with_seed_counts); None: the
         #: fixed list, or the first round's 1..min.
         self.seed_counts = None
@@ -328,6 +330,7 @@ class Plan:
                     "futility": design.futility,
                 },
                 "ceiling_particle_steps": self.seed_ceiling,
+                "decide_on": self.seed_claims,
                 "runs": self.dem_runs(),
                 "deposits": self.main_deposits(),
                 "deposit_of": {scene: f"b{self.scenes[scene]['b']:g}" for scene in self.dem["scenes"]},

@@ -189,6 +189,13 @@ def seed_design(dem: dict, fidelity: dict) -> sequential.Design | None:
     )
 
 
+def seed_claims(dem: dict, fidelity: dict) -> list[str] | None:
+    """The claim tags seeds on demand decide on (their decide_on), or None: every claim."""
+    seeds = fidelity.get("seeds") or dem["seeds"]
+    claims = seeds.get("decide_on") if isinstance(seeds, dict) else None
+    return None if claims is None else list(claims)
+
+
 def seed_ceiling(dem: dict, fidelity: dict) -> float | None:
     """The particle-steps no round of seeds on demand may take the build beyond (None: none)."""
     seeds = fidelity.get("seeds") or dem["seeds"]

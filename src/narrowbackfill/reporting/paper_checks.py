@@ -340,17 +340,25 @@ def method_checks(runs, scene_phi: dict, scene_phi_se: dict, scenes, stop: str, 
     return rows
 
 
-def scene_check_rows(runs, scene_phi: dict, scene_phi_se: dict, width_scenes, stops, margins: dict) -> dict:
+#: The claim tags of the rows about one scene: what seeds on demand may be told to decide on.
+SCENE_CLAIMS = ("slip_angle", "method_E_h", "method_h0", "method_two_walls_E_h", "method_two_walls_h0")
+
+
+def scene_check_rows(
+    runs, scene_phi: dict, scene_phi_se: dict, width_scenes, stops, margins: dict, claims=None
+) -> dict:
     """scene -> the check rows about that scene alone (its slip angle at each stop, the two methods
-    against it at each method stop): what a round of seeds on demand decides on (runs.sequential).
-    The rows over several scenes (every width at once, trends, conclusions) stay the report's."""
+    against it at each method stop), only those of ``claims`` (tags of SCENE_CLAIMS; None: all):
+    what a round of seeds on demand decides on (runs.sequential). The rows over several scenes
+    (every width at once, trends, conclusions) stay the report's."""
     rows = slip_checks(runs, scene_phi, width_scenes, margins["theta_deg"], margins["theta_width_change_deg"])
     for stop in stops:
         rows += method_checks(runs, scene_phi, scene_phi_se, width_scenes, stop, margins)
     scenes = set(runs["scene"])
     grouped: dict = {}
     for row in rows:
-        if row["scene"] in scenes:  # not "every width", nor "" (over several scenes)
+        # not "every width", nor "" (over several scenes)
+        if row["scene"] in scenes and (claims is None or row["claim"] in claims):
             grouped.setdefault(row["scene"], []).append(row)
     return grouped
 
