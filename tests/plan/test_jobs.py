@@ -275,7 +275,7 @@ def test_a_round_reads_every_granted_run_and_deposit_with_the_design():
     assert inputs["samples"][granted.main_deposits().index("b8_seed3")].endswith("deposits/b8_seed3/sample.json")
     parameters = granted.seed_round_parameters()
     assert parameters["design"] == {"alpha": 0.05, "futility": 2.0, "max_seeds": 4, "min_seeds": 2, "round_seeds": 1}
-    assert parameters["scenes"] == list(DEFAULT["dem"]["scenes"]) and parameters["deposit_of"]["b3_phi25"] == "b3"
+    assert parameters["scenes"] == list(DEFAULT["dem"]["scenes"]) and parameters["deposit_of"]["b3_phi25"] == 3.0
     assert parameters["runs"] == granted.dem_runs() and parameters["ceiling_particle_steps"] == 2.0e10
     assert parameters["decide_on"] is None
     told = adaptive({"min": 3, "max": 6, "decide_on": ["slip_angle"]}).seed_round_parameters()

@@ -7,6 +7,7 @@ import json
 import pandas as pd
 import yaml
 
+from narrowbackfill.plan.contracts import parse_deposit_name
 from narrowbackfill.reporting.paper_checks import scene_check_rows
 from narrowbackfill.runs import dem_cost, records, sequential
 from narrowbackfill.runs.ensemble import run_table
@@ -34,18 +35,17 @@ rows = scene_check_rows(
 )
 
 deposit_of = params["deposit_of"]
-samples = {}
-for name, path in zip(params["deposits"], snakemake.input.samples):
-    width, seed = name.rsplit("_seed", 1)
-    samples[(width, int(seed))] = records.read_json(path)
+samples = {
+    parse_deposit_name(name): records.read_json(path) for name, path in zip(params["deposits"], snakemake.input.samples)
+}
 deposit_cost, run_cost = dem_cost.seed_costs(runs, metas, deposit_of, samples)
-calibration = [records.read_json(path) for path in snakemake.input.biaxial_metas]
-compressed = [records.read_json(path) for path in snakemake.input.biaxial_samples]
-spent = (
-    sum(map(dem_cost.run_particle_steps, metas + calibration))
-    + sum(map(dem_cost.deposit_particle_steps, samples.values()))
-    + sum(map(dem_cost.sample_particle_steps, compressed))
+stages = dem_cost.cost_rows(
+    list(samples.values()),
+    metas,
+    [records.read_json(path) for path in snakemake.input.biaxial_metas],
+    [records.read_json(path) for path in snakemake.input.biaxial_samples],
 )
+spent = float(stages.set_index("stage").loc["total", "particle_steps"])
 
 seeds_run = {scene: max(seed for name, seed, _ in runs if name == scene) for scene in params["scenes"]}
 plans = sequential.plan_round(

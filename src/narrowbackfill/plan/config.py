@@ -179,7 +179,7 @@ def _check_seed_designs(dem: dict, levels: dict) -> None:
     deposit (which deposit a cut comes from would then depend on the rounds' verdicts)."""
     for name, level in levels.items():
         key = f"dem.fidelities.{name}.seeds" if level.get("seeds") else "dem.seeds"
-        seeds = level.get("seeds") or dem["seeds"]
+        seeds = scenes.seed_choice(dem, level)
         if not isinstance(seeds, dict):
             continue
         try:

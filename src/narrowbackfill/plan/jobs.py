@@ -333,7 +333,8 @@ class Plan:
                 "decide_on": self.seed_claims,
                 "runs": self.dem_runs(),
                 "deposits": self.main_deposits(),
-                "deposit_of": {scene: f"b{self.scenes[scene]['b']:g}" for scene in self.dem["scenes"]},
+                # each scene's deposit by its width b (m), as contracts.parse_deposit_name reads a name
+                "deposit_of": {scene: float(self.scenes[scene]["b"]) for scene in self.dem["scenes"]},
                 # the order in which a ceiling grants seeds: the config's
                 "scenes": list(self.config["dem"]["scenes"]),
                 "width_scenes": self.dem["figures"]["width_scenes"],

@@ -165,40 +165,50 @@ def translate_spec(settings: dict, deposit: dict, sample: dict, mu_s: float | No
     return spec, choice
 
 
+def seed_choice(dem: dict, fidelity: dict) -> list | dict:
+    """The wall scenes' seeds as configured at a fidelity: its seeds, else dem.seeds; a list (fixed
+    seeds) or a mapping (seeds on demand)."""
+    return fidelity.get("seeds") or dem["seeds"]
+
+
 def wall_seeds(dem: dict, fidelity: dict) -> list[int]:
-    """The deposit seeds of the wall scenes at a fidelity: its seeds, else dem.seeds; with seeds on
-    demand (a mapping), the first round's, 1..min."""
-    seeds = fidelity.get("seeds") or dem["seeds"]
+    """The deposit seeds of the wall scenes at a fidelity; with seeds on demand, the first round's,
+    1..min."""
+    seeds = seed_choice(dem, fidelity)
     if isinstance(seeds, dict):
         return list(range(1, int(seeds["min"]) + 1))
     return list(seeds)
 
 
+#: Keys of a seeds-on-demand mapping -> fields of runs.sequential.Design (absent keys: its defaults).
+DESIGN_FIELDS = {
+    "min": "min_seeds",
+    "max": "max_seeds",
+    "round": "round_seeds",
+    "alpha": "alpha",
+    "futility": "futility",
+}
+
+
 def seed_design(dem: dict, fidelity: dict) -> sequential.Design | None:
-    """The sequential design of seeds on demand at a fidelity (its seeds, else dem.seeds, given as
-    {min, max, round, alpha, futility}), or None: a fixed list of seeds."""
-    seeds = fidelity.get("seeds") or dem["seeds"]
+    """The sequential design of seeds on demand at a fidelity ({min, max, round, alpha, futility}),
+    or None: a fixed list of seeds."""
+    seeds = seed_choice(dem, fidelity)
     if not isinstance(seeds, dict):
         return None
-    return sequential.Design(
-        min_seeds=int(seeds["min"]),
-        max_seeds=int(seeds["max"]),
-        round_seeds=int(seeds.get("round", 1)),
-        alpha=float(seeds.get("alpha", 0.05)),
-        futility=seeds.get("futility", 2.0),
-    )
+    return sequential.Design(**{field: seeds[key] for key, field in DESIGN_FIELDS.items() if key in seeds})
 
 
 def seed_claims(dem: dict, fidelity: dict) -> list[str] | None:
     """The claim tags seeds on demand decide on (their decide_on), or None: every claim."""
-    seeds = fidelity.get("seeds") or dem["seeds"]
+    seeds = seed_choice(dem, fidelity)
     claims = seeds.get("decide_on") if isinstance(seeds, dict) else None
     return None if claims is None else list(claims)
 
 
 def seed_ceiling(dem: dict, fidelity: dict) -> float | None:
     """The particle-steps no round of seeds on demand may take the build beyond (None: none)."""
-    seeds = fidelity.get("seeds") or dem["seeds"]
+    seeds = seed_choice(dem, fidelity)
     ceiling = seeds.get("ceiling_particle_steps") if isinstance(seeds, dict) else None
     return None if ceiling is None else float(ceiling)
 

@@ -107,27 +107,11 @@ def judge(values: Sequence[float], claim: float, margin: float, design: Design, 
     seeds = len(values)
     if seeds not in design.looks:
         raise ValueError(f"{seeds} seeds is not a look of the design (looks at {design.looks} seeds)")
-    estimate, se, dof, _ = decision.mean_and_se(values)
-    agree_confidence, differ_confidence = design.confidences
-    verdict, agree, differ = decision.judged(
-        estimate, se, dof, claim, margin, direction, agree_confidence, differ_confidence
-    )
+    estimate, se, dof, finite = decision.mean_and_se(values)
+    verdict, agree, differ = decision.judged(estimate, se, dof, claim, margin, direction, *design.confidences)
     decided = verdict != "undecided"
     last = seeds == design.max_seeds
-    needed = math.nan
-    if not decided:
-        needed = seeds_needed(
-            {
-                "reproduced": estimate,
-                "se": se,
-                "dof": dof,
-                "published": claim,
-                "margin": margin,
-                "direction": direction,
-                "n": dof + 1,
-            },
-            design,
-        )
+    needed = math.nan if decided else _needed(estimate, se, dof, claim, margin, direction, finite, design)
     futile = design.out_of_reach(needed) and not (decided or last)
     stop = decided or last or futile
     following = None if stop else design.looks[design.looks.index(seeds) + 1]
@@ -182,40 +166,35 @@ def verdict_rates(
     return {**rates, "mean_seeds": seeds_run / simulations, "simulations": simulations}
 
 
-def rejudge(row: dict, design: Design) -> str:
-    """The verdict of one DEM check row (the report's checks: estimate ``reproduced``, ``se``,
-    ``dof``, claim ``published``, ``margin``, ``direction``) at the design's per-look level."""
-    agree_confidence, differ_confidence = design.confidences
-    return decision.judged(
+def _terms(row: dict) -> tuple:
+    """(estimate, se, dof, claim, margin, direction) of one DEM check row (the report's checks:
+    ``reproduced``, ``se``, ``dof``, ``published``, ``margin``, ``direction``)."""
+    return (
         float(row["reproduced"]),
         float(row["se"]),
         float(row["dof"]),
         float(row["published"]),
         float(row["margin"]),
         row.get("direction") or "equal",
-        agree_confidence,
-        differ_confidence,
-    )[0]
+    )
+
+
+def _needed(estimate, se, dof, claim, margin, direction, seeds: int, design: Design) -> float:
+    return decision.seeds_needed(estimate, se, dof, claim, margin, direction, seeds, 1, *design.confidences)
+
+
+def rejudge(row: dict, design: Design) -> str:
+    """The verdict of one DEM check row at the design's per-look level."""
+    return decision.judged(*_terms(row), *design.confidences)[0]
 
 
 def seeds_needed(row: dict, design: Design) -> float:
     """The seeds per scene at which a check row's estimate and scatter would be decided at the
     design's per-look level (runs.decision.seeds_needed at its confidences; inf: none would, nan:
     no scatter yet)."""
-    agree_confidence, differ_confidence = design.confidences
     seeds = row.get("n")
-    return decision.seeds_needed(
-        float(row["reproduced"]),
-        float(row["se"]),
-        float(row["dof"]),
-        float(row["published"]),
-        float(row["margin"]),
-        row.get("direction") or "equal",
-        int(seeds) if seeds == seeds and seeds is not None else int(row["dof"]) + 1,
-        1,
-        agree_confidence,
-        differ_confidence,
-    )
+    terms = _terms(row)
+    return _needed(*terms, int(seeds) if seeds == seeds and seeds is not None else int(terms[2]) + 1, design)
 
 
 def plan_round(
