@@ -166,8 +166,10 @@ def test_a_round_of_seeds_decides_on_the_rows_of_one_scene_each():
     table = runs(widths=(2.0, 3.0))
     grouped = paper_checks.scene_check_rows(table, phi_of(table), {}, ["b2", "b3"], ["plateau"], MARGINS)
     assert set(grouped) == {"b2", "b3"}
-    # per scene: the slip angle at both stops, both methods' E_h and h0/H at the method's stop
+    # per scene: the slip angle at both stops, both methods' E_h and h0/H and h0/H > 1/3 at the
+    # method's stop
     assert sorted(f"{row['claim']}/{row['stop']}" for row in grouped["b2"]) == [
+        "h0_above_third/plateau",
         "method_E_h/plateau",
         "method_h0/plateau",
         "method_two_walls_E_h/plateau",
@@ -176,6 +178,18 @@ def test_a_round_of_seeds_decides_on_the_rows_of_one_scene_each():
         "slip_angle/plateau",
     ]
     assert all(row["scene"] == "b3" for row in grouped["b3"])
+
+
+def test_a_scene_decides_h0_above_a_third_on_its_own_seeds():
+    table = runs(widths=(2.0,))
+    (row,) = paper_checks.scene_h0_rows(table, ["plateau"])
+    values = table.loc[table["stop"] == "plateau", "h0_over_H_relaxed"]
+    assert row["scene"] == "b2" and row["n"] == 3 and row["direction"] == "greater"
+    assert row["reproduced"] == pytest.approx(values.mean()) and row["published"] == pytest.approx(1 / 3)
+    assert row["verdict"] == "agrees"  # h0/H about 0.4 with a scatter of 0.002
+    # a scene whose resultant sits at H/3 decides nothing
+    table.loc[table["stop"] == "plateau", "h0_over_H_relaxed"] = 1 / 3 + np.array([-0.01, 0.0, 0.01])
+    assert paper_checks.scene_h0_rows(table, ["plateau"])[0]["verdict"] == "undecided"
 
 
 def test_a_round_can_be_told_which_claims_decide_it():

@@ -197,12 +197,13 @@ def test_changing_one_calibration_point_reruns_only_the_wall_runs_whose_mu_s_mov
     assert not {"dem_deposit", "dem_cut", "calibration_sample", "calibration_biaxial"} & set(jobs)
 
 
-def test_seeds_on_demand_run_what_each_round_granted_and_rebuild_to_the_same_seeds(built, tmp_path):
-    # Two cheap scenes, seeds 2 to 3; the calibration is the built project's (times kept).
+def test_seeds_on_demand_run_more_seeds_on_the_noisier_scene_and_rebuild_to_the_same_seeds(built, tmp_path):
+    # Two cheap scenes, seeds 2 to 4, deciding h0/H > 1/3 (a claim the smoke decides in 3-4 seeds;
+    # none of the others is decided by 4); the calibration is the built project's (times kept).
     directory = built_copy(built, tmp_path / "project")
     config = yaml.safe_load((directory / "config/config.yaml").read_text())
     smoke = config["dem"]["fidelities"]["smoke"]
-    smoke.update(seeds={"min": 2, "max": 3}, deposit_cut=False)
+    smoke.update(seeds={"min": 2, "max": 4, "decide_on": ["h0_above_third"]}, deposit_cut=False)
     config["dem"]["scenes"] = {name: config["dem"]["scenes"][name] for name in ("fig4_b1", "b2_phi30")}
     config["dem"]["figures"].update(width_scenes=["b2_phi30"], phi_scenes=["b2_phi30"])
     (directory / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
@@ -220,7 +221,14 @@ def test_seeds_on_demand_run_what_each_round_granted_and_rebuild_to_the_same_see
     runs = pd.read_csv(directory / "results/dem/smoke/runs.csv")
     for scene, plan in last.items():
         assert sorted(set(runs.loc[runs["scene"] == scene, "seed"])) == list(range(1, plan["seeds"] + 1))
-        assert 2 <= plan["seeds"] <= 3 and plan["reason"] in {"decided", "out of reach", "maximum", "no claim"}
+        assert 2 <= plan["seeds"] <= 4 and plan["reason"] in {"decided", "out of reach", "maximum", "no claim"}
+    # The scene that ran more seeds is the one whose h0/H scattered more over the seeds both had when
+    # the other stopped (at this smoke's bytes: b2_phi30 to 4, fig4_b1 decided at 3).
+    seeds = {scene: plan["seeds"] for scene, plan in last.items()}
+    assert len(set(seeds.values())) == 2, seeds
+    shared = runs[runs["seed"] <= min(seeds.values())]
+    scatter = shared.groupby(["scene", "stop"])["h0_over_H_relaxed"].std().groupby("scene").max()
+    assert max(seeds, key=seeds.get) == scatter.idxmax(), (seeds, scatter.to_dict())
     assert rounds[-1]["spent_particle_steps"] > rounds[0]["spent_particle_steps"] or len(rounds) == 1
     # the same config rebuilt: the rounds read the same runs, so the same seeds and nothing to run
     assert planned_jobs(directory, ensemble, *SMOKE) == {}

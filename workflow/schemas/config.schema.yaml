@@ -38,7 +38,7 @@ $defs:
       max: {type: integer, minimum: 2, maximum: 100, description: "seeds per scene at most"}
       round: {type: integer, minimum: 1, maximum: 100, default: 1, description: "seeds added per round"}
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.05, description: "error rate of a false agrees (and of a false differs) over the whole sequence"}
-      decide_on: {type: array, minItems: 1, uniqueItems: true, items: {enum: [slip_angle, method_E_h, method_h0, method_two_walls_E_h, method_two_walls_h0]}, description: "the claims about a scene that decide whether it runs more seeds (default: all of them)"}
+      decide_on: {type: array, minItems: 1, uniqueItems: true, items: {enum: [slip_angle, method_E_h, method_h0, method_two_walls_E_h, method_two_walls_h0, h0_above_third]}, description: "the claims about a scene that decide whether it runs more seeds (default: all of them)"}
       futility: {type: [number, "null"], minimum: 1, maximum: 1000, default: 2.0, description: "a scene stops once every undecided claim of it would need more than this x max seeds (null: never)"}
       ceiling_particle_steps: {type: number, exclusiveMinimum: 0, maximum: 1.0e+15, description: "particle-steps of the whole build (calibration, deposits, wall runs) that no round may exceed"}
   fidelity_level:

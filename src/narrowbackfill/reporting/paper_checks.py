@@ -61,6 +61,9 @@ CLAIMS = {
     "method_two_walls_h0": "the approach with each wall's mobilised friction gives the DEM's h0/H (this project)",
 }
 
+#: Where the paper places the resultant against the classic H/3.
+H0_ABOVE_THIRD_SOURCE = "Sections 5-7: h0/H = 0.37-0.43 against the classic 1/3"
+
 
 def _broadcast(parameters: dict) -> dict:
     return {key: np.asarray(value, dtype=float) for key, value in parameters.items()}
@@ -341,19 +344,43 @@ def method_checks(runs, scene_phi: dict, scene_phi_se: dict, scenes, stop: str, 
 
 
 #: The claim tags of the rows about one scene: what seeds on demand may be told to decide on.
-SCENE_CLAIMS = ("slip_angle", "method_E_h", "method_h0", "method_two_walls_E_h", "method_two_walls_h0")
+SCENE_CLAIMS = (
+    "slip_angle",
+    "method_E_h",
+    "method_h0",
+    "method_two_walls_E_h",
+    "method_two_walls_h0",
+    "h0_above_third",
+)
+
+
+def scene_h0_rows(runs, stops) -> list[dict]:
+    """h0/H > 1/3 scene by scene at each stop (one-sided, margin 0, the scene's seeds as the unit):
+    the conclusion the report judges over every scene at once, asked of one scene, so that a user
+    of seeds on demand can name it (a scene decides it in a few seeds where its scatter is small)."""
+    rows = []
+    for (scene, stop), group in runs[runs["stop"].isin(list(stops))].groupby(["scene", "stop"], sort=False):
+        mean, se, dof, n = decision.mean_and_se(group["h0_over_H_relaxed"])
+        decided = decision.decide(mean, se, dof, 1.0 / 3.0, 0.0, "greater", seeds=n)
+        name = f"DEM h0/H above 1/3, {scene}, {stop} stop (seed mean of {n})"
+        rows.append(
+            dem_row(name, mean, 1.0 / 3.0, decided, n, H0_ABOVE_THIRD_SOURCE, "h0_above_third", scene, stop, "greater")
+        )
+    return rows
 
 
 def scene_check_rows(
     runs, scene_phi: dict, scene_phi_se: dict, width_scenes, stops, margins: dict, claims=None
 ) -> dict:
     """scene -> the check rows about that scene alone (its slip angle at each stop, the two methods
-    against it at each method stop), only those of ``claims`` (tags of SCENE_CLAIMS; None: all):
-    what a round of seeds on demand decides on (runs.sequential). The rows over several scenes
-    (every width at once, trends, conclusions) stay the report's."""
+    against it at each method stop, its h0/H above 1/3 at each method stop), only those of
+    ``claims`` (tags of SCENE_CLAIMS; None: all): what a round of seeds on demand decides on
+    (runs.sequential). The rows over several scenes (every width at once, trends, conclusions)
+    stay the report's."""
     rows = slip_checks(runs, scene_phi, width_scenes, margins["theta_deg"], margins["theta_width_change_deg"])
     for stop in stops:
         rows += method_checks(runs, scene_phi, scene_phi_se, width_scenes, stop, margins)
+    rows += scene_h0_rows(runs, stops)
     scenes = set(runs["scene"])
     grouped: dict = {}
     for row in rows:
@@ -454,7 +481,7 @@ def conclusion_checks(runs, scene_phi: dict, width_scenes, stops) -> list[dict]:
                     1.0 / 3.0,
                     decided,
                     model["runs"],
-                    "Sections 5-7: h0/H = 0.37-0.43 against the classic 1/3",
+                    H0_ABOVE_THIRD_SOURCE,
                     "h0_above_third",
                     "",
                     stop,
