@@ -34,6 +34,10 @@ def test_default_config_is_valid_and_defaults_are_filled():
         (lambda c: c["analytic"]["study"].update(phii=30), "analytic.study.phii: unknown key"),
         (lambda c: c.update(fidelty="smoke"), "fidelty: unknown key"),
         (lambda c: c["analytic"]["study"].update(H="high"), "analytic.study.H = 'high': must be of type number"),
+        (
+            lambda c: c["analytic"]["study"].update(H="8.5e0"),
+            "analytic.study.H = '8.5e0': must be of type number (YAML reads an exponent without its sign",
+        ),
         (lambda c: c["analytic"]["study"].update(delta=35), "analytic.study: delta = 35 is outside the allowed range"),
         (lambda c: c["analytic"]["sweeps"]["delta"].append(40), "analytic.sweeps.delta[4]: delta = 40"),
         (lambda c: c["analytic"]["location"]["phi"].update(to=10), "analytic.location.phi.to = 10: must exceed"),

@@ -43,6 +43,18 @@ def _with_defaults(validator_class):
     return jsonschema.validators.extend(validator_class, {"properties": set_defaults})
 
 
+def _exponent_hint(value) -> str:
+    """YAML 1.1 (PyYAML) reads 2.0e10 as text and only 2.0e+10 as a number: say so where a number
+    was refused that Python would have read."""
+    if isinstance(value, str):
+        try:
+            float(value)
+        except ValueError:
+            return ""
+        return " (YAML reads an exponent without its sign as text: write e.g. 2.0e+10, not 2.0e10)"
+    return ""
+
+
 def _describe(error: jsonschema.ValidationError) -> str:
     key = _key_path(error.absolute_path)
     if error.validator == "additionalProperties":
@@ -57,7 +69,7 @@ def _describe(error: jsonschema.ValidationError) -> str:
         choices = " or ".join(option["required"][0] for option in error.validator_value)
         return f"{key}: give exactly one of {choices}"
     if error.validator == "type":
-        return f"{key} = {error.instance!r}: must be of type {error.validator_value}"
+        return f"{key} = {error.instance!r}: must be of type {error.validator_value}" + _exponent_hint(error.instance)
     bounds = {
         name: error.schema[name]
         for name in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "type", "enum")
