@@ -16,3 +16,10 @@ keep-going: true
 # error is on the screen and not only in one file among hundreds under logs/; with
 # keep-going the build runs on past it, so look for it above the later jobs' lines.
 show-failed-logs: true
+# Snakemake re-runs its scheduler one timespan after every pass that leaves jobs waiting, and
+# each finished job starts one more such chain of passes: with the default 100/1s, after n jobs
+# about n passes a second (the main process took 12 % of a core after 12 jobs and 30-37 % after
+# 50-60 during the default build's wall runs). 5 s makes the passes five times rarer; no job
+# starts later (a finished job still wakes the scheduler at once), but Snakemake may wait up to
+# 5 s for its last timers before it exits (docs/performance.md, "The orchestrator's share").
+max-jobs-per-timespan: "100/5s"
