@@ -162,12 +162,11 @@ def dem_row(
     }
 
 
-def seed_check(name, values, claim, margin, source, tag, scene="", stop="") -> dict:
+def seed_check(name, values, claim, margin, source, tag, scene="", stop="", direction="equal") -> dict:
     """dem_row of the mean over seeds of one scene and stop (the seed is the unit)."""
     mean, se, dof, n = decision.mean_and_se(values)
-    return dem_row(
-        name, mean, claim, decision.decide(mean, se, dof, claim, margin, seeds=n), n, source, tag, scene, stop
-    )
+    decided = decision.decide(mean, se, dof, claim, margin, direction, seeds=n)
+    return dem_row(name, mean, claim, decided, n, source, tag, scene, stop, direction)
 
 
 def _kinds(group) -> str:
@@ -360,11 +359,10 @@ def scene_h0_rows(runs, stops) -> list[dict]:
     of seeds on demand can name it (a scene decides it in a few seeds where its scatter is small)."""
     rows = []
     for (scene, stop), group in runs[runs["stop"].isin(list(stops))].groupby(["scene", "stop"], sort=False):
-        mean, se, dof, n = decision.mean_and_se(group["h0_over_H_relaxed"])
-        decided = decision.decide(mean, se, dof, 1.0 / 3.0, 0.0, "greater", seeds=n)
-        name = f"DEM h0/H above 1/3, {scene}, {stop} stop (seed mean of {n})"
+        values = group["h0_over_H_relaxed"].to_numpy(float)
+        name = f"DEM h0/H above 1/3, {scene}, {stop} stop (seed mean of {int(np.isfinite(values).sum())})"
         rows.append(
-            dem_row(name, mean, 1.0 / 3.0, decided, n, H0_ABOVE_THIRD_SOURCE, "h0_above_third", scene, stop, "greater")
+            seed_check(name, values, 1.0 / 3.0, 0.0, H0_ABOVE_THIRD_SOURCE, "h0_above_third", scene, stop, "greater")
         )
     return rows
 
