@@ -141,3 +141,13 @@ def test_the_rounds_of_seeds_on_demand_say_why_each_scene_stopped():
         ["E_h/paper"],
         9.0,
     )
+
+
+def test_undecided_rows_without_scatter_are_counted_in_singular_and_plural():
+    def rows(needed):
+        return pd.DataFrame({"verdict": ["undecided"] * len(needed), "seeds_needed": needed})
+
+    one = report_parts._needed(rows([float("nan"), 5.0]))
+    two = report_parts._needed(rows([float("nan"), float("nan")]))
+    assert "1 has fewer than two values" in one and "need 5 seeds per scene" in one
+    assert "2 have fewer than two values" in two

@@ -472,7 +472,8 @@ def _needed(rows: pd.DataFrame) -> str:
     if (needed == np.inf).any():
         parts.append(f"{int((needed == np.inf).sum())} would stay undecided with any number, at their estimates")
     if needed.isna().any():
-        parts.append(f"{int(needed.isna().sum())} have fewer than two values: no scatter to project from")
+        few = int(needed.isna().sum())
+        parts.append(f"{few} {'has' if few == 1 else 'have'} fewer than two values: no scatter to project from")
     return "; " + "; ".join(parts)
 
 
