@@ -262,5 +262,8 @@ fidelity_study:
     # Levers of the deposition alone (issue 27; damp03 and tol1e2 above change the wall runs too).
     # Not adopted until the comparison of docs/levers.md ("Deposition levers") decides.
     ks0: {base: default, overrides: {deposition_shear_stiffness: zero}}
+    # The wall runs' discs re-created in strips (faster steps; shares the deposits of `default`):
+    # undecided at eight seeds, the plateau stop's theta (docs/levers.md).
+    strips: {base: default, overrides: {wall_run_body_order: strips}}
     depdamp03: {base: default, overrides: {deposition_damping: 0.3}}
     deptol1e2: {base: default, overrides: {deposition_tolerance: 1.0e-2}}

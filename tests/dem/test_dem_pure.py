@@ -288,3 +288,12 @@ def test_readme_documents_every_key_and_column():
         "plateau",
     ):
         assert f"`{column}`" in readme, column
+
+
+def test_a_deposit_rebuilt_in_strips_needs_a_frictionless_deposition():
+    frictionless = {**DEPOSIT_OK, "mu_deposit": 0.0, "rebuild_strip_r_max": 4.0}
+    assert specmod.validate_deposit(frictionless)["rebuild_strip_r_max"] == 4.0
+    with pytest.raises(specmod.SpecError, match="'rebuild_strip_r_max' = 4.0 with mu_deposit"):
+        specmod.validate_deposit({**DEPOSIT_OK, "mu_deposit": 0.3, "rebuild_strip_r_max": 4.0})
+    with pytest.raises(specmod.SpecError, match="rebuild_strip_r_max"):
+        specmod.validate_translate({**TRANSLATE_OK, "rebuild_strip_r_max": 0.5}, b_m=0.8)

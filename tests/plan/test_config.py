@@ -73,6 +73,25 @@ def test_default_config_is_valid_and_defaults_are_filled():
             lambda c: c["dem"]["fidelities"]["default"].update(deposition_shear_stiffness=False),
             "dem.fidelities.default.deposition_shear_stiffness = False",
         ),
+        # re-created contacts would lose the shear forces a deposit with friction holds
+        (
+            lambda c: (
+                c["dem"]["material"].update(mu_deposit=0.3),
+                c["dem"]["fidelities"]["default"].update(wall_run_body_order="strips"),
+            ),
+            "fidelity 'default': wall_run_body_order = 'strips' with dem.material.mu_deposit = 0.3",
+        ),
+        (
+            lambda c: (
+                c["dem"]["material"].update(mu_deposit=0.3),
+                c["dem"]["fidelities"]["smoke"].update(deposition_body_order="strips"),
+            ),
+            "fidelity 'smoke': deposition_body_order = 'strips' with dem.material.mu_deposit = 0.3",
+        ),
+        (
+            lambda c: c["dem"]["fidelities"]["default"].update(wall_run_body_order="morton"),
+            "dem.fidelities.default.wall_run_body_order = 'morton'",
+        ),
     ],
 )
 def test_bad_config_gives_one_line_naming_the_key(change, message):
@@ -135,3 +154,24 @@ def test_seeds_on_demand_that_cannot_run_are_refused_with_the_key(seeds, level, 
     config["dem"]["fidelities"]["default"].update(level)
     with pytest.raises(ConfigError, match=message):
         validate_config(config, SCHEMA)
+
+
+def test_each_body_order_key_changes_its_own_stage_spec_alone():
+    from narrowbackfill.plan import scenes
+
+    config = copy.deepcopy(DEFAULT)
+    validate_config(config, SCHEMA)
+    dem, level = config["dem"], config["dem"]["fidelities"]["default"]
+    scene = dem["scenes"]["b8_phi30"]
+    plain = scenes.translate_settings(dem, level, scene, "plateau")
+    assert "rebuild_strip_r_max" not in plain  # off, the spec is what it was: no run reruns
+    strips = {**level, "wall_run_body_order": "strips"}
+    assert scenes.translate_settings(dem, strips, scene, "plateau") == {**plain, "rebuild_strip_r_max": 4.0}
+    assert scenes.deposit_spec(dem, strips, 8.0, 1) == scenes.deposit_spec(dem, level, 8.0, 1)
+    rebuilt = {**level, "deposition_body_order": "strips"}
+    plain = scenes.deposit_spec(dem, level, 8.0, 1)
+    assert "rebuild_strip_r_max" not in plain
+    assert scenes.deposit_spec(dem, rebuilt, 8.0, 1) == {**plain, "rebuild_strip_r_max": 4.0}
+    assert scenes.translate_settings(dem, rebuilt, scene, "plateau") == scenes.translate_settings(
+        dem, level, scene, "plateau"
+    )

@@ -63,6 +63,8 @@ $defs:
       deposition_damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: "the deposition's damping (default: damping) (-)"}
       deposition_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "the deposition's final tolerance (default: tolerance) (-)"}
       deposition_shear_stiffness: {enum: [configured, zero], description: "zero: ks = 0 while the deposition is frictionless, restored by the wall run (default: configured)"}
+      wall_run_body_order: {enum: [as_deposited, strips], description: "strips: the wall run re-creates the discs in strips across x before friction is set (default: as_deposited)"}
+      deposition_body_order: {enum: [as_deposited, strips], description: "strips: the deposition re-creates the discs in strips across x between its phases (default: as_deposited)"}
       cloud_solid_fraction: {type: number, minimum: 0.05, maximum: 0.5, description: "(-)"}
       history_points: {type: integer, minimum: 2, maximum: 100000}
       max_steps: {type: integer, minimum: 1000, maximum: 10000000000}
@@ -279,6 +281,8 @@ properties:
                 deposition_damping: {type: number, minimum: 0, exclusiveMaximum: 1, description: "(-)"}
                 deposition_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "(-)"}
                 deposition_shear_stiffness: {enum: [configured, zero]}
+                wall_run_body_order: {enum: [as_deposited, strips]}
+                deposition_body_order: {enum: [as_deposited, strips]}
                 cloud_solid_fraction: {type: number, minimum: 0.05, maximum: 0.5, description: "(-)"}
                 history_points: {type: integer, minimum: 2, maximum: 100000}
                 max_steps: {type: integer, minimum: 1000, maximum: 10000000000}

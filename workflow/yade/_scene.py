@@ -247,6 +247,42 @@ def add_disc(x, y, r, pmat, density_kg_m3):
     return O.bodies.append(body)
 
 
+def rebuild_discs_in_strips(strip_m: float) -> dict[int, int]:
+    """Re-create every disc, walls first, in strips of strip_m across x and by height inside a
+    strip, with an empty contact list: the contact loop then walks the packing in memory order
+    (docs/performance.md, "The order of contacts"). Only for a state without contact memory
+    (frictionless, no viscosity: the forces are the overlaps'). Returns {old id: new id}."""
+    old_discs = sorted(
+        discs(), key=lambda body: (int(body.state.pos[0] // strip_m), body.state.pos[1], body.state.pos[0])
+    )
+    old_walls = [O.bodies[wall_id] for wall_id in (BOTTOM, RETAINING, STABLE)]
+    O.interactions.clear()
+    O.bodies.clear()  # the old bodies live on in the lists above until the copies are made
+    add_walls(old_walls[STABLE].state.pos[0], old_walls[STABLE].material.id)
+    for old, new in zip(old_walls, (O.bodies[wall_id] for wall_id in (BOTTOM, RETAINING, STABLE))):
+        new.state.pos, new.state.vel = old.state.pos, old.state.vel
+    mapping = {}
+    for old in old_discs:
+        body = U.sphere(tuple(old.state.pos), old.shape.radius, material=old.material.id, color=tuple(old.shape.color))
+        body.dynamic = old.dynamic  # before blockedDOFs: setting it resets them
+        state, was = body.state, old.state
+        state.mass, state.inertia, state.blockedDOFs = was.mass, was.inertia, was.blockedDOFs
+        state.vel, state.angVel, state.ori, state.refPos = was.vel, was.angVel, was.ori, was.refPos
+        mapping[old.id] = O.bodies.append(body)
+    return mapping
+
+
+def replace_collider():
+    """A new InsertionSortCollider with build_engines' bound functors and the old one's
+    verletDist: a collider that has run keeps bounds of ids that a rebuild after erased discs
+    (the trim) leaves beyond the body count, and would pair ids that no longer exist. A loaded
+    scene's collider has not run and needs no replacing."""
+    old = engine(W.InsertionSortCollider)
+    collider = W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()])
+    collider.verletDist = old.verletDist
+    O.engines = [collider if isinstance(item, W.InsertionSortCollider) else item for item in O.engines]
+
+
 def run_steps(n: int) -> None:
     """Run n time steps synchronously. O.step() in a loop, not O.run(n, True): the latter
     polls for completion with a ~40 ms latency per call here."""

@@ -202,6 +202,16 @@ def begin_cushion(spec, state, pmat, wmat):
     log(f"[deposit] cushion: fixed {fixed} discs below {cushion:g} m; {rescale}")
 
 
+def rebuild_in_strips(spec, layer_of):
+    """Every disc re-created in strips (spec rebuild_strip_r_max) between two phases, where the
+    frictionless packing's contacts keep no memory; layer_of follows the new ids."""
+    mapping = _scene.rebuild_discs_in_strips(spec["rebuild_strip_r_max"] * spec["radius_max_m"])
+    _scene.replace_collider()
+    remapped = {mapping[old]: layer for old, layer in layer_of.items() if old in mapping}
+    layer_of.clear()
+    layer_of.update(remapped)
+
+
 def main(argv):
     args = parse(argv)
     spec = specmod.validate_deposit(specmod.load_json(args.spec))
@@ -241,6 +251,8 @@ def main(argv):
         fraction = state["phase"] / len(programme)
         label = f"layer {k + 1}/{spec['n_layers']}" if kind == "layer" else kind
         if not state["initialised"]:
+            if "rebuild_strip_r_max" in spec and state["phase"] > 0:
+                rebuild_in_strips(spec, layer_of)
             if kind == "layer":
                 begin_layer(spec, state, k, tops, pmat, layer_of, guard, label)
             elif kind == "trim":

@@ -129,6 +129,13 @@ class Run:
         self.args = args
         self.sample = load_sample(args.deposit)
         self.spec = specmod.validate_translate(specmod.load_json(args.spec), b_m=self.sample["b_m"])
+        deposit_mu = self.sample["spec"]["mu_deposit"]
+        if "rebuild_strip_r_max" in self.spec and deposit_mu != 0.0:
+            raise RunError(
+                f"deposit {args.deposit}: spec key 'rebuild_strip_r_max' with a deposit of mu_deposit = "
+                f"{deposit_mu!r}: its contacts carry shear forces that re-created contacts would lose; "
+                "allowed only from a frictionless deposit (mu_deposit 0)"
+            )
         self.out = Path(args.out)
         self.out.mkdir(parents=True, exist_ok=True)
         for name in ("meta.json", "profile.csv", "history.csv", "field.npz"):
@@ -178,6 +185,7 @@ class Run:
             f"[translate] friction mu_s {spec['mu_s']:g}, mu_w {spec['mu_w']:g} set on "
             f"{changed} existing contacts and for new ones"
         )
+        deposit_id_of = self.rebuild_in_strips() if "rebuild_strip_r_max" in spec else None
         _scene.engine(W.NewtonIntegrator).damping = spec["damping"]
         stepper = _scene.engine(W.GlobalStiffnessTimeStepper)
         cap = _scene.contact_dt_cap_s(
@@ -201,7 +209,17 @@ class Run:
             "unbalanced": {},
             "contacts_at_load": changed,
             **({"shear_stiffness_restored_contacts": restored} if restored else {}),
+            **({"deposit_id_of": deposit_id_of} if deposit_id_of is not None else {}),
         }
+
+    def rebuild_in_strips(self):
+        """The discs re-created in strips (spec rebuild_strip_r_max), their contacts to be found
+        again at the first step with the friction and ks just set on the materials and the Ip2
+        functor. Returns {new id (text): the deposit's id}, kept in the state for the outputs."""
+        strip_m = self.spec["rebuild_strip_r_max"] * self.sample["radius_max_m"]
+        mapping = _scene.rebuild_discs_in_strips(strip_m)
+        log(f"[translate] {len(mapping)} discs re-created in strips {strip_m:.4g} m wide; contacts found again")
+        return {str(new): old for old, new in mapping.items()}
 
     def elapsed(self):
         return self.clock_base + (time.time() - self.run_start)
@@ -357,7 +375,9 @@ class Run:
 
         layers = self.layers
         bodies = _scene.discs()
-        ids = np.array([body.id for body in bodies], dtype=np.int64)
+        # the deposit's ids, also where the run re-created the discs: fields compare across runs
+        deposit_id_of = self.state.get("deposit_id_of", {})
+        ids = np.array([deposit_id_of.get(str(body.id), body.id) for body in bodies], dtype=np.int64)
         layer_by_id = dict(zip(layers["id"].tolist(), layers["layer"].tolist()))
         return {
             "id": ids,
@@ -435,6 +455,11 @@ class Run:
             "cushion_m": sample["cushion_m"],
             "contacts_at_load": state["contacts_at_load"],
             **{key: state[key] for key in ("shear_stiffness_restored_contacts",) if key in state},
+            **(
+                {"discs_rebuilt_in_strips_m": self.spec["rebuild_strip_r_max"] * self.sample["radius_max_m"]}
+                if "deposit_id_of" in state
+                else {}
+            ),
             "dt_s": state["dt_s"],
             "dt_stepper_s": state["dt_stepper_s"],
             "steps": {**state["steps"], "total": _scene.O.iter - state["stage_start_iter"]},

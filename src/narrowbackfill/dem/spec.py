@@ -136,6 +136,16 @@ DEPOSIT = {
         "the shear springs carry no force, and only the time step sees them), N/m; the wall run "
         "restores the configured ks on the materials and on every contact. Absent: ks as configured",
     ),
+    "rebuild_strip_r_max": param(
+        float,
+        1.0,
+        1000.0,
+        default=ABSENT,
+        doc="at the start of every phase after the first, re-create every disc in strips this many "
+        "radius_max_m wide across x, by height in a strip, and let the collider find the contacts "
+        "again (docs/performance.md, 'The order of contacts'); only with mu_deposit 0, where the "
+        "contacts keep no memory. Absent: the discs stay in the order they were added",
+    ),
 }
 
 TRANSLATE = {
@@ -153,6 +163,16 @@ TRANSLATE = {
         default=None,
         doc="length L of the recorded inertial number I = (v / L) d sqrt(rho / p), m (analysis.shear_length_m); "
         "absent: the backfill width b",
+    ),
+    "rebuild_strip_r_max": param(
+        float,
+        1.0,
+        1000.0,
+        default=ABSENT,
+        doc="before friction is set, re-create every disc in strips this many radius_max_m wide across "
+        "x, by height in a strip, and let the collider find the contacts again: the contact loop then "
+        "walks the packing in memory order (docs/performance.md, 'The order of contacts'); only from a "
+        "frictionless deposit, whose contacts keep no memory. Absent: the deposit's order",
     ),
     "n_zones": param(int, 1, 1000, doc="number of equal measurement zones over the fill height"),
     "history_every_m": param(
@@ -230,6 +250,13 @@ def validate(spec, params: dict, name: str) -> dict:
     return out
 
 
+#: Deposit keys that hold only for a frictionless deposition -> why.
+FRICTIONLESS_ONLY = {
+    "ks_while_frictionless_N_m": "the shear springs carry force once there is friction",
+    "rebuild_strip_r_max": "the contacts carry shear forces that re-created ones would lose",
+}
+
+
 def validate_deposit(spec) -> dict:
     """Validated deposit spec (see DEPOSIT), including the cross-key checks."""
     out = validate(spec, DEPOSIT, "deposit")
@@ -260,12 +287,12 @@ def validate_deposit(spec) -> dict:
             f"deposit spec: key 'layer_tolerance' = {out['layer_tolerance']!r} is "
             f"below tolerance = {out['tolerance']!r}; allowed [tolerance, 1)"
         )
-    if "ks_while_frictionless_N_m" in out and out["mu_deposit"] != 0.0:
-        raise SpecError(
-            f"deposit spec: key 'ks_while_frictionless_N_m' = {out['ks_while_frictionless_N_m']!r} with "
-            f"mu_deposit = {out['mu_deposit']!r}: the shear springs carry force once there is friction; "
-            "allowed only with mu_deposit 0"
-        )
+    for key, reason in FRICTIONLESS_ONLY.items():
+        if key in out and out["mu_deposit"] != 0.0:
+            raise SpecError(
+                f"deposit spec: key '{key}' = {out[key]!r} with mu_deposit = {out['mu_deposit']!r}: {reason}; "
+                "allowed only with mu_deposit 0"
+            )
     if out["H_m"] < 4.0 * r_max:
         raise SpecError(
             f"deposit spec: key 'H_m' = {out['H_m']!r} is below 4 radius_max_m "

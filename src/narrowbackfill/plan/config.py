@@ -112,6 +112,17 @@ def _parameter_sets(config: dict):
         yield f"analytic.table2_widths[{index}]", {**study, "b": width}
 
 
+#: Fidelity keys whose value holds only for a frictionless deposition: key -> (value, why,
+#: the value to use instead).
+FRICTIONLESS_ONLY = {
+    "deposition_shear_stiffness": ("zero", "shear springs carry force once the deposition has friction", "configured"),
+    **{
+        key: ("strips", "the deposit's contacts carry shear forces that re-created contacts would lose", "as_deposited")
+        for key in ("wall_run_body_order", "deposition_body_order")
+    },
+}
+
+
 def _check_dem(config: dict, schema: dict) -> None:
     """Every DEM job's spec, at the selected fidelity, as the YADE scripts will check it."""
     dem, fidelity_name = config["dem"], config["fidelity"]
@@ -158,12 +169,12 @@ def _check_dem(config: dict, schema: dict) -> None:
         )
     mu_deposit = dem["material"]["mu_deposit"]
     for name, level in levels.items():
-        if level.get("deposition_shear_stiffness") == "zero" and mu_deposit != 0:
-            raise ConfigError(
-                f"fidelity {name!r}: deposition_shear_stiffness = 'zero' with dem.material.mu_deposit = "
-                f"{mu_deposit!r}: shear springs carry force once the deposition has friction; allowed "
-                "'zero' only with mu_deposit 0, else 'configured'"
-            )
+        for key, (value, reason, otherwise) in FRICTIONLESS_ONLY.items():
+            if level.get(key) == value and mu_deposit != 0:
+                raise ConfigError(
+                    f"fidelity {name!r}: {key} = {value!r} with dem.material.mu_deposit = {mu_deposit!r}: "
+                    f"{reason}; allowed {value!r} only with mu_deposit 0, else {otherwise!r}"
+                )
     _check_seed_designs(dem, levels)
     hold = levels[fidelity_name]["biaxial"].get("peak_hold_strain") or 0.0
     if calibration["basis"] == "residual" and hold > 0:

@@ -56,6 +56,11 @@ def radius_scale(dem: dict, fidelity: dict, b_m: float) -> float:
     return scale
 
 
+#: Strip width (in r_max) of wall_run_body_order and deposition_body_order: strips, the fastest of 4, 8 and 16 in
+#: benchmarks/bench_contact_order.py on a 4,287-disc packing (docs/performance.md).
+BODY_STRIP_R_MAX = 4.0
+
+
 def deposit_spec(dem: dict, fidelity: dict, b_m: float, seed: int) -> dict:
     """Spec of the layered deposition of the configured width b_m (before geometry_scale)."""
     material, geometry = dem["material"], dem["geometry"]
@@ -82,6 +87,7 @@ def deposit_spec(dem: dict, fidelity: dict, b_m: float, seed: int) -> dict:
         "tolerance": fidelity.get("deposition_tolerance", fidelity["tolerance"]),
         **{key: fidelity[key] for key in ("layer_tolerance", "cloud_solid_fraction") if fidelity.get(key) is not None},
         **({"ks_while_frictionless_N_m": 0.0} if fidelity.get("deposition_shear_stiffness") == "zero" else {}),
+        **({"rebuild_strip_r_max": BODY_STRIP_R_MAX} if fidelity.get("deposition_body_order") == "strips" else {}),
         "sync_every_particle_steps": sync_every_particle_steps(fidelity),
         "max_steps": fidelity["max_steps"],
     }
@@ -106,6 +112,7 @@ def translate_settings(dem: dict, fidelity: dict, scene: dict, stop: str) -> dic
         "max_steps": fidelity["max_steps"],
         "wall_speed": fidelity.get("wall_speed"),
         "inertial_number": fidelity.get("inertial_number"),
+        **({"rebuild_strip_r_max": BODY_STRIP_R_MAX} if fidelity.get("wall_run_body_order") == "strips" else {}),
     }
 
 

@@ -76,6 +76,8 @@ def describe_point(level: dict, base: str, overrides: dict) -> str:
         "deposition_damping": "deposition damping",
         "deposition_tolerance": "deposition tol",
         "deposition_shear_stiffness": "deposition ks",
+        "wall_run_body_order": "wall-run bodies",
+        "deposition_body_order": "deposition bodies",
     }
     parts = [
         f"{short[key]} {value:g}" if isinstance(value, (int, float)) else f"{short[key]} {value}"
