@@ -185,7 +185,8 @@ class Run:
             f"[translate] friction mu_s {spec['mu_s']:g}, mu_w {spec['mu_w']:g} set on "
             f"{changed} existing contacts and for new ones"
         )
-        deposit_id_of = self.rebuild_in_strips() if "rebuild_strip_r_max" in spec else None
+        strip_m = spec["rebuild_strip_r_max"] * sample["radius_max_m"] if "rebuild_strip_r_max" in spec else None
+        deposit_id_of = self.rebuild_in_strips(strip_m) if strip_m is not None else None
         _scene.engine(W.NewtonIntegrator).damping = spec["damping"]
         stepper = _scene.engine(W.GlobalStiffnessTimeStepper)
         cap = _scene.contact_dt_cap_s(
@@ -209,14 +210,13 @@ class Run:
             "unbalanced": {},
             "contacts_at_load": changed,
             **({"shear_stiffness_restored_contacts": restored} if restored else {}),
-            **({"deposit_id_of": deposit_id_of} if deposit_id_of is not None else {}),
+            **({"deposit_id_of": deposit_id_of, "discs_rebuilt_in_strips_m": strip_m} if strip_m is not None else {}),
         }
 
-    def rebuild_in_strips(self):
-        """The discs re-created in strips (spec rebuild_strip_r_max), their contacts to be found
-        again at the first step with the friction and ks just set on the materials and the Ip2
-        functor. Returns {new id (text): the deposit's id}, kept in the state for the outputs."""
-        strip_m = self.spec["rebuild_strip_r_max"] * self.sample["radius_max_m"]
+    def rebuild_in_strips(self, strip_m):
+        """The discs re-created in strips strip_m (m) wide, their contacts to be found again at the
+        first step with the friction and ks just set on the materials and the Ip2 functor.
+        Returns {new id (text): the deposit's id}, kept in the state for the outputs."""
         mapping = _scene.rebuild_discs_in_strips(strip_m)
         log(f"[translate] {len(mapping)} discs re-created in strips {strip_m:.4g} m wide; contacts found again")
         return {str(new): old for old, new in mapping.items()}
@@ -455,11 +455,7 @@ class Run:
             "cushion_m": sample["cushion_m"],
             "contacts_at_load": state["contacts_at_load"],
             **{key: state[key] for key in ("shear_stiffness_restored_contacts",) if key in state},
-            **(
-                {"discs_rebuilt_in_strips_m": self.spec["rebuild_strip_r_max"] * self.sample["radius_max_m"]}
-                if "deposit_id_of" in state
-                else {}
-            ),
+            **{key: state[key] for key in ("discs_rebuilt_in_strips_m",) if key in state},
             "dt_s": state["dt_s"],
             "dt_stepper_s": state["dt_stepper_s"],
             "steps": {**state["steps"], "total": _scene.O.iter - state["stage_start_iter"]},
