@@ -133,7 +133,7 @@ class Run:
         if "rebuild_strip_r_max" in self.spec and deposit_mu != 0.0:
             raise RunError(
                 f"deposit {args.deposit}: spec key 'rebuild_strip_r_max' with a deposit of mu_deposit = "
-                f"{deposit_mu!r}: its contacts carry shear forces that re-created contacts would lose; "
+                f"{deposit_mu!r}: {specmod.FRICTIONLESS_ONLY['rebuild_strip_r_max']}; "
                 "allowed only from a frictionless deposit (mu_deposit 0)"
             )
         self.out = Path(args.out)
@@ -185,8 +185,10 @@ class Run:
             f"[translate] friction mu_s {spec['mu_s']:g}, mu_w {spec['mu_w']:g} set on "
             f"{changed} existing contacts and for new ones"
         )
-        strip_m = spec["rebuild_strip_r_max"] * sample["radius_max_m"] if "rebuild_strip_r_max" in spec else None
-        deposit_id_of = self.rebuild_in_strips(strip_m) if strip_m is not None else None
+        rebuilt = {}
+        if "rebuild_strip_r_max" in spec:
+            strip_m = spec["rebuild_strip_r_max"] * sample["radius_max_m"]
+            rebuilt = {"deposit_id_of": self.rebuild_in_strips(strip_m), "discs_rebuilt_in_strips_m": strip_m}
         _scene.engine(W.NewtonIntegrator).damping = spec["damping"]
         stepper = _scene.engine(W.GlobalStiffnessTimeStepper)
         cap = _scene.contact_dt_cap_s(
@@ -210,7 +212,7 @@ class Run:
             "unbalanced": {},
             "contacts_at_load": changed,
             **({"shear_stiffness_restored_contacts": restored} if restored else {}),
-            **({"deposit_id_of": deposit_id_of, "discs_rebuilt_in_strips_m": strip_m} if strip_m is not None else {}),
+            **rebuilt,
         }
 
     def rebuild_in_strips(self, strip_m):
@@ -454,8 +456,11 @@ class Run:
             "H_m": H,
             "cushion_m": sample["cushion_m"],
             "contacts_at_load": state["contacts_at_load"],
-            **{key: state[key] for key in ("shear_stiffness_restored_contacts",) if key in state},
-            **{key: state[key] for key in ("discs_rebuilt_in_strips_m",) if key in state},
+            **{
+                key: state[key]
+                for key in ("shear_stiffness_restored_contacts", "discs_rebuilt_in_strips_m")
+                if key in state
+            },
             "dt_s": state["dt_s"],
             "dt_stepper_s": state["dt_stepper_s"],
             "steps": {**state["steps"], "total": _scene.O.iter - state["stage_start_iter"]},
