@@ -3,7 +3,7 @@ the fidelity study's noise floors: is a lever (another deposition route, wall sp
 the seed scatter of the route it would replace?
 
     .venv/bin/python tools/compare_ensembles.py REFERENCE OTHER
-        [--stops plateau paper] [--scenes b2_phi30 b5_phi30 ...]
+        [--stops plateau paper] [--scenes b2_phi30 b5_phi30 ...] [--paired] [--looks K]
 
 REFERENCE and OTHER are results/dem/{fidelity}/ensemble.csv files (per scene and stop: means,
 standard deviations, n), or results/dem/{fidelity} folders whose ensembles are computed here from
@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from narrowbackfill.runs import decision, records
+from narrowbackfill.runs import decision, records, sequential
 from narrowbackfill.runs.ensemble import run_quantities, scene_ensemble
 from narrowbackfill.runs.records import SUMMARY_COLUMNS, read_json, summary_row
 from narrowbackfill.study.statistics import (
@@ -34,6 +34,7 @@ from narrowbackfill.study.statistics import (
     FIGURES_THETA_DEG,
     NOISE_K,
     noise_floor,
+    paired_difference,
     pooled_difference,
 )
 
@@ -122,25 +123,44 @@ def ensemble_of(source: str, scenes) -> tuple[pd.DataFrame, pd.DataFrame | None]
     return scene_ensemble(summary, slips), table
 
 
-def pooled(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops) -> list[dict]:
+def pooled(
+    reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops, paired: bool = False, looks: int = 1
+) -> list[dict]:
     """Per stop and quantity with a figure resolution: the bias pooled over the scenes both sides
-    have, seed averages compared (narrowbackfill.study.statistics.pooled_difference), and the
-    project's verdict on it (runs.decision: agrees when the 90 % interval lies within what the
-    figures resolve, differs when the 95 % interval lies beyond it) with the seeds a side a
-    verdict would need."""
+    have, seed averages compared (narrowbackfill.study.statistics.pooled_difference, or
+    paired_difference when the sides share each seed's deposit), and the project's verdict on it
+    (runs.decision: agrees when the agreement interval lies within what the figures resolve,
+    differs when the difference interval lies beyond it; 90 % and 95 % for one look, the
+    Bonferroni share of a sequential design's ``looks`` otherwise, runs.sequential.look_confidences)
+    with the seeds a side a verdict would need at that level."""
+    difference_of = paired_difference if paired else pooled_difference
+    confidences = sequential.look_confidences(0.05, looks)
     rows = []
     for stop in stops:
         reference = reference_runs[reference_runs["stop"] == stop]
         other = other_runs[other_runs["stop"] == stop]
         for column, (label, resolution) in QUANTITIES.items():
             relative = resolution is not None and resolution[0] == "fraction"
-            result = pooled_difference(reference, other, column, relative)
+            result = difference_of(reference, other, column, relative)
             limit = resolution[1] if resolution is not None else math.nan
             seeds = min(result["n_reference"], result["n_other"])
-            judged = (
-                decision.decide(result["difference"], result["se"], result["dof"], 0.0, limit, seeds=seeds, groups=2)
-                if resolution is not None
-                else {"verdict": "", "seeds_needed": math.nan}
+            verdict, agree, _ = decision.judged(
+                result["difference"], result["se"], result["dof"], 0.0, limit, "equal", *confidences
+            )
+            needed = (
+                decision.seeds_needed(
+                    result["difference"],
+                    result["se"],
+                    result["dof"],
+                    0.0,
+                    limit,
+                    "equal",
+                    seeds,
+                    1 if paired else 2,
+                    *confidences,
+                )
+                if seeds
+                else math.nan
             )
             rows.append(
                 {
@@ -148,8 +168,10 @@ def pooled(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops) -> lis
                     "label": label,
                     "relative": relative,
                     "limit": limit,
-                    "verdict": judged["verdict"],
-                    "seeds_for_a_verdict": judged["seeds_needed"],
+                    "verdict": verdict,
+                    "agree_low": agree[0],
+                    "agree_high": agree[1],
+                    "seeds_for_a_verdict": needed,
                     **result,
                 }
             )
@@ -169,6 +191,17 @@ def main():
     parser.add_argument("other")
     parser.add_argument("--stops", nargs="+", default=["plateau", "paper"])
     parser.add_argument("--scenes", nargs="*")
+    parser.add_argument(
+        "--paired",
+        action="store_true",
+        help="the sides share each seed's deposit (a wall-run lever): judge the per-seed differences",
+    )
+    parser.add_argument(
+        "--looks",
+        type=int,
+        default=1,
+        help="looks of the sequential design this comparison is one of (alpha 5 %% shared, Bonferroni)",
+    )
     args = parser.parse_args()
     (reference, reference_runs), (other, other_runs) = (
         ensemble_of(args.reference, args.scenes),
@@ -197,17 +230,20 @@ def main():
     if reference_runs is None or other_runs is None:
         print("\n(no pooled bias: it needs the runs of both sides, results/dem/{fidelity} folders)")
         return
+    agree_confidence, differ_confidence = sequential.look_confidences(0.05, args.looks)
     print(
         "\nPooled over the scenes both sides have, with the seed (the packing) as the unit: each run against "
-        "its scene's reference mean, averaged per seed; other - reference, 95 % Welch interval; 'agrees' when the "
-        "90 % interval lies inside what the figures resolve, 'differs' when the 95 % one lies beyond it (runs.decision)"
+        "its scene's reference mean, averaged per seed; other - reference, "
+        + ("the mean of the per-seed differences (paired)" if args.paired else "Welch's difference of the means")
+        + f"; 'agrees' when the {agree_confidence:.1%} interval lies inside what the figures resolve, 'differs' when "
+        f"the {differ_confidence:.1%} one lies beyond it (runs.decision; one of {args.looks} look(s), alpha 5 % shared)"
     )
     print(
-        "| Stop | Quantity | scenes | seeds (reference, other) | bias | 95 % interval | figures resolve | verdict "
-        "| seeds a side for a verdict |"
+        "| Stop | Quantity | scenes | seeds (reference, other) | bias | 95 % interval "
+        f"| {agree_confidence:.1%} interval | figures resolve | verdict | seeds a side for a verdict |"
     )
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for row in pooled(reference_runs, other_runs, args.stops):
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for row in pooled(reference_runs, other_runs, args.stops, args.paired, args.looks):
         unit = functools.partial(pooled_cell, row)
         limit = (
             ""
@@ -216,7 +252,8 @@ def main():
         )
         print(
             f"| {row['stop']} | {row['label']} | {row['scenes']} | {row['n_reference']}, {row['n_other']} | "
-            f"{unit(row['difference'])} | {unit(row['low'])} to {unit(row['high'])} | {limit} | {row['verdict']} | "
+            f"{unit(row['difference'])} | {unit(row['low'])} to {unit(row['high'])} | "
+            f"{unit(row['agree_low'])} to {unit(row['agree_high'])} | {limit} | {row['verdict']} | "
             f"{'' if not math.isfinite(row['seeds_for_a_verdict']) else int(row['seeds_for_a_verdict'])} |"
         )
 

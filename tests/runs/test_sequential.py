@@ -162,3 +162,12 @@ def test_stopping_for_futility_saves_the_seeds_a_claim_at_its_margin_would_waste
     assert with_futility["agrees"] <= 0.05
     # and costs little power where the claim holds
     assert sequential.verdict_rates(0.0, 0.5, 1.0, DESIGN, simulations=1000, seed=3)["agrees"] > 0.95
+
+
+def test_looks_share_the_error_rate_by_bonferroni():
+    assert sequential.look_confidences(0.05, 1) == pytest.approx((0.90, 0.95))
+    assert sequential.look_confidences(0.05, 2) == pytest.approx((0.95, 0.975))
+    design = sequential.Design(min_seeds=3, max_seeds=6)
+    assert design.confidences == pytest.approx(sequential.look_confidences(0.05, len(design.looks)))
+    with pytest.raises(ValueError, match="looks = 0"):
+        sequential.look_confidences(0.05, 0)

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from narrowbackfill.study.statistics import pooled_difference
+from narrowbackfill.study.statistics import paired_difference, pooled_difference
 
 
 def runs(values_by_scene: dict) -> pd.DataFrame:
@@ -49,3 +49,36 @@ def test_scenes_only_one_side_has_are_left_out_and_missing_values_skipped():
 def test_one_seed_a_side_gives_no_interval():
     result = pooled_difference(runs({"a": [1.0, 2.0]}), runs({"a": [1.5]}), "E", relative=False)
     assert np.isnan(result["low"]) and np.isnan(result["high"])
+
+
+def test_a_shared_packing_cancels_in_the_paired_difference_and_matches_scipy():
+    # Each seed's packing moves both runs alike (seed effect 10 units); the lever adds 0.5 and a
+    # little chaos. Welch's interval carries the packing's scatter, the paired one does not.
+    from scipy import stats
+
+    packing = np.array([0.0, 10.0, -10.0, 5.0, -5.0, 8.0])
+    chaos = np.array([0.1, -0.2, 0.15, -0.05, 0.0, 0.1])
+    reference = runs({"a": list(100.0 + packing)})
+    other = runs({"a": list(100.0 + packing + 0.5 + chaos)})
+    paired = paired_difference(reference, other, "E", relative=False)
+    welch = pooled_difference(reference, other, "E", relative=False)
+    test = stats.ttest_rel(100.0 + packing + 0.5 + chaos, 100.0 + packing)
+    assert paired["difference"] == pytest.approx(welch["difference"]) == pytest.approx(0.5 + chaos.mean())
+    assert paired["se"] == pytest.approx(paired["difference"] / test.statistic)
+    assert paired["dof"] == 5 and (paired["n_reference"], paired["n_other"]) == (6, 6)
+    assert paired["se"] < welch["se"] / 20
+    assert paired["low"] < 0.5 + chaos.mean() < paired["high"]
+
+
+def test_a_seed_without_its_pair_is_left_out_of_the_paired_difference():
+    reference = runs({"a": [10.0, 12.0, 14.0, np.nan]})
+    other = runs({"a": [11.0, np.nan, 15.0, 20.0, 30.0]})
+    result = paired_difference(reference, other, "E", relative=False)
+    assert result["n_reference"] == result["n_other"] == 2
+    assert result["difference"] == pytest.approx(1.0)
+    assert result["se"] == pytest.approx(0.0)
+
+
+def test_one_pair_gives_no_paired_interval():
+    result = paired_difference(runs({"a": [1.0, 2.0]}), runs({"a": [1.5]}), "E", relative=False)
+    assert np.isnan(result["low"]) and np.isnan(result["se"])

@@ -93,8 +93,17 @@ class Design:
     def confidences(self) -> tuple[float, float]:
         """(agreement, difference) interval confidence at every look: 1 - 2 alpha / K, 1 - alpha / K
         (K = 1 without spending: the fixed rule's 90 % and 95 % at alpha = 5 %)."""
-        per_look = self.alpha / (len(self.looks) if self.spend_alpha else 1)
-        return 1.0 - 2.0 * per_look, 1.0 - per_look
+        return look_confidences(self.alpha, len(self.looks) if self.spend_alpha else 1)
+
+
+def look_confidences(alpha: float, looks: int) -> tuple[float, float]:
+    """(agreement, difference) interval confidence at each of ``looks`` looks that share the error
+    rate alpha (Bonferroni): 1 - 2 alpha / looks and 1 - alpha / looks; one look is the fixed
+    rule's 90 % and 95 % at alpha = 5 %."""
+    if looks < 1:
+        raise ValueError(f"looks = {looks!r}; allowed >= 1")
+    per_look = alpha / looks
+    return 1.0 - 2.0 * per_look, 1.0 - per_look
 
 
 def judge(values: Sequence[float], claim: float, margin: float, design: Design, direction: str = "equal") -> dict:

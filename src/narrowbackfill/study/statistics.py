@@ -287,6 +287,45 @@ def recommend(points: pd.DataFrame, reference: str) -> dict:
     }
 
 
+def _seed_deviations(reference: pd.DataFrame, other: pd.DataFrame, column: str, relative: bool):
+    """Each side's runs against the reference's mean of their scene (``value / mean - 1`` when
+    relative, else ``value - mean``), over the scenes both sides have, averaged per seed (NaN runs
+    left out): (scenes, reference's seed series, other's seed series), indexed by seed."""
+    scenes = sorted(set(reference["scene"]) & set(other["scene"]))
+    reference = reference[reference["scene"].isin(scenes)]
+    means = reference.groupby("scene")[column].mean()
+
+    def seed_averages(runs: pd.DataFrame) -> pd.Series:
+        runs = runs[runs["scene"].isin(scenes)]
+        scene_mean = runs["scene"].map(means).astype(float)
+        values = runs[column].astype(float)
+        deviation = values / scene_mean - 1.0 if relative else values - scene_mean
+        averages = deviation.groupby(runs["seed"]).mean()
+        return averages[np.isfinite(averages)]
+
+    return scenes, seed_averages(reference), seed_averages(other)
+
+
+def _interval(result: dict, difference: float, se: float, dof: float) -> dict:
+    from scipy.stats import t
+
+    from narrowbackfill.runs.ensemble import CONFIDENCE
+
+    half = float(t.ppf(0.5 + CONFIDENCE / 2.0, dof)) * se
+    return {
+        **result,
+        "difference": difference,
+        "se": se,
+        "dof": dof,
+        "low": difference - half,
+        "high": difference + half,
+    }
+
+
+def _undefined(result: dict) -> dict:
+    return {**result, "difference": np.nan, "se": np.nan, "dof": np.nan, "low": np.nan, "high": np.nan}
+
+
 def pooled_difference(reference: pd.DataFrame, other: pd.DataFrame, column: str, relative: bool) -> dict:
     """A lever's bias pooled over scenes, with the packing as the unit of replication.
 
@@ -298,36 +337,29 @@ def pooled_difference(reference: pd.DataFrame, other: pd.DataFrame, column: str,
     interval. A seed is the unit because the runs of one seed are not independent: the scenes
     of one width share a deposit, and fills cut from one deposit share its discs.
     """
-    from narrowbackfill.runs.ensemble import CONFIDENCE
-
-    scenes = sorted(set(reference["scene"]) & set(other["scene"]))
-    reference = reference[reference["scene"].isin(scenes)]
-    means = reference.groupby("scene")[column].mean()
-
-    def seed_averages(runs: pd.DataFrame) -> np.ndarray:
-        runs = runs[runs["scene"].isin(scenes)]
-        scene_mean = runs["scene"].map(means).astype(float)
-        values = runs[column].astype(float)
-        deviation = values / scene_mean - 1.0 if relative else values - scene_mean
-        averages = deviation.groupby(runs["seed"]).mean()
-        return averages[np.isfinite(averages)].to_numpy()
-
-    a, b = seed_averages(reference), seed_averages(other)
+    scenes, a, b = _seed_deviations(reference, other, column, relative)
+    a, b = a.to_numpy(), b.to_numpy()
     result = {"scenes": len(scenes), "n_reference": int(a.size), "n_other": int(b.size)}
     if a.size < 2 or b.size < 2:
-        return {**result, "difference": np.nan, "se": np.nan, "dof": np.nan, "low": np.nan, "high": np.nan}
+        return _undefined(result)
     var_a, var_b = a.var(ddof=1) / a.size, b.var(ddof=1) / b.size
     se = float(np.sqrt(var_a + var_b))
     dof = float((var_a + var_b) ** 2 / (var_a**2 / (a.size - 1) + var_b**2 / (b.size - 1))) if se > 0 else np.inf
-    from scipy.stats import t
+    return _interval(result, float(b.mean() - a.mean()), se, dof)
 
-    difference = float(b.mean() - a.mean())
-    half = float(t.ppf(0.5 + CONFIDENCE / 2.0, dof)) * se
-    return {
-        **result,
-        "difference": difference,
-        "se": se,
-        "dof": dof,
-        "low": difference - half,
-        "high": difference + half,
-    }
+
+def paired_difference(reference: pd.DataFrame, other: pd.DataFrame, column: str, relative: bool) -> dict:
+    """The same bias when the two sides share each seed's packing (a lever of the wall run alone,
+    run on the reference's deposits): the per-seed difference of the seed averages of
+    ``pooled_difference``, over the seeds where both are finite, its mean, the standard error
+    sd / sqrt(pairs), n - 1 degrees of freedom and the 95 % interval. The packing's own scatter,
+    common to both runs of a pair, cancels; what remains is what the lever and the run's chaos
+    add. ``n_reference`` and ``n_other`` are both the number of pairs."""
+    scenes, a, b = _seed_deviations(reference, other, column, relative)
+    differences = (b - a).dropna().to_numpy()
+    pairs = int(differences.size)
+    result = {"scenes": len(scenes), "n_reference": pairs, "n_other": pairs}
+    if pairs < 2:
+        return _undefined(result)
+    se = float(differences.std(ddof=1) / np.sqrt(pairs))
+    return _interval(result, float(differences.mean()), se, float(pairs - 1))
