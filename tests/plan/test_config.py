@@ -101,6 +101,13 @@ def test_bad_config_gives_one_line_naming_the_key(change, message):
     assert "\n" not in str(error.value)
 
 
+@pytest.mark.parametrize("text", ["nan", "inf", "1e+1 m", "1_000"])
+def test_text_that_is_not_an_unsigned_exponent_gets_no_yaml_hint(text):
+    with pytest.raises(ConfigError) as error:
+        validated(lambda c: c["analytic"]["study"].update(H=text))
+    assert str(error.value).endswith(f"analytic.study.H = {text!r}: must be of type number")
+
+
 def test_the_quasi_static_check_judges_a_wide_fill_by_its_wedge():
     """A fixed wall speed shears a wide fill's wedge, H cot(45 + phi/2) = 4.91 m at H = 8.5 m and
     phi = 30 deg, not its whole width: the refusal estimates I over that length."""

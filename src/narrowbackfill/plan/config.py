@@ -8,6 +8,7 @@ is allowed.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import jsonschema
@@ -46,13 +47,14 @@ def _with_defaults(validator_class):
 def _exponent_hint(value) -> str:
     """YAML 1.1 (PyYAML) reads 2.0e10 as text and only 2.0e+10 as a number: say so where a number
     was refused that Python would have read."""
-    if isinstance(value, str):
-        try:
-            float(value)
-        except ValueError:
-            return ""
+    if isinstance(value, str) and _UNSIGNED_EXPONENT.fullmatch(value.strip()):
         return " (YAML reads an exponent without its sign as text: write e.g. 2.0e+10, not 2.0e10)"
     return ""
+
+
+#: What PyYAML reads as text and Python as a number: digits with an exponent without its sign
+#: ('nan', 'inf' or '1_000' parse in Python too but are not what the hint is about).
+_UNSIGNED_EXPONENT = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)[eE]\d+")
 
 
 def _describe(error: jsonschema.ValidationError) -> str:
