@@ -161,6 +161,11 @@ dem:
       # the deposition steps for the same porosity (0.165).
       layer_tolerance: 1.0e-2
       cloud_solid_fraction: 0.5
+      # The wall runs re-create the frictionless deposit's discs in strips 4 r_max wide before
+      # friction is set (the same contacts, summed in another order): 1.30 x the moving phase's
+      # rate at b = 8 m, 1.04-1.09 x at 2 m; every quantity agrees with the as-deposited order at
+      # both stops (docs/levers.md, "The wall runs' discs in strips"). Needs mu_deposit = 0.
+      wall_run_body_order: strips
       history_points: 100
       max_steps: 50000000
       # The calibration's rate: the fastest whose seed-mean peak lies within 0.5 deg of an eight times
@@ -262,8 +267,8 @@ fidelity_study:
     # Levers of the deposition alone (issue 27; damp03 and tol1e2 above change the wall runs too).
     # Not adopted until the comparison of docs/levers.md ("Deposition levers") decides.
     ks0: {base: default, overrides: {deposition_shear_stiffness: zero}}
-    # The wall runs' discs re-created in strips (faster steps; shares the deposits of `default`):
-    # undecided at eight seeds, the plateau stop's theta (docs/levers.md).
-    strips: {base: default, overrides: {wall_run_body_order: strips}}
+    # The wall runs' discs in the deposit's order, as before the default adopted the strips
+    # (shares the deposits of `default`; docs/levers.md).
+    unsorted: {base: default, overrides: {wall_run_body_order: as_deposited}}
     depdamp03: {base: default, overrides: {deposition_damping: 0.3}}
     deptol1e2: {base: default, overrides: {deposition_tolerance: 1.0e-2}}

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from dem_helpers import SMOKE_DEPOSIT, SMOKE_TRANSLATE, run_script, yade_available  # noqa: E402
+from dem_helpers import SMOKE_DEPOSIT, SMOKE_TRANSLATE, run_script, write_spec, yade_available  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -30,6 +30,16 @@ def smoke_translate(smoke_deposit, tmp_path_factory):
     start = time.monotonic()
     proc = run_script("translate.py", "--spec", SMOKE_TRANSLATE, "--deposit", smoke_deposit["dir"], "--out", out)
     return {"dir": out, "seconds": time.monotonic() - start, "stderr": proc.stderr}
+
+
+@pytest.fixture(scope="session")
+def frictionless_deposit(smoke_deposit, tmp_path_factory):
+    """A smoke deposit settled without friction (the default build's preparation), the only kind
+    whose discs a wall run may re-create in strips."""
+    folder = tmp_path_factory.mktemp("frictionless")
+    spec = write_spec(folder / "deposit.json", SMOKE_DEPOSIT, mu_deposit=0.0)
+    run_script("deposit.py", "--spec", spec, "--out", folder / "deposit")
+    return folder / "deposit"
 
 
 @pytest.fixture

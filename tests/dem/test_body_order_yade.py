@@ -13,17 +13,15 @@ pytestmark = pytest.mark.dem
 
 
 @pytest.fixture(scope="module")
-def frictionless_runs(smoke_deposit, tmp_path_factory):
+def frictionless_runs(frictionless_deposit, tmp_path_factory):
     """A frictionless deposit and two wall runs on it: as deposited, and re-created in strips."""
     folder = tmp_path_factory.mktemp("body_order")
-    spec = write_spec(folder / "deposit.json", SMOKE_DEPOSIT, mu_deposit=0.0)
-    run_script("deposit.py", "--spec", spec, "--out", folder / "deposit")
     runs = {}
     for name, changes in (("as_deposited", {}), ("strips", {"rebuild_strip_r_max": 4.0})):
         translate = write_spec(folder / f"{name}.json", SMOKE_TRANSLATE, **changes)
-        run_script("translate.py", "--spec", translate, "--deposit", folder / "deposit", "--out", folder / name)
+        run_script("translate.py", "--spec", translate, "--deposit", frictionless_deposit, "--out", folder / name)
         runs[name] = folder / name
-    return folder / "deposit", runs
+    return frictionless_deposit, runs
 
 
 def test_the_rebuilt_run_reports_the_deposit_ids_layers_and_radii(frictionless_runs):

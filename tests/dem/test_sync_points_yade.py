@@ -25,6 +25,8 @@ STAGES = {
     "deposit": {"binary": ["layers.npz"], "marker": "sample.json"},
     "biaxial": {"binary": ["curve.csv"], "marker": "meta.json"},
     "translate": {"binary": ["profile.csv", "history.csv", "field.npz"], "marker": "meta.json"},
+    # the default level's wall run: a frictionless deposit's discs re-created in strips first
+    "translate_strips": {"binary": ["profile.csv", "history.csv", "field.npz"], "marker": "meta.json"},
 }
 
 
@@ -47,12 +49,14 @@ def command(stage, tmp_path, deposit):
             "--spec",
             write_spec(tmp_path / "spec.json", SMOKE_BIAXIAL, sync_every_particle_steps=SYNC_OFTEN),
         ]
+    strips = {"rebuild_strip_r_max": 4.0} if stage == "translate_strips" else {}
     spec = write_spec(
         tmp_path / "spec.json",
         SMOKE_TRANSLATE,
         wall_speed_m_s=0.001,
         history_every_m=0.0002,
         sync_every_particle_steps=SYNC_OFTEN,
+        **strips,
     )
     return "translate.py", ["--spec", spec, "--deposit", deposit]
 
@@ -81,8 +85,9 @@ def kill_at_random_after_a_sync_point(script, args, out, delay_s):
 
 
 @pytest.mark.parametrize("stage", sorted(STAGES))
-def test_a_run_killed_at_a_random_moment_resumes_to_the_uninterrupted_bytes(stage, deposit_copy, tmp_path):
-    script, args = command(stage, tmp_path, deposit_copy)
+def test_a_run_killed_at_a_random_moment_resumes_to_the_uninterrupted_bytes(stage, request, tmp_path):
+    deposit = request.getfixturevalue("frictionless_deposit" if stage == "translate_strips" else "deposit_copy")
+    script, args = command(stage, tmp_path, deposit)
     reference, out = tmp_path / "reference", tmp_path / "interrupted"
     uninterrupted = run_script(script, *args, "--out", reference, timeout=180)
     syncs = uninterrupted.stderr.count("[checkpoint] sync point at step")

@@ -84,9 +84,15 @@ def test_default_config_is_valid_and_defaults_are_filled():
         (
             lambda c: (
                 c["dem"]["material"].update(mu_deposit=0.3),
+                c["dem"]["fidelities"]["default"].update(wall_run_body_order="as_deposited"),
                 c["dem"]["fidelities"]["smoke"].update(deposition_body_order="strips"),
             ),
             "fidelity 'smoke': deposition_body_order = 'strips' with dem.material.mu_deposit = 0.3",
+        ),
+        # the default level's adopted strips: a frictional deposit alone is refused, naming the key
+        (
+            lambda c: c["dem"]["material"].update(mu_deposit=0.3),
+            "fidelity 'default': wall_run_body_order = 'strips' with dem.material.mu_deposit = 0.3",
         ),
         (
             lambda c: c["dem"]["fidelities"]["default"].update(wall_run_body_order="morton"),
@@ -170,11 +176,12 @@ def test_each_body_order_key_changes_its_own_stage_spec_alone():
     validate_config(config, SCHEMA)
     dem, level = config["dem"], config["dem"]["fidelities"]["default"]
     scene = dem["scenes"]["b8_phi30"]
-    plain = scenes.translate_settings(dem, level, scene, "plateau")
-    assert "rebuild_strip_r_max" not in plain  # off, the spec is what it was: no run reruns
-    strips = {**level, "wall_run_body_order": "strips"}
-    assert scenes.translate_settings(dem, strips, scene, "plateau") == {**plain, "rebuild_strip_r_max": 4.0}
-    assert scenes.deposit_spec(dem, strips, 8.0, 1) == scenes.deposit_spec(dem, level, 8.0, 1)
+    assert level["wall_run_body_order"] == "strips"  # adopted (docs/levers.md)
+    as_deposited = {**level, "wall_run_body_order": "as_deposited"}
+    plain = scenes.translate_settings(dem, as_deposited, scene, "plateau")
+    assert "rebuild_strip_r_max" not in plain  # as_deposited: the spec is what it was before the key
+    assert scenes.translate_settings(dem, level, scene, "plateau") == {**plain, "rebuild_strip_r_max": 4.0}
+    assert scenes.deposit_spec(dem, as_deposited, 8.0, 1) == scenes.deposit_spec(dem, level, 8.0, 1)
     rebuilt = {**level, "deposition_body_order": "strips"}
     plain = scenes.deposit_spec(dem, level, 8.0, 1)
     assert "rebuild_strip_r_max" not in plain
