@@ -49,6 +49,8 @@ QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute,
     "porosity": ("porosity", ("absolute", 0.005)),
     "K0": ("K0", ("absolute", 0.05)),
 }
+#: The error rate a comparison spends over all its looks (shared by Bonferroni when there are several).
+ALPHA = 0.05
 # Labels printed with more digits: dimensionless quantities of order 0.1-1.
 FINE = ("h0/H", "porosity", "K0")
 
@@ -134,33 +136,26 @@ def pooled(
     Bonferroni share of a sequential design's ``looks`` otherwise, runs.sequential.look_confidences)
     with the seeds a side a verdict would need at that level."""
     difference_of = paired_difference if paired else pooled_difference
-    confidences = sequential.look_confidences(0.05, looks)
+    confidences = sequential.look_confidences(ALPHA, looks)
     rows = []
     for stop in stops:
         reference = reference_runs[reference_runs["stop"] == stop]
         other = other_runs[other_runs["stop"] == stop]
         for column, (label, resolution) in QUANTITIES.items():
-            relative = resolution is not None and resolution[0] == "fraction"
+            kind, limit = resolution
+            relative = kind == "fraction"
             result = difference_of(reference, other, column, relative)
-            limit = resolution[1] if resolution is not None else math.nan
             seeds = min(result["n_reference"], result["n_other"])
-            verdict, agree, _ = decision.judged(
-                result["difference"], result["se"], result["dof"], 0.0, limit, "equal", *confidences
-            )
-            needed = (
-                decision.seeds_needed(
-                    result["difference"],
-                    result["se"],
-                    result["dof"],
-                    0.0,
-                    limit,
-                    "equal",
-                    seeds,
-                    1 if paired else 2,
-                    *confidences,
-                )
-                if seeds
-                else math.nan
+            decided = decision.decide(
+                result["difference"],
+                result["se"],
+                result["dof"],
+                0.0,
+                limit,
+                seeds=seeds,
+                groups=1 if paired else 2,
+                agree_confidence=confidences[0],
+                differ_confidence=confidences[1],
             )
             rows.append(
                 {
@@ -168,10 +163,10 @@ def pooled(
                     "label": label,
                     "relative": relative,
                     "limit": limit,
-                    "verdict": verdict,
-                    "agree_low": agree[0],
-                    "agree_high": agree[1],
-                    "seeds_for_a_verdict": needed,
+                    "verdict": decided["verdict"],
+                    "agree_low": decided["interval90_low"],
+                    "agree_high": decided["interval90_high"],
+                    "seeds_for_a_verdict": decided["seeds_needed"],
                     **result,
                 }
             )
@@ -200,7 +195,7 @@ def main():
         "--looks",
         type=int,
         default=1,
-        help="looks of the sequential design this comparison is one of (alpha 5 %% shared, Bonferroni)",
+        help=f"looks of the sequential design this comparison is one of (alpha {100 * ALPHA:g} %% shared, Bonferroni)",
     )
     args = parser.parse_args()
     (reference, reference_runs), (other, other_runs) = (
@@ -230,13 +225,14 @@ def main():
     if reference_runs is None or other_runs is None:
         print("\n(no pooled bias: it needs the runs of both sides, results/dem/{fidelity} folders)")
         return
-    agree_confidence, differ_confidence = sequential.look_confidences(0.05, args.looks)
+    agree_confidence, differ_confidence = sequential.look_confidences(ALPHA, args.looks)
     print(
         "\nPooled over the scenes both sides have, with the seed (the packing) as the unit: each run against "
         "its scene's reference mean, averaged per seed; other - reference, "
         + ("the mean of the per-seed differences (paired)" if args.paired else "Welch's difference of the means")
         + f"; 'agrees' when the {agree_confidence:.1%} interval lies inside what the figures resolve, 'differs' when "
-        f"the {differ_confidence:.1%} one lies beyond it (runs.decision; one of {args.looks} look(s), alpha 5 % shared)"
+        f"the {differ_confidence:.1%} one lies beyond it (runs.decision; one of {args.looks} look(s), "
+        f"alpha {100 * ALPHA:g} % shared)"
     )
     print(
         "| Stop | Quantity | scenes | seeds (reference, other) | bias | 95 % interval "

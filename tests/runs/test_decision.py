@@ -34,6 +34,17 @@ def test_an_interval_beyond_the_margin_differs_and_one_that_straddles_it_is_unde
     assert straddles["verdict"] == "undecided" and straddles["excludes_claim"]
 
 
+def test_a_look_of_a_sequential_design_is_judged_at_its_stricter_intervals_and_needs_more_seeds():
+    # se 0.9, 11 dof around 1.2 with margin 3: the fixed rule's 90 % interval (1.2 +- 1.62) lies
+    # inside, the first of two Bonferroni looks' 95 % interval (1.2 +- 1.98) does not
+    fixed = decision.decide(1.2, 0.9, 11, 0.0, 3.0, seeds=12)
+    look = decision.decide(1.2, 0.9, 11, 0.0, 3.0, seeds=12, agree_confidence=0.95, differ_confidence=0.975)
+    assert fixed["verdict"] == "agrees" and look["verdict"] == "undecided"
+    assert look["interval90_high"] == pytest.approx(1.2 + stats.t.ppf(0.975, 11) * 0.9)
+    assert look["interval_high"] == pytest.approx(1.2 + stats.t.ppf(0.9875, 11) * 0.9)
+    assert look["seeds_needed"] > fixed["seeds_needed"] == 12
+
+
 def test_one_seed_or_no_value_decides_nothing():
     for estimate, se, dof in ((61.0, math.nan, 0), (math.nan, math.nan, 0)):
         result = decision.decide(estimate, se, dof, 60.0, 3.0, seeds=1)

@@ -108,14 +108,25 @@ def decide(
     direction: str = "equal",
     seeds: int | None = None,
     groups: int = 1,
+    agree_confidence: float = AGREE_CONFIDENCE,
+    differ_confidence: float = DIFFER_CONFIDENCE,
 ) -> dict:
     """The verdict of one estimate (a seed mean, a pooled mean, a slope) with its standard error
     and degrees of freedom against claim +- margin, its intervals, the agreement p-value, whether
-    the 95 % interval excludes the claimed value itself, and the seeds (per scene; ``seeds`` now,
-    ``groups`` scenes in the estimate) a decision would need at this estimate and scatter."""
-    verdict, (low90, high90), (low95, high95) = judged(estimate, se, dof, claim, margin, direction)
+    the difference interval excludes the claimed value itself, and the seeds (per scene; ``seeds``
+    now, ``groups`` scenes in the estimate) a decision would need at this estimate and scatter.
+    The intervals are the fixed rule's 90 % and 95 % unless a sequential design asks for stricter
+    ones (runs.sequential.look_confidences); the ``interval90`` keys hold the agreement interval
+    and the ``interval`` keys the difference interval at whatever confidences were asked for."""
+    verdict, (low90, high90), (low95, high95) = judged(
+        estimate, se, dof, claim, margin, direction, agree_confidence, differ_confidence
+    )
     excludes = bool(math.isfinite(low95) and not (low95 <= claim <= high95))
-    needed = seeds_needed(estimate, se, dof, claim, margin, direction, seeds, groups) if seeds else math.nan
+    needed = (
+        seeds_needed(estimate, se, dof, claim, margin, direction, seeds, groups, agree_confidence, differ_confidence)
+        if seeds
+        else math.nan
+    )
     return {
         "verdict": verdict,
         "margin": margin,
