@@ -15,14 +15,13 @@ from narrowbackfill.reporting.paper_checks import (
     run_checks,
     slip_checks,
 )
+from narrowbackfill.runs.calibration import scene_angles
 
 with open(snakemake.input.paper) as stream:
     paper = yaml.safe_load(stream)
 checks, dem_checks = paper["checks"], paper["dem_checks"]
 margins = dem_checks["margins"]
-angles = pd.read_csv(snakemake.input.angles)
-scene_phi = {row.scene: (None if pd.isna(row.phi_deg) else row.phi_deg) for row in angles.itertuples()}
-scene_phi_se = dict(zip(angles["scene"], angles["phi_se_deg"]))
+scene_phi, scene_phi_se = scene_angles(snakemake.input.angles)
 runs = pd.read_csv(snakemake.input.runs)
 width_scenes = snakemake.params.width_scenes
 stops = dem_checks["method_against_dem"]["stops"]

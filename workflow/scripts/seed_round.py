@@ -9,7 +9,7 @@ import yaml
 
 from narrowbackfill.plan.contracts import parse_deposit_name
 from narrowbackfill.reporting.paper_checks import scene_check_rows
-from narrowbackfill.runs import dem_cost, records, sequential
+from narrowbackfill.runs import calibration, dem_cost, records, sequential
 from narrowbackfill.runs.ensemble import run_table
 
 params = snakemake.params.round
@@ -22,12 +22,11 @@ summary = pd.DataFrame(
 slips = {run: records.read_json(path) for run, path in zip(runs, snakemake.input.slips)}
 with open(snakemake.input.paper) as stream:
     dem_checks = yaml.safe_load(stream)["dem_checks"]
-angles = pd.read_csv(snakemake.input.angles)
-scene_phi = {row.scene: (None if pd.isna(row.phi_deg) else row.phi_deg) for row in angles.itertuples()}
+scene_phi, scene_phi_se = calibration.scene_angles(snakemake.input.angles)
 rows = scene_check_rows(
     run_table(summary, slips),
     scene_phi,
-    dict(zip(angles["scene"], angles["phi_se_deg"])),
+    scene_phi_se,
     params["width_scenes"],
     dem_checks["method_against_dem"]["stops"],
     dem_checks["margins"],
