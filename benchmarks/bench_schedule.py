@@ -6,14 +6,16 @@
 Reads the workflow's DAG (``snakemake --dag`` in --project, on its configuration; the build must
 be complete there, so the DAG is that of a build from scratch: ``--forceall``) and each job's
 run time from its Snakemake benchmark file (plan.contracts.BENCHMARKS), then replays the jobs by
-list scheduling (narrowbackfill.reporting.schedule) at each core count with two orders of the
-ready jobs: the workflow's rule priorities (those of the Snakefile's ``priority:``, ties in the
-DAG's order, as Snakemake starts them) and the longest chain first (each job's run time plus the
-longest chain of jobs after it). Prints, per core count, both makespans, the lower bound
-max(job-seconds / cores, critical path) and the cores kept busy; and, at the build's own
---build-cores, the replay against the build's recorded wall-clock (reporting.build_clock, over the
-DAG's jobs), which says how far to trust the rest. With --speed-up F (another host's `bench_dem.py` rate / the
-build host's), the YADE rules' run times are divided by F first.
+list scheduling (narrowbackfill.reporting.schedule) at each core count with three orders of the
+ready jobs: the workflow's priorities (the rules' ``priority:``, the deposits' from
+Plan.deposit_priority, the costliest first; ties in the DAG's order, as Snakemake starts them),
+every deposit at 10 (the workflow before the deposits were ordered by cost) and the longest chain
+first (each job's run time plus the longest chain of jobs after it). Prints, per core count, the
+three makespans, the lower bound max(job-seconds / cores, critical path) and the cores kept busy
+in the workflow's order; and, at the build's own --build-cores, the replay against the build's
+recorded wall-clock (reporting.build_clock, over the DAG's jobs), which says how far to trust
+the rest. With --speed-up F (another host's `bench_dem.py` rate / the build host's), the YADE
+rules' run times are divided by F first.
 
 A model, not a measurement: each job lasts what it lasted in the recorded build (two jobs at once
 on 2 cores); on a larger host the jobs share memory bandwidth differently, and Snakemake's own
@@ -34,7 +36,7 @@ import yaml
 
 from narrowbackfill.plan.config import validate_config
 from narrowbackfill.plan.contracts import BENCHMARKS, YADE_RULES
-from narrowbackfill.plan.jobs import Plan
+from narrowbackfill.plan.jobs import DEPOSIT_PRIORITY, Plan
 from narrowbackfill.reporting.build_clock import build_clock
 from narrowbackfill.reporting.report_parts import runtime_rows
 from narrowbackfill.reporting.schedule import critical_path_s, list_schedule, longest_path_to_end_s
@@ -69,14 +71,17 @@ def dag(project: Path) -> tuple[dict, dict]:
     return inherit_wildcards(jobs, parents), parents
 
 
-def add_deposit_edges(jobs: dict, parents: dict, project: Path) -> int:
-    """Before the scene_angles checkpoint has run, Snakemake's DAG shows a wall run waiting for the
-    checkpoint only, not for its deposit (the input function cannot resolve yet); add the deposit
-    each wall run starts from (plan.jobs.Plan.translate_inputs), from the project's
-    configuration. Returns the number of edges added."""
+def project_plan(project: Path) -> Plan:
+    """The build plan of the project's default configuration, as the workflow builds it."""
     config = yaml.safe_load((project / "config" / "config.yaml").read_text())
     validate_config(config, project / "workflow" / "schemas" / "config.schema.yaml")
-    plan = Plan(config, root=project)
+    return Plan(config, root=project)
+
+
+def add_deposit_edges(jobs: dict, parents: dict, plan: Plan) -> int:
+    """Before the scene_angles checkpoint has run, Snakemake's DAG shows a wall run waiting for the
+    checkpoint only, not for its deposit (the input function cannot resolve yet); add the deposit
+    each wall run starts from (plan.jobs.Plan.translate_inputs). Returns the edges added."""
     deposits = {
         (wildcards["fidelity"], wildcards["deposit"]): node
         for node, (rule, wildcards) in jobs.items()
@@ -122,7 +127,8 @@ def inherit_wildcards(jobs: dict, parents: dict) -> dict:
 
 
 def rule_priorities(project: Path) -> dict:
-    """rule -> the ``priority:`` its Snakefile rule declares (rules without one: 0)."""
+    """rule -> the number its Snakefile rule declares as ``priority:`` (rules without one, or with
+    a function, such as the deposits' Plan.deposit_priority, are left out)."""
     priorities = {}
     for path in sorted((project / "workflow" / "rules").glob("*.smk")):
         text = path.read_text()
@@ -161,7 +167,8 @@ def main():
     args = parser.parse_args()
 
     jobs, parents = dag(args.project)
-    add_deposit_edges(jobs, parents, args.project)
+    plan = project_plan(args.project)
+    add_deposit_edges(jobs, parents, plan)
     durations, missing, paths = run_times_s(args.project, jobs, args.fidelity)
     if missing:
         listed = "\n".join(f"  {rule}: {path}" for rule, path in missing[:10])
@@ -173,12 +180,17 @@ def main():
             durations[node] /= args.speed_up
     by_rule = rule_priorities(args.project)
     priority = {node: by_rule.get(rule, 0.0) for node, (rule, _) in jobs.items()}
+    flat = dict(priority)
+    for node, (rule, wildcards) in jobs.items():
+        if rule == "dem_deposit":
+            priority[node] = plan.deposit_priority(wildcards["fidelity"], wildcards["deposit"])
+            flat[node] = DEPOSIT_PRIORITY
     levels = longest_path_to_end_s(durations, parents)
     path_s = critical_path_s(durations, parents)
     job_s = sum(durations.values())
     print(
         f"{len(jobs)} jobs, {job_s:.0f} job-s ({job_s / 3600:.2f} h), critical path {path_s:.0f} s "
-        f"({path_s / 60:.1f} min); rule priorities {by_rule or 'none'}"
+        f"({path_s / 60:.1f} min); rule priorities {by_rule or 'none'} and the deposits' Plan.deposit_priority"
         + (f"; YADE run times divided by {args.speed_up:g}" if args.speed_up != 1.0 else "")
     )
     chain = max(levels, key=levels.get)
@@ -189,13 +201,18 @@ def main():
         after = [node for node, inputs in parents.items() if chain in inputs]
         chain = max(after, key=levels.get) if after else None
     print("critical path: " + " -> ".join(names))
-    print(f"\n{'cores':>5s} {'rule priorities':>16s} {'longest first':>14s} {'lower bound':>12s} {'busy':>6s}")
+    print(
+        f"\n{'cores':>5s} {'the workflow':>13s} {'deposits at 10':>15s} {'longest first':>14s} "
+        f"{'lower bound':>12s} {'busy':>6s}"
+    )
     for cores in args.cores:
-        by_rules = list_schedule(durations, parents, cores, priority)
+        workflow = list_schedule(durations, parents, cores, priority)
+        at_ten = list_schedule(durations, parents, cores, flat)
         longest = list_schedule(durations, parents, cores, levels)
         print(
-            f"{cores:5d} {by_rules['makespan_s'] / 60:12.1f} min {longest['makespan_s'] / 60:10.1f} min "
-            f"{by_rules['lower_bound_s'] / 60:8.1f} min {by_rules['mean_busy_cores'] / cores:6.0%}"
+            f"{cores:5d} {workflow['makespan_s'] / 60:9.1f} min {at_ten['makespan_s'] / 60:11.1f} min "
+            f"{longest['makespan_s'] / 60:10.1f} min {workflow['lower_bound_s'] / 60:8.1f} min "
+            f"{workflow['mean_busy_cores'] / cores:6.0%}"
         )
     recorded = build_clock(runtime_rows(paths), YADE_RULES)
     if recorded and args.speed_up == 1.0:

@@ -11,7 +11,7 @@ import yaml
 
 from narrowbackfill.plan import contracts, figures, resources, scenes
 from narrowbackfill.plan.config import validate_config
-from narrowbackfill.plan.jobs import Plan, canonical
+from narrowbackfill.plan.jobs import DEPOSIT_PRIORITY, Plan, canonical
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -287,3 +287,9 @@ def test_a_round_reads_every_granted_run_and_deposit_with_the_design():
         contracts.SEED_ROUND.format(fidelity="default", round=index) for index in (0, 1)
     ]
     assert "seed_rounds" not in plan().report_inputs()
+
+
+def test_deposits_are_scheduled_before_every_other_job_and_the_costliest_first():
+    default = plan()
+    priorities = {b: default.deposit_priority("default", f"b{b}_seed1") for b in (2, 5, 8)}
+    assert DEPOSIT_PRIORITY < priorities[2] < priorities[5] < priorities[8]

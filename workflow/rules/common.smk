@@ -155,6 +155,10 @@ def study_table_inputs(wildcards):
 
 # Scheduler resources (workflow/profiles/slurm). A local run sets no --resources limit on them:
 # there they are hints that change no scheduling.
+def deposit_priority(wildcards):
+    return PLAN.deposit_priority(wildcards.fidelity, wildcards.deposit)
+
+
 def dem_runtime(rule):
     """Input function of a DEM rule's runtime resource (minutes)."""
     return lambda wildcards: PLAN.job_resources(rule, wildcards)["runtime"]

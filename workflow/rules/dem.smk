@@ -13,8 +13,8 @@ rule dem_deposit:
         "logs/dem/{fidelity}/deposit_{deposit}.log",
     benchmark:
         contracts.BENCHMARKS["dem_deposit"]
-    # The deposits first: they are the longest jobs, and each one gates its scenes' wall runs.
-    priority: 10
+    # The deposits first, the costliest first: each gates its scenes' wall runs (Plan.deposit_priority).
+    priority: deposit_priority
     conda:
         "../envs/narrowbackfill.yaml"
     threads: 1

@@ -19,6 +19,9 @@ from narrowbackfill.plan.sources import code_sources
 from narrowbackfill.runs import calibration as calibration_table
 from narrowbackfill.study import design as study_design
 
+#: The lowest scheduler priority of a deposit job (every other rule has Snakemake's default, 0).
+DEPOSIT_PRIORITY = 10.0
+
 
 def canonical(value):
     """The value with every mapping's keys sorted: reordering keys in a config file changes no
@@ -364,6 +367,16 @@ class Plan:
         if rule == "calibration_sample":
             return resources.biaxial_sample_resources(self.biaxial_sample_spec(wildcards.fidelity, wildcards.sample))
         raise ValueError(f"rule {rule!r} is not a DEM rule (dem_deposit, dem_translate, calibration_*)")
+
+    def deposit_priority(self, fidelity: str, deposit: str) -> float:
+        """The scheduler priority of a deposit job: above every other job (10 and more; the other
+        rules have 0), since a deposit gates its scenes' wall runs, and among the deposits the
+        costliest first (its expected particle-steps in units of 1e9), since the widest fill's
+        deposit and its wall run are the build's longest chain. On 2 cores the order changes
+        nothing; a replay of a default build (benchmarks/bench_schedule.py) gives 12.2 min at 16
+        cores with it against 14.9 min with the deposits in the DAG's order."""
+        expected = resources.deposit_resources(self.deposit_spec(fidelity, deposit))
+        return DEPOSIT_PRIORITY + expected["particles"] * expected["steps"] / 1e9
 
     # The fidelity study's runs (study.design): the ordinary DEM rules at the study's fidelities.
 
