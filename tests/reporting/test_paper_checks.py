@@ -1,9 +1,10 @@
+import math
 from pathlib import Path
 
 import pytest
 import yaml
 
-from narrowbackfill.reporting.paper_checks import failed_strict, reproduce, run_checks
+from narrowbackfill.reporting.paper_checks import failed_strict, reproduce, run_checks, scene_angles
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
@@ -60,3 +61,11 @@ def test_minimum_widths_of_section_3():
     assert reproduce(by_name["Section 3: minimum width for a full Coulomb wedge (m)"]) == pytest.approx(
         5.7368, abs=1e-4
     )
+
+
+def test_the_scene_angle_table_gives_each_scene_its_phi_or_none_and_its_standard_error(tmp_path):
+    path = tmp_path / "scene_angles.csv"
+    path.write_text("scene,mu_s,phi_deg,phi_se_deg,phi_source\nb2_phi30,0.73,30.0,0.21,declared\nfig4_b1,0.5,,,mu_s\n")
+    phi, phi_se = scene_angles(path)
+    assert phi == {"b2_phi30": 30.0, "fig4_b1": None}
+    assert phi_se["b2_phi30"] == pytest.approx(0.21) and math.isnan(phi_se["fig4_b1"])

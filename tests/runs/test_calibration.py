@@ -449,11 +449,3 @@ def test_a_built_table_refuses_unreachable_scenes_of_its_own_grid_only(tmp_path)
     problems = cal.unreachable_scenes(scenes, table, "peak")
     assert len(problems) == 1
     assert "dem.scenes.steep.phi = 60.0" in problems[0] and "[14.00, 33.00]" in problems[0]
-
-
-def test_the_scene_angle_table_gives_each_scene_its_phi_or_none_and_its_standard_error(tmp_path):
-    path = tmp_path / "scene_angles.csv"
-    path.write_text("scene,mu_s,phi_deg,phi_se_deg,phi_source\nb2_phi30,0.73,30.0,0.21,declared\nfig4_b1,0.5,,,mu_s\n")
-    phi, phi_se = cal.scene_angles(path)
-    assert phi == {"b2_phi30": 30.0, "fig4_b1": None}
-    assert phi_se["b2_phi30"] == pytest.approx(0.21) and math.isnan(phi_se["fig4_b1"])

@@ -153,12 +153,13 @@ def study_table_inputs(wildcards):
     return PLAN.study_table_inputs()
 
 
-# Scheduler resources (workflow/profiles/slurm). A local run sets no --resources limit on them:
-# there they are hints that change no scheduling.
+# The order in which ready jobs start: the deposits first, the costliest first.
 def deposit_priority(wildcards):
     return PLAN.deposit_priority(wildcards.fidelity, wildcards.deposit)
 
 
+# Scheduler resources (workflow/profiles/slurm). A local run sets no --resources limit on them:
+# there they are hints that change no scheduling.
 def dem_runtime(rule):
     """Input function of a DEM rule's runtime resource (minutes)."""
     return lambda wildcards: PLAN.job_resources(rule, wildcards)["runtime"]

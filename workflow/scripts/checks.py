@@ -13,9 +13,9 @@ from narrowbackfill.reporting.paper_checks import (
     decide_family,
     method_checks,
     run_checks,
+    scene_angles,
     slip_checks,
 )
-from narrowbackfill.runs.calibration import scene_angles
 
 with open(snakemake.input.paper) as stream:
     paper = yaml.safe_load(stream)

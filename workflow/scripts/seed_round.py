@@ -8,8 +8,8 @@ import pandas as pd
 import yaml
 
 from narrowbackfill.plan.contracts import parse_deposit_name
-from narrowbackfill.reporting.paper_checks import scene_check_rows
-from narrowbackfill.runs import calibration, dem_cost, records, sequential
+from narrowbackfill.reporting.paper_checks import scene_angles, scene_check_rows
+from narrowbackfill.runs import dem_cost, records, sequential
 from narrowbackfill.runs.ensemble import run_table
 
 params = snakemake.params.round
@@ -22,7 +22,7 @@ summary = pd.DataFrame(
 slips = {run: records.read_json(path) for run, path in zip(runs, snakemake.input.slips)}
 with open(snakemake.input.paper) as stream:
     dem_checks = yaml.safe_load(stream)["dem_checks"]
-scene_phi, scene_phi_se = calibration.scene_angles(snakemake.input.angles)
+scene_phi, scene_phi_se = scene_angles(snakemake.input.angles)
 rows = scene_check_rows(
     run_table(summary, slips),
     scene_phi,

@@ -65,6 +65,17 @@ CLAIMS = {
 H0_ABOVE_THIRD_SOURCE = "Sections 5-7: h0/H = 0.37-0.43 against the classic 1/3"
 
 
+def scene_angles(path) -> tuple[dict, dict]:
+    """The scene-angle table (scene_angles.csv) as (scene -> phi in deg, or None where the scene
+    declares no phi; scene -> the standard error of that phi in deg), the form the DEM checks
+    take."""
+    import pandas as pd
+
+    angles = pd.read_csv(path)
+    phi = {row.scene: (None if pd.isna(row.phi_deg) else float(row.phi_deg)) for row in angles.itertuples()}
+    return phi, dict(zip(angles["scene"], angles["phi_se_deg"], strict=True))
+
+
 def _broadcast(parameters: dict) -> dict:
     return {key: np.asarray(value, dtype=float) for key, value in parameters.items()}
 

@@ -415,17 +415,6 @@ def scene_mu_s(path, scene: str) -> float:
     raise KeyError(f"scene {scene!r} is not in {path}")
 
 
-def scene_angles(path) -> tuple[dict, dict]:
-    """The scene-angle table (scene_angles.csv) as (scene -> phi in deg, or None where the scene
-    declares no phi; scene -> the standard error of that phi in deg), the form the DEM checks
-    take."""
-    import pandas as pd
-
-    angles = pd.read_csv(path)
-    phi = {row.scene: (None if pd.isna(row.phi_deg) else float(row.phi_deg)) for row in angles.itertuples()}
-    return phi, dict(zip(angles["scene"], angles["phi_se_deg"], strict=True))
-
-
 def table_matches_calibration(table, calibration: Mapping) -> bool:
     """Whether a built phi(mu_s) table is the one the calibration config asks for (its mu_s grid,
     pressures and seed count): only then may a dry run judge the scenes by it."""
