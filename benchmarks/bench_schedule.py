@@ -39,7 +39,7 @@ from narrowbackfill.plan.contracts import BENCHMARKS, YADE_RULES
 from narrowbackfill.plan.jobs import DEPOSIT_PRIORITY, Plan
 from narrowbackfill.reporting.build_clock import build_clock
 from narrowbackfill.reporting.report_parts import runtime_rows
-from narrowbackfill.reporting.schedule import critical_path_s, list_schedule, longest_path_to_end_s
+from narrowbackfill.reporting.schedule import critical_chain, list_schedule, longest_path_to_end_s, topological_order
 
 REPO = Path(__file__).resolve().parents[1]
 NODE = re.compile(r'^\s*(\d+)\[label = "([^"]*)"', re.MULTILINE)
@@ -106,24 +106,15 @@ def inherit_wildcards(jobs: dict, parents: dict) -> dict:
     none: its wall run has them all); give each job too the wildcards on which all its inputs
     agree."""
     full = {}
-    pending = list(jobs)
-    while pending:
-        later = []
-        for node in pending:
-            if any(parent not in full for parent in parents[node]):
-                later.append(node)
-                continue
-            values: dict = {}
-            for parent in parents[node]:
-                for key, value in full[parent][1].items():
-                    values.setdefault(key, set()).add(value)
-            inherited = {key: next(iter(found)) for key, found in values.items() if len(found) == 1}
-            rule, own = jobs[node]
-            full[node] = (rule, {**inherited, **own})
-        if len(later) == len(pending):
-            sys.exit("the DAG has a cycle")
-        pending = later
-    return full
+    for node in topological_order(parents):
+        values: dict = {}
+        for parent in parents[node]:
+            for key, value in full[parent][1].items():
+                values.setdefault(key, set()).add(value)
+        inherited = {key: next(iter(found)) for key, found in values.items() if len(found) == 1}
+        rule, own = jobs[node]
+        full[node] = (rule, {**inherited, **own})
+    return {node: full[node] for node in jobs}  # in the DAG's order, the ties' order of the replay
 
 
 def rule_priorities(project: Path) -> dict:
@@ -141,20 +132,21 @@ def rule_priorities(project: Path) -> dict:
     return priorities
 
 
-def run_times_s(project: Path, jobs: dict, fidelity: str) -> tuple[dict, list, list]:
-    """node -> run time (s) from its benchmark file; the jobs (rule, file) with none; the files."""
-    durations, missing, paths = {}, [], []
+def run_times(project: Path, jobs: dict, fidelity: str) -> tuple[dict, pd.DataFrame, list]:
+    """node -> run time (s) from its benchmark file; those files' rows (report_parts.runtime_rows,
+    for the build's clock); and the jobs (rule, file) with no file."""
+    files, missing = {}, []
     for node, (rule, wildcards) in jobs.items():
         if rule not in BENCHMARKS:
-            durations[node] = 0.0
             continue
         path = project / BENCHMARKS[rule].format(**{"fidelity": fidelity, **wildcards})
-        if not path.exists():
+        if path.exists():
+            files[node] = path
+        else:
             missing.append((rule, path))
-            continue
-        durations[node] = float(pd.read_csv(path, sep="\t")["s"].iloc[0])
-        paths.append(path)
-    return durations, missing, paths
+    rows = runtime_rows(list(files.values()))
+    seconds = dict(zip(files, rows["seconds"].astype(float), strict=True))
+    return {node: seconds.get(node, 0.0) for node in jobs}, rows, missing
 
 
 def main():
@@ -169,7 +161,7 @@ def main():
     jobs, parents = dag(args.project)
     plan = project_plan(args.project)
     add_deposit_edges(jobs, parents, plan)
-    durations, missing, paths = run_times_s(args.project, jobs, args.fidelity)
+    durations, rows, missing = run_times(args.project, jobs, args.fidelity)
     if missing:
         listed = "\n".join(f"  {rule}: {path}" for rule, path in missing[:10])
         sys.exit(f"{len(missing)} job(s) of the DAG have no benchmark file (is the build complete?):\n{listed}")
@@ -186,20 +178,17 @@ def main():
             priority[node] = plan.deposit_priority(wildcards["fidelity"], wildcards["deposit"])
             flat[node] = DEPOSIT_PRIORITY
     levels = longest_path_to_end_s(durations, parents)
-    path_s = critical_path_s(durations, parents)
+    path_s = max(levels.values())
     job_s = sum(durations.values())
     print(
         f"{len(jobs)} jobs, {job_s:.0f} job-s ({job_s / 3600:.2f} h), critical path {path_s:.0f} s "
         f"({path_s / 60:.1f} min); rule priorities {by_rule or 'none'} and the deposits' Plan.deposit_priority"
         + (f"; YADE run times divided by {args.speed_up:g}" if args.speed_up != 1.0 else "")
     )
-    chain = max(levels, key=levels.get)
-    names = []
-    while chain is not None:
-        rule, wildcards = jobs[chain]
-        names.append(f"{rule}[{','.join(wildcards.values())}] {durations[chain]:.0f} s")
-        after = [node for node, inputs in parents.items() if chain in inputs]
-        chain = max(after, key=levels.get) if after else None
+    names = [
+        f"{jobs[node][0]}[{','.join(jobs[node][1].values())}] {durations[node]:.0f} s"
+        for node in critical_chain(durations, parents)
+    ]
     print("critical path: " + " -> ".join(names))
     print(
         f"\n{'cores':>5s} {'the workflow':>13s} {'deposits at 10':>15s} {'longest first':>14s} "
@@ -214,7 +203,7 @@ def main():
             f"{longest['makespan_s'] / 60:10.1f} min {workflow['lower_bound_s'] / 60:8.1f} min "
             f"{workflow['mean_busy_cores'] / cores:6.0%}"
         )
-    recorded = build_clock(runtime_rows(paths), YADE_RULES)
+    recorded = build_clock(rows, YADE_RULES)
     if recorded and args.speed_up == 1.0:
         replay = list_schedule(durations, parents, args.build_cores, priority)["makespan_s"]
         print(

@@ -2,7 +2,7 @@
 
 import pytest
 
-from narrowbackfill.reporting.schedule import critical_path_s, list_schedule, longest_path_to_end_s
+from narrowbackfill.reporting.schedule import critical_chain, critical_path_s, list_schedule, longest_path_to_end_s
 
 
 def chain_and_fan():
@@ -30,6 +30,7 @@ def test_one_core_runs_the_job_seconds_end_to_end():
 def test_many_cores_reach_the_critical_path_and_no_further():
     durations, parents = chain_and_fan()
     assert critical_path_s(durations, parents) == pytest.approx(16.0)
+    assert critical_chain(durations, parents) == ["deposit", "wall_run", "report"]
     for cores in (5, 6, 100):
         assert list_schedule(durations, parents, cores)["makespan_s"] == pytest.approx(16.0)
 

@@ -29,7 +29,7 @@ def _children(parents: Mapping[Hashable, set]) -> dict:
     return children
 
 
-def _topological(parents: Mapping[Hashable, set]) -> list:
+def topological_order(parents: Mapping[Hashable, set]) -> list:
     """The nodes with every node after its parents (Kahn's order, stable in the mapping's order);
     ValueError on a cycle or on a parent that is not a node."""
     missing = {parent for inputs in parents.values() for parent in inputs} - set(parents)
@@ -54,7 +54,7 @@ def longest_path_to_end_s(durations_s: Mapping[Hashable, float], parents: Mappin
     highest-level-first list schedule."""
     children = _children(parents)
     level: dict = {}
-    for node in reversed(_topological(parents)):
+    for node in reversed(topological_order(parents)):
         level[node] = float(durations_s[node]) + max((level[child] for child in children[node]), default=0.0)
     return level
 
@@ -62,6 +62,18 @@ def longest_path_to_end_s(durations_s: Mapping[Hashable, float], parents: Mappin
 def critical_path_s(durations_s: Mapping[Hashable, float], parents: Mapping[Hashable, set]) -> float:
     """The longest chain of dependent jobs (s): the build's wall-clock on unlimited cores."""
     return max(longest_path_to_end_s(durations_s, parents).values(), default=0.0)
+
+
+def critical_chain(durations_s: Mapping[Hashable, float], parents: Mapping[Hashable, set]) -> list:
+    """The jobs of the critical path, first to last (empty for no jobs)."""
+    levels = longest_path_to_end_s(durations_s, parents)
+    children = _children(parents)
+    chain = []
+    node = max(levels, key=levels.get, default=None)
+    while node is not None:
+        chain.append(node)
+        node = max(children[node], key=levels.get, default=None)
+    return chain
 
 
 def list_schedule(
@@ -83,7 +95,8 @@ def list_schedule(
     negative = [node for node in nodes if not (durations_s[node] >= 0 and math.isfinite(durations_s[node]))]
     if negative:
         raise ValueError(f"run times must be finite and >= 0 s; not so for {sorted(map(str, negative))[:5]}")
-    _topological(parents)
+    # also refuses a cycle or an unknown parent before anything is scheduled
+    levels = longest_path_to_end_s(durations_s, parents)
     rank = {node: index for index, node in enumerate(nodes)}
     priority = priority or {}
     children = _children(parents)
@@ -104,7 +117,7 @@ def list_schedule(
             if waiting[child] == 0:
                 heapq.heappush(ready, (-priority.get(child, 0.0), rank[child], child))
     job_s = float(sum(durations_s.values()))
-    bound_s = max(job_s / cores, critical_path_s(durations_s, parents))
+    bound_s = max(job_s / cores, max(levels.values(), default=0.0))
     return {
         "cores": cores,
         "makespan_s": now,
