@@ -1,7 +1,7 @@
 """Benchmark (prints, not a test): cost of the translate stage's recording and checks.
 
     /usr/bin/python3 benchmarks/bench_dem.py [--deposit DIR] [--speed M_S]
-        [--displacement M] [--history-every M] [--repeat N]
+        [--displacement M] [--history-every M] [--repeat N] [--json PATH]
 
 Runs workflow/yade/translate.py on a deposit (default: a fresh smoke deposit in a temporary
 directory), reads the particle-steps per second of its moving phase from meta.json, then
@@ -9,13 +9,17 @@ loads the same deposit, sets the same friction, frozen time step and wall speed,
 the same number of steps as a bare YADE loop: once with O.run(n, True) (no Python in the
 loop) and once with O.step() in a Python loop (what the scripts use). Goal: recording
 costs < 10 %. --repeat N runs each of the three N times and keeps the fastest (the machine is
-shared: the best of a few runs is the least disturbed).
+shared: the best of a few runs is the least disturbed). The bare O.run rate is "the host's
+rate" that docs/performance.md and the report scale by; --json PATH writes the three rates and
+what they were measured on (the workflow's host_rate rule records it before and after the DEM).
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -36,8 +40,17 @@ def main():
     parser.add_argument("--displacement", type=float, default=0.004, help="m")
     parser.add_argument("--history-every", type=float, default=1e-4, help="m")
     parser.add_argument("--repeat", type=int, default=1, help="runs of each loop; the fastest is kept")
+    parser.add_argument("--json", help="also write the rates to this JSON file")
     args = parser.parse_args()
     work = Path(tempfile.mkdtemp(prefix="bench_dem_"))
+    try:
+        measure(args, work)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def measure(args, work: Path) -> None:
+    started_utc = datetime.datetime.now(datetime.UTC)
     deposit = Path(args.deposit) if args.deposit else work / "deposit"
     if not args.deposit:
         subprocess.run(
@@ -114,6 +127,18 @@ def main():
         f"O.run loop ({100 * (1 - results['O.step loop'] / results['O.run']):.1f} % of it "
         f"is the O.step loop)"
     )
+    if args.json:
+        record = {
+            "particle_steps_per_s": results["O.run"],
+            "o_step_loop_particle_steps_per_s": results["O.step loop"],
+            "translate_moving_particle_steps_per_s": recorded,
+            "discs": meta["n_particles"],
+            "moving_steps": n_steps,
+            "repeat": args.repeat,
+            "started_utc": started_utc.strftime("%Y-%m-%d %H:%M:%S UTC"),
+            "seconds": (datetime.datetime.now(datetime.UTC) - started_utc).total_seconds(),
+        }
+        Path(args.json).write_text(json.dumps(record, indent=1) + "\n")
 
 
 if __name__ == "__main__":

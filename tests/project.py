@@ -9,7 +9,18 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-PROJECT_FILES = ("Snakefile", "config", "workflow", "profiles", "notebooks", "report", "src", "environment.lock")
+PROJECT_FILES = (
+    "Snakefile",
+    "config",
+    "workflow",
+    "profiles",
+    "notebooks",
+    "report",
+    "src",
+    "environment.lock",
+    # benchmarks/bench_dem.py: the host-rate jobs run it
+    "benchmarks",
+)
 
 
 def copy_project(destination: Path) -> Path:

@@ -11,7 +11,7 @@ import yaml
 
 from narrowbackfill.plan import contracts, figures, resources, scenes
 from narrowbackfill.plan.config import validate_config
-from narrowbackfill.plan.jobs import DEPOSIT_PRIORITY, Plan, canonical
+from narrowbackfill.plan.jobs import DEPOSIT_PRIORITY, HOST_RATE_SCRIPT, Plan, canonical
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -293,3 +293,21 @@ def test_deposits_are_scheduled_before_every_other_job_and_the_costliest_first()
     default = plan()
     priorities = {b: default.deposit_priority("default", f"b{b}_seed1") for b in (2, 5, 8)}
     assert DEPOSIT_PRIORITY < priorities[2] < priorities[5] < priorities[8]
+
+
+def test_the_host_rate_is_measured_first_of_all_jobs_and_again_after_every_yade_job():
+    default = plan()
+    before, after = (default.host_rate_inputs("default", moment) for moment in ("before", "after"))
+    assert before == {"script": HOST_RATE_SCRIPT}
+    # after: every YADE record the report reads, so it waits for the last deposit, wall run and test
+    report = default.report_inputs()
+    for records in ("samples", "wall_metas", "biaxial_metas"):
+        assert after[records] == report[records] and after[records]
+    deposit = max(default.deposit_priority("default", deposit) for deposit in default.main_deposits())
+    assert default.host_rate_priority("before") > deposit and default.host_rate_priority("after") == 0
+    assert report["host_rates"] == [
+        contracts.HOST_RATE.format(fidelity="default", moment=moment) for moment in ("before", "after")
+    ]
+    assert sum("/host_rate/" in path for path in default.benchmark_files()) == 2
+    with pytest.raises(ValueError, match="moment 'during'"):
+        default.host_rate_inputs("default", "during")

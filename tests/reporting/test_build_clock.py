@@ -5,7 +5,13 @@ import pandas as pd
 import pytest
 
 from narrowbackfill.plan.contracts import YADE_RULES
-from narrowbackfill.reporting.build_clock import build_clock, busy_periods, most_at_once, scaled_wall_clock_s
+from narrowbackfill.reporting.build_clock import (
+    build_clock,
+    busy_periods,
+    host_rate_summary,
+    most_at_once,
+    scaled_wall_clock_s,
+)
 from narrowbackfill.reporting.report_parts import runtime_rows
 
 
@@ -67,3 +73,24 @@ def test_runtime_rows_date_each_job_by_its_benchmark_file(tmp_path):
     assert (row["rule"], row["job"], row["seconds"]) == ("dem_deposit", "default_b1_seed1", 12.5)
     assert row["ended_s"] == pytest.approx(1_800_000_000.0)
     assert build_clock(runtime_rows([path]), YADE_RULES)["first_start_utc"] == "2027-01-15 07:59 UTC"
+
+
+def host_record(rate, utc="2026-12-24 01:10:00 UTC"):
+    return {"particle_steps_per_s": rate, "started_utc": utc, "discs": 262}
+
+
+def test_the_host_rate_summary_scales_the_build_to_the_reference_host_by_the_rate_before():
+    build = {"wall_clock_s": 3600.0, "yade_share": 0.9}
+    summary = host_rate_summary(host_record(4.4e6), host_record(3.3e6), build, in_build_rate=2.2e6)
+    assert summary["before"] == 4.4e6 and summary["after"] == 3.3e6
+    assert summary["change"] == pytest.approx(-0.25)
+    assert summary["in_build_share"] == pytest.approx(0.5)
+    # the reference host (2.2e6) is half as fast: the YADE share takes twice as long
+    assert summary["at_reference_s"] == pytest.approx(3600.0 * (0.9 * 2.0 + 0.1))
+
+
+def test_the_host_rate_summary_without_after_or_build_gives_only_the_rate_before():
+    summary = host_rate_summary(host_record(2.0e6))
+    assert summary == {"before": 2.0e6, "before_utc": "2026-12-24 01:10:00 UTC", "discs": 262}
+    with pytest.raises(ValueError, match="positive"):
+        host_rate_summary(host_record(0.0))

@@ -65,6 +65,7 @@ def test_dry_run_builds_the_whole_dag(tmp_path):
     # one compressed sample per pressure and seed serves the tests of every mu_s
     assert jobs["calibration_sample"] == len(calibration["pressures"]) * len(calibration["seeds"])
     assert jobs["calibration_table"] == 1 and jobs["scene_angles"] == 1
+    assert jobs["host_rate"] == 2  # the host's YADE rate before the DEM and after it
 
 
 @pytest.mark.parametrize(
@@ -119,6 +120,12 @@ def test_report_is_self_contained_with_every_figure_and_check(built):
     assert "No measured points were supplied" in html
     assert re.search(r"would still cost\s+[\d.e+]+ particle-steps, \d+\.\d\d\s+x the one-seed build", html)
     assert re.search(r'id="build-clock">The jobs behind this report ran from \d{4}-\d\d-\d\d \d\d:\d\d UTC', html)
+    # the host's rate, measured by the build before its first YADE job and after its last
+    rates = re.search(
+        r"([\d.]+e\+0\d)\s+particle-steps per second before the first YADE job.*?and\s+([\d.]+e\+0\d) after", html, re.S
+    )
+    assert rates and all(float(rate) > 1e4 for rate in rates.groups()), "no host rates in the report"
+    assert re.search(r"on a host reading\s+2\.2e\+06 .*? this\s+build would take about \d+\.\d\d h", html, re.S)
     assert not re.search(r'(src|href)="(?!data:|#)', html), "the report links a file outside itself"
 
 

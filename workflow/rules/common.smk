@@ -35,6 +35,7 @@ wildcard_constraints:
     seed=r"[0-9]+",
     round=r"[0-9]+",
     test=r"mu[0-9.]+_p[0-9.]+_seed[0-9]+",
+    moment="|".join(contracts.HOST_RATE_MOMENTS),
 
 
 def case_parameters(wildcards):
@@ -147,6 +148,16 @@ def calibration_inputs(wildcards):
 
 def report_inputs(wildcards):
     return planned(FIDELITY).report_inputs()
+
+
+# Before the DEM from PLAN itself: the planned() of seeds on demand would wait for the rounds.
+def host_rate_inputs(wildcards):
+    plan = planned(wildcards.fidelity) if wildcards.moment == "after" else PLAN
+    return plan.host_rate_inputs(wildcards.fidelity, wildcards.moment)
+
+
+def host_rate_priority(wildcards):
+    return PLAN.host_rate_priority(wildcards.moment)
 
 
 def study_table_inputs(wildcards):

@@ -27,6 +27,9 @@ RUN_TABLE = "results/dem/{fidelity}/runs.csv"
 # Seeds on demand: what round {round} (0 first) of the seeds decided, per scene (runs.sequential).
 SEED_ROUND = "results/dem/{fidelity}/rounds/round{round}.json"
 ENSEMBLE_PROFILES = "results/dem/{fidelity}/ensemble_profiles.csv"
+# The host's YADE rate (benchmarks/bench_dem.py) measured {moment} (before, after) the build's DEM.
+HOST_RATE = "results/dem/{fidelity}/host_rate/{moment}.json"
+HOST_RATE_MOMENTS = ("before", "after")
 CALIBRATION_BY_PRESSURE = "results/calibration/{fidelity}/phi_by_pressure.csv"
 # The analytical results.
 ANALYTIC_CASE_PROFILES = "results/analytic/cases/{case}_profiles.csv"
@@ -66,12 +69,13 @@ BENCHMARKS = {
     "slip": "results/benchmarks/slip/{fidelity}_{scene}_seed{seed}_{stop}.tsv",
     "figure": "results/benchmarks/figure/{figure}.tsv",
     "report": "results/benchmarks/report.tsv",
+    "host_rate": "results/benchmarks/host_rate/{fidelity}_{moment}.tsv",
     "study_table": "results/benchmarks/study_table.tsv",
 }
 
 #: The rules whose jobs run YADE (the aggregating calibration_table, dem_summary and dem_ensemble
 #: do not): the share of a build that scales with a host's YADE throughput.
-YADE_RULES = ("calibration_sample", "calibration_biaxial", "dem_deposit", "dem_translate")
+YADE_RULES = ("calibration_sample", "calibration_biaxial", "dem_deposit", "dem_translate", "host_rate")
 
 
 def benchmark(rule: str, **wildcards) -> str:

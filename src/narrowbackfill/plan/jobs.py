@@ -19,8 +19,14 @@ from narrowbackfill.plan.sources import code_sources
 from narrowbackfill.runs import calibration as calibration_table
 from narrowbackfill.study import design as study_design
 
-#: The lowest scheduler priority of a deposit job (every other rule has Snakemake's default, 0).
+#: The lowest scheduler priority of a deposit job (every other rule but host_rate has Snakemake's
+#: default, 0).
 DEPOSIT_PRIORITY = 10.0
+#: The priority of the host-rate measurement before the DEM: above every deposit, so that it is
+#: the build's first job (and, holding every core, the only one while it runs).
+HOST_RATE_PRIORITY = 1000.0
+#: The script that measures the host's YADE rate (its bare O.run loop is the rate quoted everywhere).
+HOST_RATE_SCRIPT = "benchmarks/bench_dem.py"
 
 
 def canonical(value):
@@ -369,14 +375,41 @@ class Plan:
         raise ValueError(f"rule {rule!r} is not a DEM rule (dem_deposit, dem_translate, calibration_*)")
 
     def deposit_priority(self, fidelity: str, deposit: str) -> float:
-        """The scheduler priority of a deposit job: above every other job (10 and more; the other
-        rules have 0), since a deposit gates its scenes' wall runs, and among the deposits the
-        costliest first (its expected particle-steps in units of 1e9), since the widest fill's
-        deposit and its wall run are the build's longest chain. On 2 cores the order changes
-        nothing; a replay of a default build (benchmarks/bench_schedule.py) gives 12.2 min at 16
-        cores with it against 14.9 min with the deposits in the DAG's order."""
+        """The scheduler priority of a deposit job: above every other job but the host-rate
+        measurement before the DEM (10 and more; the other rules have 0), since a deposit gates its
+        scenes' wall runs, and among the deposits the costliest first (its expected particle-steps
+        in units of 1e9), since the widest fill's deposit and its wall run are the build's longest
+        chain. On 2 cores the order changes nothing; a replay of a default build
+        (benchmarks/bench_schedule.py) gives 12.2 min at 16 cores with it against 14.9 min with
+        the deposits in the DAG's order."""
         expected = resources.deposit_resources(self.deposit_spec(fidelity, deposit))
         return DEPOSIT_PRIORITY + expected["particles"] * expected["steps"] / 1e9
+
+    def host_rate_inputs(self, fidelity: str, moment: str) -> dict:
+        """What the host-rate job of `moment` waits for: before the DEM, the script alone (so it
+        can run first); after it, every YADE record of the build too (the deposits, the wall runs,
+        the biaxial tests), so that it runs once the last YADE job has ended."""
+        if moment not in contracts.HOST_RATE_MOMENTS:
+            raise ValueError(f"host rate moment {moment!r}: one of {', '.join(contracts.HOST_RATE_MOMENTS)}")
+        return {"script": HOST_RATE_SCRIPT, **(self.yade_records(fidelity) if moment == "after" else {})}
+
+    def yade_records(self, fidelity: str) -> dict:
+        """The record of every YADE job of the main workflow: the deposits' sample.json, the wall
+        runs' and the biaxial tests' meta.json."""
+        return {
+            "samples": [f"{self.deposit_folder(fidelity, deposit)}/sample.json" for deposit in self.main_deposits()],
+            "wall_metas": self.run_files("meta.json", fidelity),
+            "biaxial_metas": [f"{self.biaxial_test_folder(fidelity, test)}/meta.json" for test in self.biaxial_tests()],
+        }
+
+    def host_rate_priority(self, moment: str) -> float:
+        """The measurement before the DEM first of all jobs; the one after it has no hurry."""
+        return HOST_RATE_PRIORITY if moment == "before" else 0.0
+
+    def host_rate_files(self) -> list[str]:
+        return [
+            contracts.HOST_RATE.format(fidelity=self.fidelity, moment=moment) for moment in contracts.HOST_RATE_MOMENTS
+        ]
 
     # The fidelity study's runs (study.design): the ordinary DEM rules at the study's fidelities.
 
@@ -509,14 +542,13 @@ class Plan:
             "scene_angles": contracts.SCENE_ANGLES.format(fidelity=fidelity),
             "calibration_table": contracts.CALIBRATION_TABLE.format(fidelity=fidelity),
             # What the methods section and the DEM cost in the provenance are computed from.
-            "samples": [f"{self.deposit_folder(fidelity, deposit)}/sample.json" for deposit in self.main_deposits()],
-            "wall_metas": self.run_files("meta.json"),
+            **self.yade_records(fidelity),
             "ensemble": contracts.ENSEMBLE.format(fidelity=fidelity),
-            "biaxial_metas": [f"{self.biaxial_test_folder(fidelity, test)}/meta.json" for test in self.biaxial_tests()],
             "biaxial_samples": [
                 f"{self.biaxial_sample_folder(fidelity, sample)}/sample.json" for sample in self.biaxial_samples()
             ],
             "benchmarks": self.benchmark_files(),
+            "host_rates": self.host_rate_files(),
             "paper": "config/paper.yaml",
             # the figures' titles and captions
             "figure_registry": "src/narrowbackfill/plan/figures.py",
@@ -572,4 +604,5 @@ class Plan:
             *[bench("calibration_biaxial", fidelity=fidelity, test=test) for test in self.biaxial_tests()],
             bench("calibration_table", fidelity=fidelity),
             bench("scene_angles", fidelity=fidelity),
+            *[bench("host_rate", fidelity=fidelity, moment=moment) for moment in contracts.HOST_RATE_MOMENTS],
         ]

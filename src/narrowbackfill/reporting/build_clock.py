@@ -17,6 +17,9 @@ import pandas as pd
 
 #: Idle stretches at least this long (s) are an interruption, not scheduling.
 INTERRUPTION_S = 300.0
+#: The host rate (benchmarks/bench_dem.py's bare O.run loop, particle-steps/s) at which the
+#: build records of docs/performance.md and the build-time target of docs/levers.md are stated.
+REFERENCE_HOST_RATE = 2.2e6
 
 
 def busy_periods(starts_s, ends_s) -> np.ndarray:
@@ -85,6 +88,37 @@ def scaled_wall_clock_s(wall_clock_s: float, yade_share: float, speed_up: float)
     if speed_up <= 0:
         raise ValueError(f"speed_up must be positive, got {speed_up}")
     return wall_clock_s * (yade_share / speed_up + 1.0 - yade_share)
+
+
+def host_rate_summary(
+    before: dict,
+    after: dict | None = None,
+    build: dict | None = None,
+    in_build_rate: float | None = None,
+    reference_rate: float = REFERENCE_HOST_RATE,
+) -> dict:
+    """The host's YADE rate as the build measured it (bench_dem.py's --json records before and
+    after the DEM), how it changed, the share of it one YADE process had inside the build
+    (`in_build_rate`, particle-steps/s), and the build's wall-clock (`build`, a build_clock) scaled
+    to a host reading `reference_rate` by the rate before."""
+    rate = before["particle_steps_per_s"]
+    if not rate > 0:
+        raise ValueError(f"the host rate before the DEM must be positive, got {rate}")
+    summary = {"before": rate, "before_utc": before["started_utc"], "discs": before["discs"]}
+    if after is not None:
+        summary.update(
+            after=after["particle_steps_per_s"],
+            after_utc=after["started_utc"],
+            change=after["particle_steps_per_s"] / rate - 1.0,
+        )
+    if in_build_rate:
+        summary["in_build_share"] = in_build_rate / rate
+    if build is not None:
+        summary["reference_rate"] = reference_rate
+        summary["at_reference_s"] = scaled_wall_clock_s(
+            build["wall_clock_s"], build["yade_share"], reference_rate / rate
+        )
+    return summary
 
 
 def _utc(epoch_s: float) -> str:

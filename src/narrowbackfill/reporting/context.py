@@ -104,7 +104,7 @@ def build_context(inputs: Mapping, config: dict) -> dict:
     from narrowbackfill.plan.figures import registry as figure_registry
     from narrowbackfill.plan.scenes import wall_seeds
     from narrowbackfill.reporting import report_parts
-    from narrowbackfill.reporting.build_clock import build_clock
+    from narrowbackfill.reporting.build_clock import build_clock, host_rate_summary
     from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, cost_floor, cost_rows, yade_throughput
 
     with open(inputs["paper"]) as stream:
@@ -134,6 +134,11 @@ def build_context(inputs: Mapping, config: dict) -> dict:
     dem_cost = cost_rows(list(samples.values()), wall_metas, biaxial_metas, read_json_files(inputs["biaxial_samples"]))
     angles = pd.read_csv(inputs["scene_angles"])
     calibration_table = pd.read_csv(inputs["calibration_table"])
+    throughput = yade_throughput(wall_metas, biaxial_metas)
+    build = build_clock(runtimes, YADE_RULES)
+    host_rates = {
+        Path(path).stem: record for path, record in zip(inputs["host_rates"], read_json_files(inputs["host_rates"]))
+    }
     return {
         "config": config,
         "config_yaml": yaml.safe_dump(config, sort_keys=False),
@@ -161,8 +166,9 @@ def build_context(inputs: Mapping, config: dict) -> dict:
         "dem_cost": dem_cost,
         "cost_target_ratio": COST_TARGET_RATIO,
         "cost_floor": cost_floor(list(samples.values()), dem_cost),
-        "throughput": yade_throughput(wall_metas, biaxial_metas),
-        "build": build_clock(runtimes, YADE_RULES),
+        "throughput": throughput,
+        "build": build,
+        "host_rate": host_rate_summary(host_rates["before"], host_rates.get("after"), build, throughput),
         "calibration": calibration_table,
         "samples": report_parts.sample_rows(samples),
         "scene_table": report_parts.scene_rows(
