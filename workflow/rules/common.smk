@@ -4,6 +4,8 @@
 # functions' wildcards unpacked into the plan's arguments.
 import json
 
+from snakemake.exceptions import WorkflowError
+
 from narrowbackfill.plan import contracts, figures
 from narrowbackfill.plan.config import ConfigError, validate_config
 from narrowbackfill.plan.jobs import Plan
@@ -158,6 +160,15 @@ def host_rate_inputs(wildcards):
 
 def host_rate_priority(wildcards):
     return PLAN.host_rate_priority(wildcards.moment)
+
+
+def every_core():
+    """Every core of a local run, so that a job holding them runs alone; 1 where the run sets no
+    core count (a cluster executor, whose jobs each have a node's share of their own)."""
+    try:
+        return workflow.cores
+    except WorkflowError:
+        return 1
 
 
 def study_table_inputs(wildcards):

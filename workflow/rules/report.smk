@@ -19,7 +19,7 @@ rule report:
 
 
 # The host's YADE rate (benchmarks/bench_dem.py, its bare loop) before the first YADE job and
-# after the last: each job holds every core, so it runs alone and reads an idle host.
+# after the last: locally each job holds every core, so it runs alone and reads an idle host.
 rule host_rate:
     input:
         unpack(host_rate_inputs),
@@ -32,7 +32,7 @@ rule host_rate:
     priority: host_rate_priority
     conda:
         "../envs/narrowbackfill.yaml"
-    threads: workflow.cores
+    threads: every_core()
     params:
         yade_python=YADE_PYTHON,
     script:
