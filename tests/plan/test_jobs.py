@@ -11,7 +11,8 @@ import yaml
 
 from narrowbackfill.plan import contracts, figures, resources, scenes
 from narrowbackfill.plan.config import validate_config
-from narrowbackfill.plan.jobs import DEPOSIT_PRIORITY, HOST_RATE_SCRIPT, Plan, canonical
+from narrowbackfill.plan.jobs import DEPOSIT_PRIORITY, Plan, canonical
+from narrowbackfill.plan.sources import HOST_RATE_SCRIPT
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"

@@ -15,7 +15,7 @@ import copy
 from pathlib import Path
 
 from narrowbackfill.plan import contracts, figures, resources, scenes
-from narrowbackfill.plan.sources import code_sources
+from narrowbackfill.plan.sources import HOST_RATE_SCRIPT, code_sources
 from narrowbackfill.runs import calibration as calibration_table
 from narrowbackfill.study import design as study_design
 
@@ -25,8 +25,6 @@ DEPOSIT_PRIORITY = 10.0
 #: The priority of the host-rate measurement before the DEM: above every deposit, so that it is
 #: the build's first job (and, holding every core, the only one while it runs).
 HOST_RATE_PRIORITY = 1000.0
-#: The script that measures the host's YADE rate (its bare O.run loop is the rate quoted everywhere).
-HOST_RATE_SCRIPT = "benchmarks/bench_dem.py"
 
 
 def canonical(value):

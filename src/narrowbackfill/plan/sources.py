@@ -14,6 +14,8 @@ from pathlib import Path
 RUN_RECORD_SOURCES = ("src/narrowbackfill/runs/dem_cost.py", "src/narrowbackfill/runs/records.py")
 # The biaxial test's own files: only the calibration runs them.
 BIAXIAL_SOURCES = ("workflow/yade/biaxial.py", "workflow/yade/_scene.py", "src/narrowbackfill/dem/biaxial.py")
+# What measures the host's YADE rate (host_rate; its bare O.run loop is the rate quoted everywhere).
+HOST_RATE_SCRIPT = "benchmarks/bench_dem.py"
 
 
 @dataclass(frozen=True)
