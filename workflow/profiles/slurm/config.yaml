@@ -8,8 +8,13 @@
 
 # Submit each job with sbatch; inside its allocation the job runs as one srun step.
 executor: slurm
-# At most this many jobs queued or running at once (a whole build has about 85).
+# At most this many jobs queued or running at once (the complete default build has 232).
 jobs: 100
+# The scheduler's passes every 5 s, as in the local profile (workflow/profiles/default): each
+# finished job starts a chain of timer passes of this timespan, so at Snakemake's 100/1s the
+# main process on the login node takes a growing share of a core as jobs finish
+# (docs/performance.md, "The orchestrator's share"); a finished job still wakes it at once.
+max-jobs-per-timespan: "100/5s"
 # What a job asks for unless its rule says otherwise. The DEM rules (dem_deposit,
 # dem_translate, calibration_biaxial) set their own runtime and mem_mb from the scene's
 # particle count and the fidelity (narrowbackfill.plan.resources, via workflow/rules/common.smk).
