@@ -3,14 +3,16 @@ stage, against the one-seed build before issue 15 (5.28e9 particle-steps: 1.37e9
 0.24e9 compressed samples, 3.05e9 deposition, 0.61e9 wall runs; measured at commit 53409c6).
 
     .venv/bin/python benchmarks/bench_build_cost.py [--results results] [--fidelity default]
-        [--throughput PARTICLE_STEPS_PER_S]
+        [--throughput PARTICLE_STEPS_PER_S] [--config CONFIG_YAML]
 
 Reads every sample.json and meta.json of the build (the ones the report's cost table reads) and
 prints particle-steps per stage, the ratio to the one-seed build, the floor that no deposition route
 serving every width from one packing per seed and particle size goes below (dem_cost.cost_floor: the
 calibration and wall runs as built, the widest deposits), and the CPU time this host
 would need at its measured YADE throughput (--throughput, e.g. from
-`/usr/bin/python3 benchmarks/bench_dem.py`; default: the build's own median).
+`/usr/bin/python3 benchmarks/bench_dem.py`; default: the build's own median). --config names the
+configuration the build ran (default: this project's config/config.yaml); give the other clone's
+when its results come from another commit, whose calibration grid may differ from this one's.
 """
 
 from __future__ import annotations
@@ -32,8 +34,9 @@ def main():
     parser.add_argument("--results", type=Path, default=REPO / "results")
     parser.add_argument("--fidelity", default="default")
     parser.add_argument("--throughput", type=float, help="this host's YADE particle-steps per second (one core)")
+    parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml", help="the build's config")
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    config = yaml.safe_load(args.config.read_text())
     dem, calibration = config["dem"], config["calibration"]
     level = dem["fidelities"][args.fidelity]
     dem_dir = args.results / "dem" / args.fidelity
