@@ -13,6 +13,9 @@ would need at its measured YADE throughput (--throughput, e.g. from
 `/usr/bin/python3 benchmarks/bench_dem.py`; default: the build's own median). --config names the
 configuration the build ran (default: this project's config/config.yaml); give the other clone's
 when its results come from another commit, whose calibration grid may differ from this one's.
+--against OTHER_RESULTS [--against-config OTHER_CONFIG] adds, stage by stage, the other build's
+particle-steps and YADE clock and the ratios of this build's to them (issue 27's before and after:
+meaningful for two builds run on one host, back to back).
 """
 
 from __future__ import annotations
@@ -29,24 +32,19 @@ from narrowbackfill.runs.dem_cost import COST_TARGET_RATIO, ONE_SEED_BUILD, cost
 REPO = Path(__file__).resolve().parents[1]
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--results", type=Path, default=REPO / "results")
-    parser.add_argument("--fidelity", default="default")
-    parser.add_argument("--throughput", type=float, help="this host's YADE particle-steps per second (one core)")
-    parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml", help="the build's config")
-    args = parser.parse_args()
-    config = yaml.safe_load(args.config.read_text())
+def build_records(results: Path, config_path: Path, fidelity: str) -> tuple[list, list, list, list]:
+    """A build's YADE records: deposits, wall runs, biaxial tests and compressed samples of the
+    calibration grid its config names (results stands for the project's results/ folder)."""
+    config = yaml.safe_load(config_path.read_text())
     dem, calibration = config["dem"], config["calibration"]
-    level = dem["fidelities"][args.fidelity]
-    dem_dir = args.results / "dem" / args.fidelity
+    level = dem["fidelities"][fidelity]
+    dem_dir = results / "dem" / fidelity
     samples = [json.loads(path.read_text()) for path in sorted((dem_dir / "deposits").glob("*/sample.json"))]
     walls = [json.loads(path.read_text()) for path in sorted((dem_dir / "scenes").glob("*/seed*/*/meta.json"))]
     seeds = scenes.calibration_seeds(calibration, level)
 
-    # args.results stands for the project's results/ folder of the contracts' templates.
     def result(template, **names):
-        return args.results / template.format(fidelity=args.fidelity, **names).removeprefix("results/")
+        return results / template.format(fidelity=fidelity, **names).removeprefix("results/")
 
     tests = [
         json.loads((result(contracts.BIAXIAL_TEST, test=contracts.biaxial_name(mu, p, s)) / "meta.json").read_text())
@@ -61,6 +59,33 @@ def main():
         for p in calibration["pressures"]
         for s in seeds
     ]
+    return samples, walls, tests, compressed
+
+
+def print_against(before, after) -> None:
+    """Two builds' cost tables (cost_rows) stage by stage: particle-steps, YADE clock and the
+    time per particle-step, after / before; meaningful for builds run on one host."""
+    print(
+        f"{'stage':34s} {'particle-steps':>23s} {'ratio':>6s} {'YADE clock s':>15s} {'ratio':>6s} {'s per step':>10s}"
+    )
+    for old, new in zip(before.itertuples(), after.itertuples(), strict=True):
+        steps, clock = new.particle_steps / old.particle_steps, new.wall_clock_s / old.wall_clock_s
+        print(
+            f"{new.stage:34s} {old.particle_steps:11.4g} {new.particle_steps:11.4g} {steps:6.3f} "
+            f"{old.wall_clock_s:7.0f} {new.wall_clock_s:7.0f} {clock:6.3f} {clock / steps:10.3f}"
+        )
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--results", type=Path, default=REPO / "results")
+    parser.add_argument("--fidelity", default="default")
+    parser.add_argument("--throughput", type=float, help="this host's YADE particle-steps per second (one core)")
+    parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml", help="the build's config")
+    parser.add_argument("--against", type=Path, help="another build's results/ folder (the 'before')")
+    parser.add_argument("--against-config", type=Path, help="that build's config (default: --config)")
+    args = parser.parse_args()
+    samples, walls, tests, compressed = build_records(args.results, args.config, args.fidelity)
     table = cost_rows(samples, walls, tests, compressed)
     throughput = args.throughput or yade_throughput(walls, tests)
     print(
@@ -90,6 +115,10 @@ def main():
         f"{floor['deposition_particle_steps']:.3g}): {floor['particle_steps']:.3g} particle-steps, "
         f"{floor['ratio_to_one_seed_build']:.2f} x the one-seed build"
     )
+    if args.against:
+        before = cost_rows(*build_records(args.against, args.against_config or args.config, args.fidelity))
+        print(f"\nagainst {args.against} (before -> after, after / before):")
+        print_against(before, table)
 
 
 if __name__ == "__main__":
