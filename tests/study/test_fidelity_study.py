@@ -112,7 +112,6 @@ def study_row(point, seed, E_h, particle_steps, n_particles=1000, **changes):
         "delta_stable_deg": 3.0,
         "particle_steps": particle_steps,
         "wall_s": 1.0,
-        "cpu_s": 1.0,
         "engine_wall_s": 1.0,
         "contacts_per_zone_mean": 3.0,
         "inertial_number": 1e-5,
@@ -140,7 +139,6 @@ def _synthetic(reference_scatter=1.0, offset=0.0, n_zones=10, seed=2):
                     h0_over_H_relaxed=0.4 + 0.01 * noise,
                     theta_surface_deg=60.0 + noise,
                     wall_s=10.0,
-                    cpu_s=9.0,
                     engine_wall_s=8.0,
                 )
             )
@@ -260,6 +258,9 @@ def test_study_tables_from_files(tmp_path):
             )
     table, points, recommendation = tables.study_tables(run_files, study, levels, 15.2)
     assert len(table) == 4 and table["wall_s"].tolist() == [25.0] * 4
+    # the engine's own clock, not the benchmark's polled cpu_time, is the runs' CPU time
+    assert table["engine_wall_s"].tolist() == [30.0] * 4
+    assert not [column for column in table.columns if "cpu" in column]
     assert table["particle_steps"].tolist() == [1000 * 10_000 + 1000 * 5000] * 4
     assert table["h0_over_H_relaxed"].tolist() == pytest.approx([3.4 / 8.5] * 4)
     assert table["theta_surface_deg"].isna().tolist() == [False, True, False, True]

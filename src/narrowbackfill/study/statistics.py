@@ -40,16 +40,14 @@ FIGURES_FRAC = 0.05
 FIGURES_H0 = 0.012
 FIGURES_THETA_DEG = 3.0
 # The cost the front and the recommendation use: particle-steps (deposit + wall run), which do
-# not depend on what else the machine runs; the seconds are recorded alongside. (Snakemake's
-# benchmark CPU time polls the process tree and misses most of a short child's CPU time.)
+# not depend on what else the machine runs; the seconds are recorded alongside: the jobs'
+# wall-clock (Snakemake's benchmark) and the engine's own clock (the runs' records; a YADE job is
+# one single-threaded process, so this is its CPU time).
 COST = "particle_steps"
 COST_COLUMNS = [
     "deposit_wall_s",
-    "deposit_cpu_s",
     "translate_wall_s",
-    "translate_cpu_s",
     "wall_s",
-    "cpu_s",
     "deposit_wall_clock_s",
     "translate_wall_clock_s",
     "engine_wall_s",

@@ -12,10 +12,13 @@ from narrowbackfill.study.design import describe_point, fidelity_name, named_lev
 from narrowbackfill.study.statistics import point_summary, rankine_sigma_x_kPa, recommend, run_errors
 
 
-def read_benchmark(path) -> dict:
-    """Wall-clock and CPU seconds of one Snakemake benchmark TSV (first repeat)."""
+def read_benchmark_wall_s(path) -> float:
+    """Wall-clock seconds of one Snakemake benchmark TSV (first repeat). Its cpu_time is not
+    read: Snakemake polls the process tree and misses most of a short job's CPU time (a wall run
+    of a minute read 0.5 x its own clock), and each YADE job is one single-threaded process, so
+    its own wall_clock_s (the runs' records) is its CPU time."""
     frame = pd.read_csv(path, sep="\t")
-    return {"wall_s": float(frame["s"].iloc[0]), "cpu_s": float(frame["cpu_time"].iloc[0])}
+    return float(frame["s"].iloc[0])
 
 
 #: The quantities of a study run from runs.records (its one vocabulary), beside the profile's.
@@ -73,17 +76,15 @@ def study_tables(
             continue
         run = records.read_wall_run(record["meta"], record["sample"], record["slip"])
         profile = pd.read_csv(record["profile"])
-        deposit, translate = read_benchmark(record["deposit_benchmark"]), read_benchmark(record["translate_benchmark"])
+        deposit_wall_s = read_benchmark_wall_s(record["deposit_benchmark"])
+        translate_wall_s = read_benchmark_wall_s(record["translate_benchmark"])
         row = {
             "point": record["point"],
             "seed": int(record["seed"]),
             "stop": stop,
-            "deposit_wall_s": deposit["wall_s"],
-            "deposit_cpu_s": deposit["cpu_s"],
-            "translate_wall_s": translate["wall_s"],
-            "translate_cpu_s": translate["cpu_s"],
-            "wall_s": deposit["wall_s"] + translate["wall_s"],
-            "cpu_s": deposit["cpu_s"] + translate["cpu_s"],
+            "deposit_wall_s": deposit_wall_s,
+            "translate_wall_s": translate_wall_s,
+            "wall_s": deposit_wall_s + translate_wall_s,
             **run_row(run, profile),
         }
         row["particle_steps"] = row["deposit_particle_steps"] + row["translate_particle_steps"]
