@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
+import random
 import shutil
 import subprocess
 import sys
@@ -170,10 +171,8 @@ def time_wide_packing(deposit: Path, spec: dict, dt_s: float, copies: int, n_ste
     """The bare O.run rate (particle-steps/s) of `copies` copies of the deposit side by side
     between two walls, with the wall run's friction, damping, time step and wall speed: a packing
     of thousands of discs in a layered deposit's memory order (by height band, random inside a
-    band), built in half a minute, not deposited for a quarter of an hour. The seams between copies are where each
-    copy touched a wall, so no disc starts deep inside another."""
-    import random
-
+    band), built in half a minute, not deposited for a quarter of an hour. The seams between
+    copies are where each copy touched a wall, so no disc starts deep inside another."""
     yade, O, W = _scene.import_yade()
     O.load(str(deposit / "state.yade.gz"))
     pmat, wmat = _scene.material_ids()

@@ -25,8 +25,15 @@ def yade_available() -> bool:
 
 def run_script(name, *args, timeout=300, check=True):
     """Run workflow/yade/<name> with Debian's python; returns CompletedProcess."""
+    return run_yade_python(YADE_DIR / name, *args, timeout=timeout, check=check)
+
+
+def run_yade_python(path, *args, timeout=300, check=True):
+    """Run the script at path (a YADE one: workflow/yade/, benchmarks/) with Debian's python;
+    returns CompletedProcess."""
+    name = Path(path).name
     proc = subprocess.run(
-        [YADE_PYTHON, str(YADE_DIR / name), *map(str, args)],
+        [YADE_PYTHON, str(path), *map(str, args)],
         capture_output=True,
         text=True,
         timeout=timeout,

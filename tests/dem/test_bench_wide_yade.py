@@ -4,11 +4,9 @@ a deposit side by side (docs/performance.md, "A host's rate and a wide fill's"),
 from __future__ import annotations
 
 import json
-import os
-import subprocess
 
 import pytest
-from dem_helpers import REPO, YADE_PYTHON
+from dem_helpers import REPO, run_yade_python
 
 pytestmark = pytest.mark.dem
 
@@ -16,15 +14,7 @@ pytestmark = pytest.mark.dem
 def bench(deposit, tmp_path, *extra):
     """bench_dem.py's --json record on the session's smoke deposit (conftest's fixture)."""
     record = tmp_path / "rate.json"
-    subprocess.run(
-        [YADE_PYTHON, str(REPO / "benchmarks" / "bench_dem.py"), "--deposit", str(deposit["dir"])]
-        + ["--json", str(record), *extra],
-        check=True,
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={**os.environ, "PYTHONHASHSEED": "0"},
-    )
+    run_yade_python(REPO / "benchmarks" / "bench_dem.py", "--deposit", deposit["dir"], "--json", record, *extra)
     return json.loads(record.read_text())
 
 
