@@ -4,6 +4,7 @@ the seed scatter of the route it would replace?
 
     .venv/bin/python tools/compare_ensembles.py REFERENCE OTHER
         [--stops plateau paper] [--scenes b2_phi30 b5_phi30 ...] [--paired] [--looks K]
+        [--covariate K0]
 
 REFERENCE and OTHER are results/dem/{fidelity}/ensemble.csv files (per scene and stop: means,
 standard deviations, n), or results/dem/{fidelity} folders whose ensembles are computed here from
@@ -33,6 +34,7 @@ from narrowbackfill.study.statistics import (
     FIGURES_H0,
     FIGURES_THETA_DEG,
     NOISE_K,
+    covariate_adjusted_difference,
     noise_floor,
     paired_difference,
     pooled_difference,
@@ -173,11 +175,54 @@ def pooled(
     return rows
 
 
+def adjusted(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops, covariate: str) -> list[dict]:
+    """Per stop and wall-run quantity: the bias at equal ``covariate`` (a deposit's quantity,
+    study.statistics.covariate_adjusted_difference) beside the unadjusted one, and the share of the
+    seed-to-seed scatter the covariate explains; the squared ratio of the two standard errors is
+    the share of seeds a design adjusting for it would need. Prints, does not decide."""
+    rows = []
+    for stop in stops:
+        reference = reference_runs[reference_runs["stop"] == stop]
+        other = other_runs[other_runs["stop"] == stop]
+        # the fidelity study's scenes are its seeds: then every run is taken against the reference's
+        # mean over them all, or the reference would have no scatter left
+        by_scene = bool(reference.groupby("scene").size().min() > 1)
+        for column, (label, (kind, _)) in QUANTITIES.items():
+            if column in ("porosity", "K0", covariate):
+                continue
+            relative = kind == "fraction"
+            fit = covariate_adjusted_difference(reference, other, column, covariate, relative, by_scene)
+            plain = pooled_difference(reference, other, column, relative, by_scene)
+            rows.append({"stop": stop, "label": label, "relative": relative, "se_plain": plain["se"], **fit})
+    return rows
+
+
 def pooled_cell(row: dict, value: float) -> str:
     """A pooled bias or interval end: in percent when relative, else in the quantity's unit."""
     if row["relative"]:
         return f"{100 * value:+.1f} %"
     return f"{value:+.4f}" if row["label"] in FINE else f"{value:+.2f}"
+
+
+def print_adjusted(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops, covariate: str) -> None:
+    print(
+        f"\nAt equal {covariate} (analysis of covariance over both sides' seed averages, unpaired; "
+        f"does not decide): r2 is the share of a side's seed-to-seed scatter that {covariate} explains; "
+        "seeds share = (adjusted / Welch standard error)^2"
+    )
+    print(
+        "| Stop | Quantity | seeds | r2 reference, other | slope | bias at equal covariate | 95 % interval "
+        "| seeds share |"
+    )
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for row in adjusted(reference_runs, other_runs, stops, covariate):
+        unit = functools.partial(pooled_cell, row)
+        share = (row["se"] / row["se_plain"]) ** 2 if row["se_plain"] else math.nan
+        print(
+            f"| {row['stop']} | {row['label']} | {row['n_reference']}, {row['n_other']} | "
+            f"{row['r2_reference']:.2f}, {row['r2_other']:.2f} | {row['slope']:+.4g} | {unit(row['difference'])} | "
+            f"{unit(row['low'])} to {unit(row['high'])} | {share:.2f} |"
+        )
 
 
 def main():
@@ -196,6 +241,11 @@ def main():
         type=int,
         default=1,
         help=f"looks of the sequential design this comparison is one of (alpha {100 * ALPHA:g} %% shared, Bonferroni)",
+    )
+    parser.add_argument(
+        "--covariate",
+        help="also print each wall-run quantity's bias at equal value of this deposit quantity (K0, porosity), "
+        "unpaired, and the seeds such a design would save (does not decide)",
     )
     args = parser.parse_args()
     (reference, reference_runs), (other, other_runs) = (
@@ -252,6 +302,8 @@ def main():
             f"{unit(row['agree_low'])} to {unit(row['agree_high'])} | {limit} | {row['verdict']} | "
             f"{'' if not math.isfinite(row['seeds_for_a_verdict']) else int(row['seeds_for_a_verdict'])} |"
         )
+    if args.covariate:
+        print_adjusted(reference_runs, other_runs, args.stops, args.covariate)
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from narrowbackfill.study.statistics import paired_difference, pooled_difference
+from narrowbackfill.study.statistics import covariate_adjusted_difference, paired_difference, pooled_difference
 
 
 def runs(values_by_scene: dict) -> pd.DataFrame:
@@ -82,3 +82,58 @@ def test_a_seed_without_its_pair_is_left_out_of_the_paired_difference():
 def test_one_pair_gives_no_paired_interval():
     result = paired_difference(runs({"a": [1.0, 2.0]}), runs({"a": [1.5]}), "E", relative=False)
     assert np.isnan(result["low"]) and np.isnan(result["se"])
+
+
+def seed_runs(values, covariate) -> pd.DataFrame:
+    """One scene, one row per seed: the quantity E and the covariate K0."""
+    return pd.DataFrame(
+        [{"scene": "b2", "seed": seed, "E": e, "K0": k} for seed, (e, k) in enumerate(zip(values, covariate), start=1)]
+    )
+
+
+def test_a_covariate_that_carries_the_scatter_narrows_the_interval_and_keeps_the_bias():
+    rng = np.random.default_rng(3)
+    k_ref, k_other = rng.normal(1.0, 0.05, 30), rng.normal(1.0, 0.05, 30)
+    noise_ref, noise_other = rng.normal(0.0, 0.5, 30), rng.normal(0.0, 0.5, 30)
+    reference = seed_runs(100.0 + 200.0 * (k_ref - 1.0) + noise_ref, k_ref)
+    other = seed_runs(102.0 + 200.0 * (k_other - 1.0) + noise_other, k_other)
+    adjusted = covariate_adjusted_difference(reference, other, "E", "K0", relative=False)
+    plain = pooled_difference(reference, other, "E", relative=False)
+    assert adjusted["difference"] == pytest.approx(2.0, abs=0.5)
+    assert adjusted["slope"] == pytest.approx(200.0, rel=0.1)
+    assert adjusted["se"] < plain["se"] / 5
+    assert adjusted["r2_reference"] > 0.9 and adjusted["r2_other"] > 0.9
+    assert adjusted["dof"] == 57
+
+
+def test_an_unrelated_covariate_explains_nothing_and_changes_the_interval_little():
+    rng = np.random.default_rng(5)
+    reference = seed_runs(rng.normal(100.0, 5.0, 40), rng.normal(1.0, 0.05, 40))
+    other = seed_runs(rng.normal(100.0, 5.0, 40), rng.normal(1.0, 0.05, 40))
+    adjusted = covariate_adjusted_difference(reference, other, "E", "K0", relative=False)
+    plain = pooled_difference(reference, other, "E", relative=False)
+    assert adjusted["r2_reference"] < 0.2 and adjusted["r2_other"] < 0.2
+    assert adjusted["se"] == pytest.approx(plain["se"], rel=0.15)
+
+
+def test_a_covariate_adjusted_difference_matches_an_ordinary_least_squares_fit():
+    reference = seed_runs([10.0, 12.0, 11.0, 13.0], [0.9, 1.1, 1.0, 1.2])
+    other = seed_runs([12.5, 11.0, 13.5, 12.0], [1.05, 0.95, 1.15, 1.0])
+    adjusted = covariate_adjusted_difference(reference, other, "E", "K0", relative=False)
+    # the same fit by hand: deviations from the reference's mean of E (11.5) and of K0 (1.05)
+    y = np.array([10.0, 12.0, 11.0, 13.0, 12.5, 11.0, 13.5, 12.0]) - 11.5
+    x = np.array([0.9, 1.1, 1.0, 1.2, 1.05, 0.95, 1.15, 1.0]) - 1.05
+    design = np.column_stack([np.ones(8), [0, 0, 0, 0, 1, 1, 1, 1], x])
+    beta = np.linalg.solve(design.T @ design, design.T @ y)
+    residual = y - design @ beta
+    se = np.sqrt(residual @ residual / 5 * np.linalg.inv(design.T @ design)[1, 1])
+    assert adjusted["difference"] == pytest.approx(beta[1])
+    assert adjusted["slope"] == pytest.approx(beta[2])
+    assert adjusted["se"] == pytest.approx(se)
+
+
+def test_too_few_seeds_for_a_covariate_fit_give_no_interval():
+    adjusted = covariate_adjusted_difference(
+        seed_runs([1.0, 2.0], [0.9, 1.0]), seed_runs([1.0, 2.0, 3.0], [0.9, 1.0, 1.1]), "E", "K0", relative=False
+    )
+    assert np.isnan(adjusted["difference"]) and np.isnan(adjusted["r2_reference"])

@@ -70,3 +70,23 @@ def test_identical_sides_agree_on_every_quantity_with_the_seeds_they_have(tool):
     judged = {row["label"]: row["verdict"] for row in rows}
     assert judged["E_h (kN/m)"] == judged["h0/H"] == "agrees"
     assert {row["label"] for row in rows} == {label for label, _ in tool.QUANTITIES.values()}
+
+
+def test_the_covariate_table_of_a_study_whose_scenes_are_its_seeds_keeps_the_reference_scatter(tool):
+    # the fidelity study names a scene per seed (one run each): against each scene's own mean the
+    # reference would have no scatter, so the covariate fit centres on the mean over all of them
+    rng = np.random.default_rng(11)
+    sides = []
+    for shift in (0.0, 0.02):
+        k0 = rng.normal(0.96, 0.03, 20)
+        side = runs(np.full(20, 0.4))
+        side["scene"] = [f"study-seed{seed}" for seed in side["seed"]]
+        side["K0"] = k0
+        side["E_relaxed_kN_per_m"] = 230.0 * (1.0 + shift + (k0 - 0.96)) + rng.normal(0.0, 0.2, 20)
+        sides.append(side)
+    rows = {row["label"]: row for row in tool.adjusted(*sides, ["plateau"], "K0")}
+    assert "K0" not in rows and "porosity" not in rows
+    energy = rows["E_h (kN/m)"]
+    assert energy["r2_reference"] > 0.9 and energy["r2_other"] > 0.9
+    assert energy["difference"] == pytest.approx(0.02, abs=0.005)
+    assert energy["se"] < energy["se_plain"] / 3

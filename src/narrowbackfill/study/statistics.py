@@ -285,13 +285,17 @@ def recommend(points: pd.DataFrame, reference: str) -> dict:
     }
 
 
-def _seed_deviations(reference: pd.DataFrame, other: pd.DataFrame, column: str, relative: bool):
+def _seed_deviations(reference: pd.DataFrame, other: pd.DataFrame, column: str, relative: bool, by_scene: bool = True):
     """Each side's runs against the reference's mean of their scene (``value / mean - 1`` when
     relative, else ``value - mean``), over the scenes both sides have, averaged per seed (NaN runs
-    left out): (scenes, reference's seed series, other's seed series), indexed by seed."""
+    left out): (scenes, reference's seed series, other's seed series), indexed by seed. With
+    ``by_scene`` false, against the reference's mean over all those scenes (the fidelity study's
+    scenes are its seeds, one run each, whose own means would leave the reference no scatter)."""
     scenes = sorted(set(reference["scene"]) & set(other["scene"]))
     reference = reference[reference["scene"].isin(scenes)]
     means = reference.groupby("scene")[column].mean()
+    if not by_scene:
+        means[:] = reference[column].astype(float).mean()
 
     def seed_averages(runs: pd.DataFrame) -> pd.Series:
         runs = runs[runs["scene"].isin(scenes)]
@@ -324,7 +328,9 @@ def _undefined(result: dict) -> dict:
     return {**result, "difference": np.nan, "se": np.nan, "dof": np.nan, "low": np.nan, "high": np.nan}
 
 
-def pooled_difference(reference: pd.DataFrame, other: pd.DataFrame, column: str, relative: bool) -> dict:
+def pooled_difference(
+    reference: pd.DataFrame, other: pd.DataFrame, column: str, relative: bool, by_scene: bool = True
+) -> dict:
     """A lever's bias pooled over scenes, with the packing as the unit of replication.
 
     reference, other: one row per run (columns scene, seed and ``column``), one stop. Each run is
@@ -333,9 +339,10 @@ def pooled_difference(reference: pd.DataFrame, other: pd.DataFrame, column: str,
     scenes (NaN runs left out), and the two sides' seed averages are compared: the difference of
     their means, Welch's standard error, the Welch-Satterthwaite degrees of freedom and the 95 %
     interval. A seed is the unit because the runs of one seed are not independent: the scenes
-    of one width share a deposit, and fills cut from one deposit share its discs.
+    of one width share a deposit, and fills cut from one deposit share its discs. ``by_scene`` as
+    in ``_seed_deviations``.
     """
-    scenes, a, b = _seed_deviations(reference, other, column, relative)
+    scenes, a, b = _seed_deviations(reference, other, column, relative, by_scene)
     a, b = a.to_numpy(), b.to_numpy()
     result = {"scenes": len(scenes), "n_reference": int(a.size), "n_other": int(b.size)}
     if a.size < 2 or b.size < 2:
@@ -361,3 +368,54 @@ def paired_difference(reference: pd.DataFrame, other: pd.DataFrame, column: str,
         return _undefined(result)
     se = float(differences.std(ddof=1) / np.sqrt(pairs))
     return _interval(result, float(differences.mean()), se, float(pairs - 1))
+
+
+def covariate_adjusted_difference(
+    reference: pd.DataFrame, other: pd.DataFrame, column: str, covariate: str, relative: bool, by_scene: bool = True
+) -> dict:
+    """A lever's bias in ``column`` at equal ``covariate`` (analysis of covariance, the seed as the
+    unit): each side's seed averages of ``column`` (as ``pooled_difference`` makes them) and of the
+    covariate (absolute deviations from the reference's scene means), fitted by least squares as
+    value = a + difference * (other side) + slope * covariate. Returns the difference at equal
+    covariate, its standard error (n - 3 degrees of freedom), the 95 % interval, the common slope,
+    and the squared correlation of value and covariate within each side (the share of the
+    seed-to-seed scatter the covariate explains). ``by_scene`` as in ``_seed_deviations``.
+
+    Where the lever moves the covariate too, the difference here is its effect *beside* that move,
+    not its whole effect (which adds slope times the covariate's own difference): a design that
+    decides by it must decide the covariate as well. Used to say how many seeds such a design
+    would save, not to decide."""
+    _, y_ref, y_other = _seed_deviations(reference, other, column, relative, by_scene)
+    _, x_ref, x_other = _seed_deviations(reference, other, covariate, False, by_scene)
+    sides = []
+    for y, x in ((y_ref, x_ref), (y_other, x_other)):
+        both = pd.concat([y.rename("y"), x.rename("x")], axis=1, join="inner").dropna()
+        sides.append(both)
+    result = {"n_reference": len(sides[0]), "n_other": len(sides[1])}
+    n = len(sides[0]) + len(sides[1])
+    if min(len(sides[0]), len(sides[1])) < 3:
+        return {**_undefined(result), "slope": np.nan, "r2_reference": np.nan, "r2_other": np.nan}
+    y = np.concatenate([side["y"].to_numpy() for side in sides])
+    x = np.concatenate([side["x"].to_numpy() for side in sides])
+    lever = np.concatenate([np.zeros(len(sides[0])), np.ones(len(sides[1]))])
+    design = np.column_stack([np.ones(n), lever, x])
+    coefficients, _, rank, _ = np.linalg.lstsq(design, y, rcond=None)
+    if rank < 3:
+        return {**_undefined(result), "slope": np.nan, "r2_reference": np.nan, "r2_other": np.nan}
+    residual = y - design @ coefficients
+    dof = float(n - 3)
+    variance = float(residual @ residual) / dof
+    se = float(np.sqrt(variance * np.linalg.inv(design.T @ design)[1, 1]))
+
+    def explained(side):
+        if side["x"].std() == 0 or side["y"].std() == 0:  # a constant explains or is explained by nothing
+            return np.nan
+        r = np.corrcoef(side["x"], side["y"])[0, 1]
+        return float(r * r)
+
+    return {
+        **_interval(result, float(coefficients[1]), se, dof),
+        "slope": float(coefficients[2]),
+        "r2_reference": explained(sides[0]),
+        "r2_other": explained(sides[1]),
+    }
