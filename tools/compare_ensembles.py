@@ -244,6 +244,7 @@ def main():
     )
     parser.add_argument(
         "--covariate",
+        choices=["K0", "porosity"],
         help="also print each wall-run quantity's bias at equal value of this deposit quantity (K0, porosity), "
         "unpaired, and the seeds such a design would save (does not decide)",
     )
