@@ -53,6 +53,8 @@ QUANTITIES = {  # ensemble column -> (label, what the figures resolve: absolute,
 }
 #: The error rate a comparison spends over all its looks (shared by Bonferroni when there are several).
 ALPHA = 0.05
+#: The deposit's own quantities (the same for both stops of a seed): the covariates --covariate takes.
+DEPOSIT_QUANTITIES = ("porosity", "K0")
 # Labels printed with more digits: dimensionless quantities of order 0.1-1.
 FINE = ("h0/H", "porosity", "K0")
 
@@ -188,7 +190,7 @@ def adjusted(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops, cova
         # mean over them all, or the reference would have no scatter left
         by_scene = bool(reference.groupby("scene").size().min() > 1)
         for column, (label, (kind, _)) in QUANTITIES.items():
-            if column in ("porosity", "K0", covariate):
+            if column in DEPOSIT_QUANTITIES:
                 continue
             relative = kind == "fraction"
             fit = covariate_adjusted_difference(reference, other, column, covariate, relative, by_scene)
@@ -244,7 +246,7 @@ def main():
     )
     parser.add_argument(
         "--covariate",
-        choices=["K0", "porosity"],
+        choices=DEPOSIT_QUANTITIES,
         help="also print each wall-run quantity's bias at equal value of this deposit quantity (K0, porosity), "
         "unpaired, and the seeds such a design would save (does not decide)",
     )

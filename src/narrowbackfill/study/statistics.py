@@ -392,16 +392,17 @@ def covariate_adjusted_difference(
         both = pd.concat([y.rename("y"), x.rename("x")], axis=1, join="inner").dropna()
         sides.append(both)
     result = {"n_reference": len(sides[0]), "n_other": len(sides[1])}
+    undefined = {**_undefined(result), "slope": np.nan, "r2_reference": np.nan, "r2_other": np.nan}
     n = len(sides[0]) + len(sides[1])
     if min(len(sides[0]), len(sides[1])) < 3:
-        return {**_undefined(result), "slope": np.nan, "r2_reference": np.nan, "r2_other": np.nan}
+        return undefined
     y = np.concatenate([side["y"].to_numpy() for side in sides])
     x = np.concatenate([side["x"].to_numpy() for side in sides])
     lever = np.concatenate([np.zeros(len(sides[0])), np.ones(len(sides[1]))])
     design = np.column_stack([np.ones(n), lever, x])
     coefficients, _, rank, _ = np.linalg.lstsq(design, y, rcond=None)
     if rank < 3:
-        return {**_undefined(result), "slope": np.nan, "r2_reference": np.nan, "r2_other": np.nan}
+        return undefined
     residual = y - design @ coefficients
     dof = float(n - 3)
     variance = float(residual @ residual) / dof
