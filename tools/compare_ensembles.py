@@ -186,9 +186,10 @@ def adjusted(reference_runs: pd.DataFrame, other_runs: pd.DataFrame, stops, cova
     for stop in stops:
         reference = reference_runs[reference_runs["stop"] == stop]
         other = other_runs[other_runs["stop"] == stop]
-        # the fidelity study's scenes are its seeds: then every run is taken against the reference's
-        # mean over them all, or the reference would have no scatter left
-        by_scene = bool(reference.groupby("scene").size().min() > 1)
+        # the fidelity study's scenes are its seeds (every scene one run): then every run is taken
+        # against the reference's mean over them all, or the reference would have no scatter left;
+        # a build whose one scene has a single seed keeps its scenes
+        by_scene = bool(reference.groupby("scene").size().max() > 1)
         for column, (label, (kind, _)) in QUANTITIES.items():
             if column in DEPOSIT_QUANTITIES:
                 continue

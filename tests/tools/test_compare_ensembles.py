@@ -90,3 +90,23 @@ def test_the_covariate_table_of_a_study_whose_scenes_are_its_seeds_keeps_the_ref
     assert energy["r2_reference"] > 0.9 and energy["r2_other"] > 0.9
     assert energy["difference"] == pytest.approx(0.02, abs=0.005)
     assert energy["se"] < energy["se_plain"] / 3
+
+
+def test_a_build_whose_one_scene_has_a_single_seed_keeps_its_scenes_in_the_covariate_table(tool):
+    # two widths, the narrow one at eight seeds, the wide one at one: the wide scene's E_h is far
+    # from the narrow one's, and centring on the mean over both would count that as scatter
+    from narrowbackfill.study.statistics import covariate_adjusted_difference
+
+    rng = np.random.default_rng(5)
+    sides = []
+    for shift in (0.0, 0.02):
+        narrow = runs(np.full(8, 0.4))
+        narrow["K0"] = rng.normal(0.96, 0.03, 8)
+        narrow["E_relaxed_kN_per_m"] = 100.0 * (1.0 + shift) + rng.normal(0.0, 1.0, 8)
+        wide = runs(np.full(1, 0.4)).assign(scene="b8", K0=0.9, E_relaxed_kN_per_m=300.0 * (1.0 + shift))
+        sides.append(pd.concat([narrow, wide], ignore_index=True))
+    energy = {row["label"]: row for row in tool.adjusted(*sides, ["plateau"], "K0")}["E_h (kN/m)"]
+    by_scene = covariate_adjusted_difference(*sides, "E_relaxed_kN_per_m", "K0", True, True)
+    pooled_over_scenes = covariate_adjusted_difference(*sides, "E_relaxed_kN_per_m", "K0", True, False)
+    assert energy["se"] == pytest.approx(by_scene["se"])
+    assert energy["se"] < pooled_over_scenes["se"] / 2
