@@ -784,7 +784,14 @@ class Test:
                 "total": steps_total,
                 "this_job": steps_total - state["first_iter"],
             },
-            "phases": phases,
+            # timing lives only under "timing" (the rest is deterministic); a copy, so the state's
+            # phases keep theirs
+            "phases": {
+                k: {key: v for key, v in phase.items() if key not in ("wall_clock_s", "particle_steps_per_s")}
+                if k in PHASES
+                else phase
+                for k, phase in phases.items()
+            },
             "sample": (
                 {
                     "dir": str(Path(self.args.sample).resolve()),
@@ -811,10 +818,6 @@ class Test:
             "curve_columns": CURVE_COLUMNS,
             "timing": self.timing(steps_total),
         }
-        for k in PHASES:  # timing lives only under "timing" (the rest is deterministic)
-            meta["phases"][k] = {
-                key: v for key, v in phases[k].items() if key not in ("wall_clock_s", "particle_steps_per_s")
-            }
         return meta
 
 
