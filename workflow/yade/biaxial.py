@@ -30,6 +30,8 @@ from narrowbackfill.dem import spec as specmod
 
 PARTICLES = "particles"
 PHASES = ("compression", "friction", "loading")
+#: A phase record's timing (meta.json keeps it under "timing", the rest of the record is deterministic).
+PHASE_TIMING_KEYS = ("wall_clock_s", "particle_steps_per_s")
 CURVE_COLUMNS = [
     "axial_strain",
     "volumetric_strain",
@@ -737,9 +739,7 @@ class Test:
             "particle_steps_per_s": state["n_particles"] * (steps_total - state["first_iter"]) / max(wall_clock, 1e-9),
             "resumed": state["resumed"],
             **self.checkpointer.timing(),
-            "phases": {
-                k: {key: state["phases"][k][key] for key in ("wall_clock_s", "particle_steps_per_s")} for k in PHASES
-            },
+            "phases": {k: {key: state["phases"][k][key] for key in PHASE_TIMING_KEYS} for k in PHASES},
             "total_wall_clock_s_this_run": time.time() - self.wall_start,
         }
 
@@ -784,14 +784,8 @@ class Test:
                 "total": steps_total,
                 "this_job": steps_total - state["first_iter"],
             },
-            # timing lives only under "timing" (the rest is deterministic); a copy, so the state's
-            # phases keep theirs
-            "phases": {
-                k: {key: v for key, v in phase.items() if key not in ("wall_clock_s", "particle_steps_per_s")}
-                if k in PHASES
-                else phase
-                for k, phase in phases.items()
-            },
+            # a copy without the timing, so the state's phases keep theirs
+            "phases": {k: {key: v for key, v in phases[k].items() if key not in PHASE_TIMING_KEYS} for k in PHASES},
             "sample": (
                 {
                     "dir": str(Path(self.args.sample).resolve()),
