@@ -161,6 +161,11 @@ dem:
       # the deposition steps for the same porosity (0.165).
       layer_tolerance: 1.0e-2
       cloud_solid_fraction: 0.5
+      # No shear springs while the deposition is frictionless (they carry no force there); the
+      # wall run restores them on every contact. dt 1.45 x, 0.70 x a deposit's particle-steps; at
+      # b = 2 m over 100 fresh pairs every quantity agrees with the springs kept, at both stops
+      # (docs/levers.md, "ks0, a second fresh sample"). Needs mu_deposit = 0.
+      deposition_shear_stiffness: zero
       # The wall runs re-create the frictionless deposit's discs in strips 4 r_max wide before
       # friction is set (the same contacts, summed in another order): 1.30 x the moving phase's
       # rate at b = 8 m, 1.04-1.09 x at 2 m; every quantity agrees with the as-deposited order at

@@ -77,6 +77,7 @@ def test_default_config_is_valid_and_defaults_are_filled():
         (
             lambda c: (
                 c["dem"]["material"].update(mu_deposit=0.3),
+                c["dem"]["fidelities"]["default"].update(deposition_shear_stiffness="configured"),
                 c["dem"]["fidelities"]["default"].update(wall_run_body_order="strips"),
             ),
             "fidelity 'default': wall_run_body_order = 'strips' with dem.material.mu_deposit = 0.3",
@@ -84,15 +85,18 @@ def test_default_config_is_valid_and_defaults_are_filled():
         (
             lambda c: (
                 c["dem"]["material"].update(mu_deposit=0.3),
-                c["dem"]["fidelities"]["default"].update(wall_run_body_order="as_deposited"),
+                c["dem"]["fidelities"]["default"].update(
+                    deposition_shear_stiffness="configured", wall_run_body_order="as_deposited"
+                ),
                 c["dem"]["fidelities"]["smoke"].update(deposition_body_order="strips"),
             ),
             "fidelity 'smoke': deposition_body_order = 'strips' with dem.material.mu_deposit = 0.3",
         ),
-        # the default level's adopted strips: a frictional deposit alone is refused, naming the key
+        # the default level's adopted frictionless-only keys: a frictional deposit alone is
+        # refused, naming the first of them
         (
             lambda c: c["dem"]["material"].update(mu_deposit=0.3),
-            "fidelity 'default': wall_run_body_order = 'strips' with dem.material.mu_deposit = 0.3",
+            "fidelity 'default': deposition_shear_stiffness = 'zero' with dem.material.mu_deposit = 0.3",
         ),
         (
             lambda c: c["dem"]["fidelities"]["default"].update(wall_run_body_order="morton"),
@@ -134,7 +138,8 @@ def test_the_deposition_levers_change_the_deposit_spec_alone():
 
     config = copy.deepcopy(DEFAULT)
     validate_config(config, SCHEMA)
-    dem, level = config["dem"], config["dem"]["fidelities"]["default"]
+    dem = config["dem"]
+    level = {**dem["fidelities"]["default"], "deposition_shear_stiffness": "configured"}
     plain = scenes.deposit_spec(dem, level, 2.0, 1)
     assert "ks_while_frictionless_N_m" not in plain  # a lever that is off leaves the spec as it was
     levered = {**level, "deposition_shear_stiffness": "zero", "deposition_damping": 0.3, "deposition_tolerance": 1e-2}
