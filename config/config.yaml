@@ -270,8 +270,9 @@ fidelity_study:
     dt05: {base: default, seeds: [1], overrides: {dt_safety: 0.5}}
     layertol1e3: {base: default, seeds: [1], overrides: {layer_tolerance: 1.0e-3}}
     # Levers of the deposition alone (issue 27; damp03 and tol1e2 above change the wall runs too).
-    # Not adopted until the comparison of docs/levers.md ("Deposition levers") decides.
-    ks0: {base: default, overrides: {deposition_shear_stiffness: zero}}
+    # The deposits with shear springs, as before the default adopted ks = 0 while frictionless
+    # (docs/levers.md, "Deposition levers"); the two below are not adopted until it decides.
+    springs: {base: default, overrides: {deposition_shear_stiffness: configured}}
     # The wall runs' discs in the deposit's order, as before the default adopted the strips
     # (shares the deposits of `default`; docs/levers.md).
     unsorted: {base: default, overrides: {wall_run_body_order: as_deposited}}
