@@ -139,9 +139,11 @@ def test_the_deposition_levers_change_the_deposit_spec_alone():
     config = copy.deepcopy(DEFAULT)
     validate_config(config, SCHEMA)
     dem = config["dem"]
+    assert dem["fidelities"]["default"]["deposition_shear_stiffness"] == "zero"  # adopted (docs/levers.md)
     level = {**dem["fidelities"]["default"], "deposition_shear_stiffness": "configured"}
     plain = scenes.deposit_spec(dem, level, 2.0, 1)
     assert "ks_while_frictionless_N_m" not in plain  # a lever that is off leaves the spec as it was
+    assert scenes.deposit_spec(dem, dem["fidelities"]["default"], 2.0, 1)["ks_while_frictionless_N_m"] == 0.0
     levered = {**level, "deposition_shear_stiffness": "zero", "deposition_damping": 0.3, "deposition_tolerance": 1e-2}
     spec = scenes.deposit_spec(dem, levered, 2.0, 1)
     assert spec == {**plain, "ks_while_frictionless_N_m": 0.0, "damping": 0.3, "tolerance": 1e-2}
