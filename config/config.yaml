@@ -162,9 +162,10 @@ dem:
       layer_tolerance: 1.0e-2
       cloud_solid_fraction: 0.5
       # No shear springs while the deposition is frictionless (they carry no force there); the
-      # wall run restores them on every contact. dt 1.45 x, 0.70 x a deposit's particle-steps; at
-      # b = 2 m over 100 fresh pairs every quantity agrees with the springs kept, at both stops
-      # (docs/levers.md, "ks0, a second fresh sample"). Needs mu_deposit = 0.
+      # wall run restores them on every contact. dt 1.45 x; 0.685 x a b = 2 m deposit's
+      # particle-steps (100 seeds), 0.709 x the default build's deposition; at b = 2 m over 100
+      # fresh pairs every quantity agrees with the springs kept, at both stops (docs/levers.md,
+      # "ks0, a second fresh sample"). Needs mu_deposit = 0.
       deposition_shear_stiffness: zero
       # The wall runs re-create the frictionless deposit's discs in strips 4 r_max wide before
       # friction is set (the same contacts, summed in another order): 1.30 x the moving phase's
