@@ -172,6 +172,12 @@ dem:
       # rate at b = 8 m, 1.04-1.09 x at 2 m; every quantity agrees with the as-deposited order at
       # both stops (docs/levers.md, "The wall runs' discs in strips"). Needs mu_deposit = 0.
       wall_run_body_order: strips
+      # The deposition re-creates its frictionless discs in strips 4 r_max wide at the start of
+      # every phase after the first: the same steps to settle (1.004 x at b = 2 m, 100 pairs;
+      # 0.98 x at 8 m), a faster step in the wide fills (1.24 x on one b = 8 m pair); every
+      # quantity agrees with the deposit's order at b = 2 m over 100 pairs, none differs at 8 m
+      # over 4 (docs/levers.md, "The deposition's discs in strips"). Needs mu_deposit = 0.
+      deposition_body_order: strips
       history_points: 100
       max_steps: 50000000
       # The calibration's rate: the fastest whose seed-mean peak lies within 0.5 deg of an eight times
@@ -277,5 +283,7 @@ fidelity_study:
     # The wall runs' discs in the deposit's order, as before the default adopted the strips
     # (shares the deposits of `default`; docs/levers.md).
     unsorted: {base: default, overrides: {wall_run_body_order: as_deposited}}
+    # The deposition's discs in the order they fell, as before the default adopted its strips.
+    depunsorted: {base: default, overrides: {deposition_body_order: as_deposited}}
     depdamp03: {base: default, overrides: {deposition_damping: 0.3}}
     deptol1e2: {base: default, overrides: {deposition_tolerance: 1.0e-2}}

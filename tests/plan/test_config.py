@@ -86,7 +86,9 @@ def test_default_config_is_valid_and_defaults_are_filled():
             lambda c: (
                 c["dem"]["material"].update(mu_deposit=0.3),
                 c["dem"]["fidelities"]["default"].update(
-                    deposition_shear_stiffness="configured", wall_run_body_order="as_deposited"
+                    deposition_shear_stiffness="configured",
+                    wall_run_body_order="as_deposited",
+                    deposition_body_order="as_deposited",
                 ),
                 c["dem"]["fidelities"]["smoke"].update(deposition_body_order="strips"),
             ),
@@ -189,10 +191,11 @@ def test_each_body_order_key_changes_its_own_stage_spec_alone():
     assert "rebuild_strip_r_max" not in plain  # as_deposited: the spec is what it was before the key
     assert scenes.translate_settings(dem, level, scene, "plateau") == {**plain, "rebuild_strip_r_max": 4.0}
     assert scenes.deposit_spec(dem, as_deposited, 8.0, 1) == scenes.deposit_spec(dem, level, 8.0, 1)
-    rebuilt = {**level, "deposition_body_order": "strips"}
-    plain = scenes.deposit_spec(dem, level, 8.0, 1)
+    assert level["deposition_body_order"] == "strips"  # adopted (docs/levers.md)
+    deposited_in_order = {**level, "deposition_body_order": "as_deposited"}
+    plain = scenes.deposit_spec(dem, deposited_in_order, 8.0, 1)
     assert "rebuild_strip_r_max" not in plain
-    assert scenes.deposit_spec(dem, rebuilt, 8.0, 1) == {**plain, "rebuild_strip_r_max": 4.0}
-    assert scenes.translate_settings(dem, rebuilt, scene, "plateau") == scenes.translate_settings(
-        dem, level, scene, "plateau"
+    assert scenes.deposit_spec(dem, level, 8.0, 1) == {**plain, "rebuild_strip_r_max": 4.0}
+    assert scenes.translate_settings(dem, level, scene, "plateau") == scenes.translate_settings(
+        dem, deposited_in_order, scene, "plateau"
     )
