@@ -174,7 +174,7 @@ dem:
       wall_run_body_order: strips
       # The deposition re-creates its frictionless discs in strips 4 r_max wide at the start of
       # every phase after the first: the same steps to settle (1.004 x at b = 2 m, 100 pairs;
-      # 0.98 x at 8 m), a faster step in the wide fills (1.24 x on one b = 8 m pair); every
+      # 0.98 x at 8 m), a faster step in the wide fills (1.24-1.25 x on b = 8 m pairs); every
       # quantity agrees with the deposit's order at b = 2 m over 100 pairs, none differs at 8 m
       # over 4 (docs/levers.md, "The deposition's discs in strips"). Needs mu_deposit = 0.
       deposition_body_order: strips
@@ -278,7 +278,8 @@ fidelity_study:
     layertol1e3: {base: default, seeds: [1], overrides: {layer_tolerance: 1.0e-3}}
     # Levers of the deposition alone (issue 27; damp03 and tol1e2 above change the wall runs too).
     # The deposits with shear springs, as before the default adopted ks = 0 while frictionless
-    # (docs/levers.md, "Deposition levers"); the two below are not adopted until it decides.
+    # (docs/levers.md, "Deposition levers"; in the deposition's strips, adopted after it); the
+    # two damping and tolerance points below are not adopted.
     springs: {base: default, overrides: {deposition_shear_stiffness: configured}}
     # The wall runs' discs in the deposit's order, as before the default adopted the strips
     # (shares the deposits of `default`; docs/levers.md).
